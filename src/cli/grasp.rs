@@ -1,0 +1,138 @@
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use dexgrasp::config::Config;
+use dexgrasp::energy::EnergyModel;
+use dexgrasp::hand::HandModel;
+use dexgrasp::object::{Object, parts, procedural};
+use dexgrasp::output::{Timing, grasp_file, write_atomic};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct GraspArgs {
+    /// Object: mesh file, part folder or point cloud. Omitted: the embedded demo mug.
+    pub object: Option<PathBuf>,
+    /// Target part (repeatable).
+    #[arg(long)]
+    pub part: Vec<String>,
+    /// Part to keep the hand off (repeatable).
+    #[arg(long)]
+    pub avoid: Vec<String>,
+    /// Natural-language request, e.g. "grasp the mug by its handle".
+    #[arg(long)]
+    pub prompt: Option<String>,
+    /// Number of grasps to return.
+    #[arg(long, default_value_t = 32)]
+    pub num: usize,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output JSON (schema dexgrasp.grasps/1).
+    #[arg(long, default_value = "grasps.json")]
+    pub out: PathBuf,
+    /// Write each grasp's posed hand as PLY (object frame, metres) into this folder.
+    #[arg(long)]
+    pub export_meshes: Option<PathBuf>,
+    /// JSON file overriding any configuration value.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Hand model JSON (default: the embedded open hand).
+    #[arg(long)]
+    pub hand: Option<PathBuf>,
+    /// Multiply object coordinates by this (e.g. 0.001 for millimetres).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
+    /// Table plane nx,ny,nz,h in the object frame (hand stays where n·x > h).
+    #[arg(long, value_delimiter = ',', num_args = 4)]
+    pub table: Option<Vec<f64>>,
+}
+
+pub fn run(a: GraspArgs) -> Result<()> {
+    if a.num == 0 {
+        bail!("--num must be at least 1");
+    }
+    let t0 = Instant::now();
+    let mut config = match &a.config {
+        Some(p) => Config::load(p)?,
+        None => Config::default(),
+    };
+    if let Some(t) = &a.table {
+        config.energy.table = Some([t[0], t[1], t[2], t[3]]);
+    }
+    let hand = match &a.hand {
+        Some(p) => HandModel::load(p)?,
+        None => HandModel::default_hand(),
+    };
+    let obj = match &a.object {
+        Some(p) => Object::load(p, a.scale)?,
+        None => procedural::demo_object()?,
+    };
+    for w in &obj.warnings {
+        eprintln!("warning: {w}");
+    }
+    let mut part = a.part.clone();
+    if a.object.is_none() && part.is_empty() && a.avoid.is_empty() && a.prompt.is_none() {
+        part.push("handle".into());
+    }
+    let req = parts::resolve(&obj, &part, &a.avoid, a.prompt.as_deref())?;
+    if let Some(r) = &req.reading {
+        eprintln!("prompt read as: {r}");
+    }
+    let load_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let model = EnergyModel::new(hand, &obj, &req, config)?;
+    let grid_s = t1.elapsed().as_secs_f64();
+    let t2 = Instant::now();
+    let syn = dexgrasp::optim::synthesize(&model, &obj, &req, a.num, a.seed, 0, &super::progress("grasp"))?;
+    let optimize_s = t2.elapsed().as_secs_f64();
+    if syn.grasps.is_empty() {
+        bail!(
+            "no valid grasp among {} candidates (thresholds in config.validity); nothing written",
+            syn.tried
+        );
+    }
+    if syn.grasps.len() < a.num {
+        eprintln!(
+            "warning: only {} of {} requested grasps passed the validity thresholds ({} candidates tried)",
+            syn.grasps.len(),
+            a.num,
+            syn.tried
+        );
+    }
+    let total_s = t0.elapsed().as_secs_f64();
+    let timing = Timing {
+        total_s,
+        load_s,
+        grid_s,
+        optimize_s,
+        grasps_per_second: syn.grasps.len() as f64 / (grid_s + optimize_s),
+        threads: rayon::current_num_threads(),
+    };
+    let file = grasp_file(&obj, &model, &req, a.seed, a.num, &syn, timing);
+    if let Some(dir) = &a.export_meshes {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        for g in &syn.grasps {
+            let fk = model.hand.fk(&g.pose);
+            let mesh = model.hand.posed_mesh(&fk, 4);
+            let rank = file.grasps.iter().position(|r| r.candidate == g.candidate).unwrap_or(0);
+            dexgrasp::hand::mesh::write_ply(&dir.join(format!("grasp_{rank:03}.ply")), &mesh)?;
+        }
+    }
+    let json = serde_json::to_string_pretty(&file)?;
+    write_atomic(&a.out, json.as_bytes())?;
+    let n = file.grasps.len() as f64;
+    let mean = |f: &dyn Fn(&dexgrasp::output::GraspRecord) -> f64| file.grasps.iter().map(f).sum::<f64>() / n;
+    eprintln!(
+        "{} grasps ({} candidates tried, {} valid) in {:.2} s ({:.1} grasps/s); mean max penetration {:.2} mm, \
+         mean fingers in contact {:.2}, mean target share {:.2} -> {}",
+        file.grasps.len(),
+        syn.tried,
+        syn.valid,
+        total_s,
+        file.timing.grasps_per_second,
+        mean(&|g| g.metrics.max_penetration_mm),
+        mean(&|g| g.metrics.fingers_in_contact as f64),
+        mean(&|g| g.metrics.target_share),
+        a.out.display()
+    );
+    Ok(())
+}

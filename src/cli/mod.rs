@@ -1,0 +1,55 @@
+//! Command-line definitions (clap) and the thin glue to the library.
+mod grasp;
+mod objects;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
+
+#[derive(Parser)]
+#[command(name = "dexgrasp", version, about = "Dexterous grasp synthesis for a MANO-style hand")]
+struct Cli {
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Synthesize grasps for one object.
+    Grasp(grasp::GraspArgs),
+    /// Object tools: info, generate the procedural library, sample a labelled cloud.
+    Objects {
+        #[command(subcommand)]
+        cmd: objects::ObjectsCmd,
+    },
+}
+
+pub fn run() -> Result<()> {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            anyhow::bail!("--threads must be at least 1");
+        }
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global()?;
+    }
+    match cli.cmd {
+        Cmd::Grasp(a) => grasp::run(a),
+        Cmd::Objects { cmd } => objects::run(cmd),
+    }
+}
+
+/// A progress printer on stderr, silent when stderr is not a terminal.
+pub fn progress(label: &'static str) -> impl Fn(usize, usize) + Sync {
+    let tty = std::io::stderr().is_terminal();
+    move |done, total| {
+        if tty {
+            eprint!("\r{label}: {done}/{total} candidates");
+            if done == total {
+                eprintln!();
+            }
+        }
+    }
+}

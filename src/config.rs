@@ -1,0 +1,250 @@
+//! Every weight, schedule and threshold, as documented config structs with `Default`.
+//! A `--config FILE.json` may override any subset (missing fields keep their defaults);
+//! the values used are written into `grasps.json`.
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Energy weights: `E = Σ w_term · E_term` (see each term in [`crate::energy`]).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct Weights {
+    /// Force closure (net wrench of unit normal forces), DexGraspNet weight 1.
+    pub fc: f64,
+    /// Grasp-matrix rank term (keeps `G Gᵀ` well conditioned).
+    pub rank: f64,
+    /// Contact distance to the target part (per metre), DexGraspNet weight 100.
+    pub dis: f64,
+    /// Object points inside the hand (per metre of depth), DexGraspNet weight 100.
+    pub pen: f64,
+    /// Hand spheres inside the object (per metre of depth).
+    pub hpen: f64,
+    /// Self-penetration between digits (per metre), DexGraspNet weight 10.
+    pub spen: f64,
+    /// Joint-limit violation (per radian), DexGraspNet weight 1.
+    pub joints: f64,
+    /// Hand within `part_margin` of a non-target part (per metre).
+    pub part: f64,
+    /// Hand below the table plane (per metre); only when a table is given.
+    pub table: f64,
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights {
+            fc: 1.0,
+            rank: 1.0,
+            dis: 100.0,
+            pen: 100.0,
+            hpen: 300.0,
+            spen: 10.0,
+            joints: 1.0,
+            part: 100.0,
+            table: 100.0,
+        }
+    }
+}
+
+/// Energy-term constants.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct EnergyParams {
+    /// Object surface points used for object-into-hand penetration (farthest point sampling).
+    pub object_points: usize,
+    /// Rank term threshold ε on the eigenvalues of `G Gᵀ` (m² for the torque block).
+    pub rank_eps: f64,
+    /// Distance (m) the hand keeps from non-target parts.
+    pub part_margin: f64,
+    /// Optional table plane `n·x = h` in the object frame: `[nx, ny, nz, h]`; the hand must
+    /// stay on the side `n·x > h`.
+    pub table: Option<[f64; 4]>,
+    /// Distance-grid spacing bounds (m); the spacing is chosen per object within them.
+    pub grid_min_spacing: f64,
+    pub grid_max_spacing: f64,
+    /// Target number of grid nodes (controls the chosen spacing).
+    pub grid_nodes: usize,
+    /// Margin (m) of the grid box around the object.
+    pub grid_margin: f64,
+}
+
+impl Default for EnergyParams {
+    fn default() -> Self {
+        EnergyParams {
+            object_points: 2000,
+            rank_eps: 2e-4,
+            part_margin: 0.008,
+            table: None,
+            grid_min_spacing: 0.0015,
+            grid_max_spacing: 0.004,
+            grid_nodes: 400_000,
+            grid_margin: 0.04,
+        }
+    }
+}
+
+/// Initialization around the target part (DexGraspNet recipe, scaled to a human hand).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct InitParams {
+    /// Outward inflation of the target part's convex hull (m).
+    pub hull_inflation: f64,
+    /// Palm-centre stand-off from the inflated hull, uniform in `[lo, hi]` (m).
+    pub standoff: [f64; 2],
+    /// Half-angle of the palm-direction jitter cone (rad).
+    pub cone: f64,
+    /// Joint jitter σ as a fraction of each joint's range (truncated normal at ±2σ).
+    pub joint_sigma: f64,
+}
+
+impl Default for InitParams {
+    fn default() -> Self {
+        InitParams {
+            hull_inflation: 0.01,
+            standoff: [0.02, 0.04],
+            cone: 30f64.to_radians(),
+            joint_sigma: 0.1,
+        }
+    }
+}
+
+/// Annealing (RMSProp-scaled gradient steps, contact switching, Metropolis acceptance).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct AnnealParams {
+    /// Number of annealing iterations.
+    pub iterations: usize,
+    /// Step size `s₀ · decay^⌊t/step_period⌋` (units of each parameter: m or rad).
+    pub step_size: f64,
+    pub step_decay: f64,
+    pub step_period: usize,
+    /// RMSProp: `ema ← μ g² + (1 − μ) ema`, step `= s g / (√ema + 1e-6)`.
+    pub rmsprop_mu: f64,
+    /// Temperature `T₀ · decay^⌊t/temp_period⌋`.
+    pub temperature: f64,
+    pub temp_decay: f64,
+    pub temp_period: usize,
+    /// Probability that each contact slot is resampled at a step.
+    pub switch_probability: f64,
+    /// Scale applied to the rotation and joint steps relative to translation.
+    pub rotation_scale: f64,
+    pub joint_scale: f64,
+}
+
+impl Default for AnnealParams {
+    fn default() -> Self {
+        AnnealParams {
+            iterations: 400,
+            step_size: 0.004,
+            step_decay: 0.95,
+            step_period: 25,
+            rmsprop_mu: 0.98,
+            temperature: 18.0,
+            temp_decay: 0.95,
+            temp_period: 10,
+            switch_probability: 0.2,
+            rotation_scale: 2.0,
+            joint_scale: 5.0,
+        }
+    }
+}
+
+/// Quasi-Newton polish (argmin L-BFGS with More–Thuente line search).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct PolishParams {
+    /// Maximum L-BFGS iterations (0 disables the polish).
+    pub iterations: u64,
+    /// L-BFGS memory.
+    pub memory: usize,
+}
+
+impl Default for PolishParams {
+    fn default() -> Self {
+        PolishParams {
+            iterations: 60,
+            memory: 7,
+        }
+    }
+}
+
+/// Validity thresholds applied to the exact (not grid) metrics of a finished grasp.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ValidityParams {
+    /// Largest allowed penetration, either direction (mm).
+    pub max_penetration_mm: f64,
+    /// Fewest digits (thumb counts, palm does not) within `contact_mm` of the object.
+    pub min_fingers: usize,
+    /// Contact distance (mm): hand surface within this of the object counts as contact.
+    pub contact_mm: f64,
+    /// Smallest share of contacts on the target part (partial requests only).
+    pub min_target_share: f64,
+    /// Candidates tried at most, as a multiple of the requested number.
+    pub max_candidates_factor: usize,
+}
+
+impl Default for ValidityParams {
+    fn default() -> Self {
+        ValidityParams {
+            max_penetration_mm: 5.0,
+            min_fingers: 3,
+            contact_mm: 5.0,
+            min_target_share: 0.6,
+            max_candidates_factor: 4,
+        }
+    }
+}
+
+/// All settings of one synthesis run.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    pub weights: Weights,
+    pub energy: EnergyParams,
+    pub init: InitParams,
+    pub anneal: AnnealParams,
+    pub polish: PolishParams,
+    pub validity: ValidityParams,
+}
+
+impl Config {
+    /// Read overrides from a JSON file.
+    pub fn load(path: &Path) -> Result<Config> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let c: Config = serde_json::from_str(&text).map_err(|e| Error::malformed("config", path, e.to_string()))?;
+        c.validate()?;
+        Ok(c)
+    }
+    /// Check ranges.
+    pub fn validate(&self) -> Result<()> {
+        let w = &self.weights;
+        for (n, v) in [
+            ("fc", w.fc),
+            ("rank", w.rank),
+            ("dis", w.dis),
+            ("pen", w.pen),
+            ("hpen", w.hpen),
+            ("spen", w.spen),
+            ("joints", w.joints),
+            ("part", w.part),
+            ("table", w.table),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::Config(format!("weights.{n} must be finite and ≥ 0")));
+            }
+        }
+        if self.energy.object_points == 0 {
+            return Err(Error::Config("energy.object_points must be > 0".into()));
+        }
+        if !(self.energy.grid_min_spacing > 0.0 && self.energy.grid_min_spacing <= self.energy.grid_max_spacing) {
+            return Err(Error::Config("grid spacing bounds must satisfy 0 < min ≤ max".into()));
+        }
+        if !(0.0..=1.0).contains(&self.anneal.switch_probability) {
+            return Err(Error::Config("anneal.switch_probability must be in [0, 1]".into()));
+        }
+        if self.validity.max_candidates_factor == 0 {
+            return Err(Error::Config("validity.max_candidates_factor must be ≥ 1".into()));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,23 @@
+//! Hand-into-object penetration `E_hpen = Σ_s relu(r_s − S(c_s))` (m): for each hand
+//! sphere `s` (centre `c_s` on a link axis or the palm core, radius `r_s` equal to the
+//! link's surface), how far the link surface around it reaches inside the object (S: the
+//! object's signed-distance grid). Zero when every sphere is outside the object.
+//! Gradient: `∂E/∂c_s = −∇S(c_s)` for active spheres.
+use super::{EnergyModel, Sink};
+use crate::hand::Fk;
+
+pub fn eval(m: &EnergyModel, fk: &Fk, mut sink: Sink) -> f64 {
+    let mut e = 0.0;
+    for s in &m.hand.spheres {
+        let c = fk.point(s.joint, &s.center);
+        let (d, g) = m.sdf.eval(&c);
+        let p = s.radius - d;
+        if p > 0.0 {
+            e += p;
+            if let Some((acc, w)) = sink.as_mut() {
+                acc.add_point(s.joint, &c, &(g * -*w));
+            }
+        }
+    }
+    e
+}

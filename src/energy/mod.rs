@@ -1,0 +1,247 @@
+//! Grasp energy: one file per term, each returning its value and adding its exact
+//! gradient to a [`GradAcc`].
+//!
+//! `E = w_fc E_fc + w_rank E_rank + w_dis E_dis + w_pen E_pen + w_hpen E_hpen
+//!    + w_spen E_spen + w_joints E_joints + w_part E_part + w_table E_table`
+//! (weights in [`crate::config::Weights`]). The terms use sampled distance grids
+//! ([`crate::object::grid`]) of the object; gradients are exact for those grids and are
+//! checked against central finite differences in tests.
+pub mod contact;
+pub mod force_closure;
+pub mod hand_penetration;
+pub mod joints;
+pub mod part;
+pub mod penetration;
+pub mod rank;
+pub mod self_penetration;
+pub mod table;
+
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::hand::{Fk, GradAcc, HandModel};
+use crate::math::{M3, V3};
+use crate::object::grid::Grid;
+use crate::object::parts::PartRequest;
+use crate::object::{Object, sample};
+use serde::{Deserialize, Serialize};
+
+/// Unweighted values of every term (units in each term's docs).
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
+pub struct Terms {
+    pub fc: f64,
+    pub rank: f64,
+    pub dis: f64,
+    pub pen: f64,
+    pub hpen: f64,
+    pub spen: f64,
+    pub joints: f64,
+    pub part: f64,
+    pub table: f64,
+}
+
+impl Terms {
+    /// Weighted total.
+    pub fn total(&self, w: &crate::config::Weights) -> f64 {
+        w.fc * self.fc
+            + w.rank * self.rank
+            + w.dis * self.dis
+            + w.pen * self.pen
+            + w.hpen * self.hpen
+            + w.spen * self.spen
+            + w.joints * self.joints
+            + w.part * self.part
+            + w.table * self.table
+    }
+}
+
+/// Object points bucketed on a uniform grid for the object-into-hand broadphase.
+#[derive(Debug, Clone)]
+pub struct Buckets {
+    origin: V3,
+    cell: f64,
+    dims: [usize; 3],
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Buckets {
+    fn new(pts: &[V3], cell: f64) -> Buckets {
+        let lo = pts.iter().fold(V3::repeat(f64::INFINITY), |a, b| a.inf(b));
+        let hi = pts.iter().fold(V3::repeat(f64::NEG_INFINITY), |a, b| a.sup(b));
+        let dims = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / cell).floor() as usize + 1).max(1));
+        let n = dims[0] * dims[1] * dims[2];
+        let cell_of = |p: &V3| {
+            let c = [0, 1, 2].map(|k| (((p[k] - lo[k]) / cell) as usize).min(dims[k] - 1));
+            c[0] + dims[0] * (c[1] + dims[1] * c[2])
+        };
+        let mut count = vec![0u32; n + 1];
+        for p in pts {
+            count[cell_of(p) + 1] += 1;
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; pts.len()];
+        for (i, p) in pts.iter().enumerate() {
+            let c = cell_of(p);
+            items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+        Buckets {
+            origin: lo,
+            cell,
+            dims,
+            start: count,
+            items,
+        }
+    }
+    /// Call `f` with each point index in cells overlapping `[lo, hi]`.
+    #[inline]
+    pub fn for_each_in(&self, lo: &V3, hi: &V3, mut f: impl FnMut(usize)) {
+        let mut a = [0usize; 3];
+        let mut b = [0usize; 3];
+        for k in 0..3 {
+            let l = ((lo[k] - self.origin[k]) / self.cell).floor();
+            let h = ((hi[k] - self.origin[k]) / self.cell).floor();
+            if h < 0.0 || l > (self.dims[k] - 1) as f64 {
+                return;
+            }
+            a[k] = l.max(0.0) as usize;
+            b[k] = (h as usize).min(self.dims[k] - 1);
+        }
+        for z in a[2]..=b[2] {
+            for y in a[1]..=b[1] {
+                let row = self.dims[0] * (y + self.dims[1] * z);
+                let (s, e) = (self.start[row + a[0]] as usize, self.start[row + b[0] + 1] as usize);
+                for &i in &self.items[s..e] {
+                    f(i as usize);
+                }
+            }
+        }
+    }
+}
+
+/// Everything the energy needs about one object and request, precomputed.
+#[derive(Clone)]
+pub struct EnergyModel {
+    pub hand: HandModel,
+    pub config: Config,
+    /// Signed distance of the whole object.
+    pub sdf: Grid,
+    /// Unsigned distance to the target parts (`None`: the whole object is the target).
+    pub target: Option<Grid>,
+    /// Unsigned distance to non-target parts (`None`: no part restriction).
+    pub off: Option<Grid>,
+    /// Object surface points for object-into-hand penetration (FPS).
+    pub points: Vec<V3>,
+    pub buckets: Buckets,
+    /// Torque origin for force closure (object surface centroid).
+    pub center: V3,
+}
+
+/// Grid spacing for an object: `clamp(∛(V_box / nodes), min, max)`.
+pub fn grid_spacing(obj: &Object, cfg: &Config) -> f64 {
+    let e = &cfg.energy;
+    let ext = (obj.bbox.1 - obj.bbox.0).add_scalar(2.0 * e.grid_margin);
+    (ext.x * ext.y * ext.z / e.grid_nodes as f64)
+        .cbrt()
+        .clamp(e.grid_min_spacing, e.grid_max_spacing)
+}
+
+impl EnergyModel {
+    /// Precompute grids and point sets for `obj` under `req`.
+    pub fn new(hand: HandModel, obj: &Object, req: &PartRequest, config: Config) -> Result<EnergyModel> {
+        config.validate()?;
+        let h = grid_spacing(obj, &config);
+        let m = config.energy.grid_margin;
+        let lo = obj.bbox.0.add_scalar(-m);
+        let hi = obj.bbox.1.add_scalar(m);
+        let sdf = Grid::build(lo, hi, h, |p| obj.sdf(p));
+        let tmask = req.target_mask(obj);
+        if !tmask.iter().any(|&t| t) {
+            return Err(Error::Config("the request leaves no target part".into()));
+        }
+        let partial = tmask.iter().any(|&t| !t);
+        let (target, off) = if partial {
+            let omask: Vec<bool> = tmask.iter().map(|t| !t).collect();
+            (
+                Some(Grid::build(lo, hi, h, |p| obj.part_distance(p, &tmask))),
+                Some(Grid::build(lo, hi, h, |p| obj.part_distance(p, &omask))),
+            )
+        } else {
+            (None, None)
+        };
+        let pts: Vec<V3> = obj.samples.iter().map(|s| s.0).collect();
+        let idx = sample::farthest_point_sampling(&pts, config.energy.object_points);
+        let points: Vec<V3> = idx.iter().map(|&i| pts[i]).collect();
+        let buckets = Buckets::new(&points, 0.01);
+        Ok(EnergyModel {
+            hand,
+            config,
+            sdf,
+            target,
+            off,
+            points,
+            buckets,
+            center: obj.center,
+        })
+    }
+
+    /// Distance to the target (value, gradient): the target grid, or `|sdf|`.
+    #[inline]
+    pub fn target_distance(&self, p: &V3) -> (f64, V3) {
+        match &self.target {
+            Some(g) => g.eval(p),
+            None => {
+                let (d, g) = self.sdf.eval(p);
+                if d < 0.0 { (-d, -g) } else { (d, g) }
+            }
+        }
+    }
+
+    /// Evaluate all terms at `q = [t, ω, θ]` (see [`crate::hand::kinematics`]) with the
+    /// selected contact candidates. When `grad` is given it receives `∂E/∂q` of the
+    /// weighted total.
+    pub fn evaluate(&self, q: &[f64], r_ref: &M3, contacts: &[usize], grad: Option<(&mut [f64], &mut GradAcc)>) -> Terms {
+        let fk = self.hand.fk_params(q, r_ref);
+        self.evaluate_fk(&fk, &q[6..], contacts, grad)
+    }
+
+    /// As [`Self::evaluate`], from a finished forward kinematics.
+    pub fn evaluate_fk(&self, fk: &Fk, theta: &[f64], contacts: &[usize], grad: Option<(&mut [f64], &mut GradAcc)>) -> Terms {
+        let w = &self.config.weights;
+        match grad {
+            None => Terms {
+                fc: force_closure::eval(self, fk, contacts, None),
+                rank: rank::eval(self, fk, contacts, None),
+                dis: contact::eval(self, fk, contacts, None),
+                pen: penetration::eval(self, fk, None),
+                hpen: hand_penetration::eval(self, fk, None),
+                spen: self_penetration::eval(self, fk, None),
+                joints: joints::eval(self, theta, None),
+                part: part::eval(self, fk, None),
+                table: table::eval(self, fk, None),
+            },
+            Some((out, acc)) => {
+                acc.clear();
+                let t = Terms {
+                    fc: force_closure::eval(self, fk, contacts, Some((acc, w.fc))),
+                    rank: rank::eval(self, fk, contacts, Some((acc, w.rank))),
+                    dis: contact::eval(self, fk, contacts, Some((acc, w.dis))),
+                    pen: penetration::eval(self, fk, Some((acc, w.pen))),
+                    hpen: hand_penetration::eval(self, fk, Some((acc, w.hpen))),
+                    spen: self_penetration::eval(self, fk, Some((acc, w.spen))),
+                    joints: joints::eval(self, theta, Some((acc, w.joints))),
+                    part: part::eval(self, fk, Some((acc, w.part))),
+                    table: table::eval(self, fk, Some((acc, w.table))),
+                };
+                acc.finish(&self.hand, fk, out);
+                t
+            }
+        }
+    }
+}
+
+/// Gradient sink of one term: the accumulator and the term's weight.
+pub type Sink<'a> = Option<(&'a mut GradAcc, f64)>;

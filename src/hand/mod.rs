@@ -1,0 +1,13 @@
+//! The hand: model data, forward kinematics with exact Jacobians, link geometry,
+//! posed meshes and MANO parameter export.
+//!
+//! The default hand ([`HandModel::default_hand`]) is `hand_models/dexhand.json`,
+//! embedded in the binary and also loadable from disk with [`HandModel::load`].
+pub mod geometry;
+pub mod kinematics;
+pub mod mano;
+pub mod mesh;
+pub mod model;
+
+pub use kinematics::{Fk, GradAcc, HandPose};
+pub use model::{ContactCandidate, Dof, Finger, HandModel, Joint, Link, Shape, Sphere};

@@ -1,0 +1,487 @@
+//! Hand model data: a kinematic tree as a flat arena of joints (parents before
+//! children), degrees of freedom, link shapes, contact candidates and spheres.
+use crate::error::{Error, Result};
+use crate::math::{V3, axis_angle};
+use serde::Deserialize;
+use std::path::Path;
+
+/// The embedded default hand (`hand_models/dexhand.json`).
+pub const DEFAULT_HAND_JSON: &str = include_str!("../../hand_models/dexhand.json");
+
+/// Which digit a link belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Finger {
+    Palm,
+    Thumb,
+    Index,
+    Middle,
+    Ring,
+    Pinky,
+}
+
+impl Finger {
+    /// All digits that are fingers (not the palm), thumb first.
+    pub const DIGITS: [Finger; 5] = [Finger::Thumb, Finger::Index, Finger::Middle, Finger::Ring, Finger::Pinky];
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Finger::Palm => "palm",
+            Finger::Thumb => "thumb",
+            Finger::Index => "index",
+            Finger::Middle => "middle",
+            Finger::Ring => "ring",
+            Finger::Pinky => "pinky",
+        }
+    }
+}
+
+/// One revolute degree of freedom. A joint's rotation is the product of its DoF
+/// rotations in order: `R_joint = exp(θ₀ a₀) exp(θ₁ a₁) …`, axes in the joint's
+/// rest frame (which is the canonical frame's orientation: rest rotations are identity).
+#[derive(Debug, Clone)]
+pub struct Dof {
+    pub name: String,
+    pub joint: usize,
+    /// Unit axis in the joint's local frame.
+    pub axis: V3,
+    /// Lower limit (rad).
+    pub lo: f64,
+    /// Upper limit (rad).
+    pub hi: f64,
+    /// Angle of the canonical open pose used by initialization (rad).
+    pub open: f64,
+}
+
+/// A joint of the kinematic tree.
+#[derive(Debug, Clone)]
+pub struct Joint {
+    pub name: String,
+    /// Parent index; `None` only for the wrist (index 0).
+    pub parent: Option<usize>,
+    /// Joint position in the parent's frame at rest (m).
+    pub origin: V3,
+    /// Range of this joint's DoFs in [`HandModel::dofs`].
+    pub dofs: std::ops::Range<usize>,
+}
+
+/// Link geometry, in the frame of the joint that moves it.
+#[derive(Debug, Clone)]
+pub enum Shape {
+    /// Segment a–b swept by a ball of `radius` (m).
+    Capsule { a: V3, b: V3, radius: f64 },
+    /// Box of half extents `half` around `center`, swept by a ball of `radius` (m).
+    RoundedBox { center: V3, half: V3, radius: f64 },
+}
+
+/// A rigid link: one shape attached to one joint.
+#[derive(Debug, Clone)]
+pub struct Link {
+    pub joint: usize,
+    pub finger: Finger,
+    pub shape: Shape,
+    /// Palmar (gripping-side) direction in the joint frame.
+    pub palmar: V3,
+    /// Fingertip point (distal links only), joint frame.
+    pub tip: Option<V3>,
+}
+
+/// A point on the palmar surface that the optimizer may choose as a contact.
+#[derive(Debug, Clone)]
+pub struct ContactCandidate {
+    pub link: usize,
+    pub joint: usize,
+    pub finger: Finger,
+    /// Point on the link surface, joint frame (m).
+    pub point: V3,
+    /// Outward surface normal, joint frame.
+    pub normal: V3,
+}
+
+/// A ball on a link used for hand-into-object penetration, table and self-penetration.
+#[derive(Debug, Clone)]
+pub struct Sphere {
+    pub link: usize,
+    pub joint: usize,
+    pub finger: Finger,
+    /// Centre, joint frame (m).
+    pub center: V3,
+    /// Radius equal to the link's local surface (m).
+    pub radius: f64,
+    /// Smaller radius used for self-penetration (m), so touching neighbours are allowed.
+    pub self_radius: f64,
+    /// Phalanx index along the finger (0 proximal … 2 distal; 0 for the palm).
+    pub phalanx: usize,
+    /// Used by the self-penetration term (capsule start, middle and end spheres only).
+    pub for_self: bool,
+}
+
+/// A complete hand model. Joints are ordered parents-first; for MANO hands the
+/// order is MANO's: wrist, index1–3, middle1–3, pinky1–3, ring1–3, thumb1–3.
+#[derive(Debug, Clone)]
+pub struct HandModel {
+    pub name: String,
+    pub joints: Vec<Joint>,
+    pub dofs: Vec<Dof>,
+    pub links: Vec<Link>,
+    pub contacts: Vec<ContactCandidate>,
+    pub spheres: Vec<Sphere>,
+    /// Pairs of sphere indices checked for self-penetration (different digits).
+    pub self_pairs: Vec<(usize, usize)>,
+    /// Spheres (middle/distal phalanges) checked against the palm.
+    pub palm_checks: Vec<usize>,
+    /// Index of the palm link.
+    pub palm_link: usize,
+}
+
+#[derive(Deserialize)]
+struct RawDof {
+    name: String,
+    axis: [f64; 3],
+    limits: [f64; 2],
+    open: f64,
+}
+#[derive(Deserialize)]
+struct RawJoint {
+    name: String,
+    parent: Option<String>,
+    origin: [f64; 3],
+    dofs: Vec<RawDof>,
+}
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum RawShape {
+    Capsule { a: [f64; 3], b: [f64; 3], radius: f64 },
+    RoundedBox { center: [f64; 3], half_extents: [f64; 3], radius: f64 },
+}
+#[derive(Deserialize)]
+struct RawLink {
+    joint: String,
+    finger: Finger,
+    shape: RawShape,
+    palmar: [f64; 3],
+    tip: Option<[f64; 3]>,
+}
+#[derive(Deserialize)]
+struct RawContactRule {
+    axial_fractions: Vec<f64>,
+    angles_deg: Vec<f64>,
+    palm_grid: [usize; 2],
+}
+#[derive(Deserialize)]
+struct RawSphereRule {
+    self_radius_factor: f64,
+    palm_grid: [usize; 2],
+}
+#[derive(Deserialize)]
+struct RawHand {
+    name: String,
+    joints: Vec<RawJoint>,
+    links: Vec<RawLink>,
+    contact_rule: RawContactRule,
+    sphere_rule: RawSphereRule,
+}
+
+fn v(a: [f64; 3]) -> V3 {
+    V3::new(a[0], a[1], a[2])
+}
+
+impl HandModel {
+    /// The embedded open hand.
+    pub fn default_hand() -> HandModel {
+        // The embedded file is tested; failure here is a build defect.
+        Self::from_json_str(DEFAULT_HAND_JSON).unwrap_or_else(|e| panic!("embedded hand model is invalid: {e}"))
+    }
+
+    /// Load a hand model JSON file (schema of `hand_models/dexhand.json`).
+    pub fn load(path: &Path) -> Result<HandModel> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::from_json_str(&text).map_err(|e| match e {
+            Error::Hand(m) => Error::malformed("hand model", path, m),
+            other => other,
+        })
+    }
+
+    /// Parse a hand model from JSON text.
+    pub fn from_json_str(text: &str) -> Result<HandModel> {
+        let raw: RawHand = serde_json::from_str(text).map_err(|e| Error::Hand(e.to_string()))?;
+        let mut joints = Vec::new();
+        let mut dofs = Vec::new();
+        for (ji, rj) in raw.joints.iter().enumerate() {
+            let parent = match &rj.parent {
+                None => {
+                    if ji != 0 {
+                        return Err(Error::Hand(format!("joint '{}' has no parent but is not first", rj.name)));
+                    }
+                    None
+                }
+                Some(p) => {
+                    let pi = joints
+                        .iter()
+                        .position(|j: &Joint| &j.name == p)
+                        .ok_or_else(|| Error::Hand(format!("joint '{}': parent '{}' must come before it", rj.name, p)))?;
+                    Some(pi)
+                }
+            };
+            let start = dofs.len();
+            for d in &rj.dofs {
+                let axis = v(d.axis);
+                if !(axis.norm() > 0.5) || d.limits[0] > d.limits[1] || !(d.limits[0] <= d.open && d.open <= d.limits[1])
+                {
+                    return Err(Error::Hand(format!("dof '{}': bad axis, limits or open angle", d.name)));
+                }
+                dofs.push(Dof {
+                    name: d.name.clone(),
+                    joint: ji,
+                    axis: axis.normalize(),
+                    lo: d.limits[0],
+                    hi: d.limits[1],
+                    open: d.open,
+                });
+            }
+            joints.push(Joint {
+                name: rj.name.clone(),
+                parent,
+                origin: v(rj.origin),
+                dofs: start..dofs.len(),
+            });
+        }
+        if joints.is_empty() {
+            return Err(Error::Hand("no joints".into()));
+        }
+        let mut links = Vec::new();
+        for rl in &raw.links {
+            let joint = joints
+                .iter()
+                .position(|j| j.name == rl.joint)
+                .ok_or_else(|| Error::Hand(format!("link on unknown joint '{}'", rl.joint)))?;
+            let shape = match rl.shape {
+                RawShape::Capsule { a, b, radius } => Shape::Capsule { a: v(a), b: v(b), radius },
+                RawShape::RoundedBox {
+                    center,
+                    half_extents,
+                    radius,
+                } => Shape::RoundedBox {
+                    center: v(center),
+                    half: v(half_extents),
+                    radius,
+                },
+            };
+            links.push(Link {
+                joint,
+                finger: rl.finger,
+                shape,
+                palmar: v(rl.palmar).normalize(),
+                tip: rl.tip.map(v),
+            });
+        }
+        let palm_link = links
+            .iter()
+            .position(|l| l.finger == Finger::Palm)
+            .ok_or_else(|| Error::Hand("no palm link".into()))?;
+
+        // phalanx index = depth below the wrist - 1
+        let depth = |mut j: usize| -> usize {
+            let mut d = 0;
+            while let Some(p) = joints[j].parent {
+                d += 1;
+                j = p;
+            }
+            d
+        };
+
+        // contact candidates and spheres from the documented rules
+        let mut contacts = Vec::new();
+        let mut spheres = Vec::new();
+        let cr = &raw.contact_rule;
+        let sr = &raw.sphere_rule;
+        for (li, l) in links.iter().enumerate() {
+            match &l.shape {
+                Shape::Capsule { a, b, radius } => {
+                    let axis = (b - a).normalize();
+                    let pal = (l.palmar - axis * axis.dot(&l.palmar)).normalize();
+                    for &f in &cr.axial_fractions {
+                        let c = a + (b - a) * f;
+                        for &ang in &cr.angles_deg {
+                            let n = axis_angle(&axis, ang.to_radians()) * pal;
+                            contacts.push(ContactCandidate {
+                                link: li,
+                                joint: l.joint,
+                                finger: l.finger,
+                                point: c + n * *radius,
+                                normal: n,
+                            });
+                        }
+                    }
+                    if let Some(t) = l.tip {
+                        // the fingertip pad, slightly palmar of the very tip
+                        let n = (axis + pal).normalize();
+                        contacts.push(ContactCandidate {
+                            link: li,
+                            joint: l.joint,
+                            finger: l.finger,
+                            point: b + n * *radius,
+                            normal: n,
+                        });
+                        let _ = t;
+                    }
+                    let len = (b - a).norm();
+                    let n = ((len / (0.5 * radius)).ceil() as usize).max(1);
+                    for k in 0..=n {
+                        let c = a + (b - a) * (k as f64 / n as f64);
+                        spheres.push(Sphere {
+                            link: li,
+                            joint: l.joint,
+                            finger: l.finger,
+                            center: c,
+                            radius: *radius,
+                            self_radius: radius * sr.self_radius_factor,
+                            phalanx: depth(l.joint).saturating_sub(1),
+                            for_self: k == 0 || k == n / 2 || k == n,
+                        });
+                    }
+                }
+                Shape::RoundedBox { center, half, radius } => {
+                    // palmar face is the face whose normal is `palmar`
+                    let [gx, gz] = cr.palm_grid;
+                    let (u_ax, w_ax) = tangent_axes(&l.palmar);
+                    let hu = half.dot(&u_ax.abs());
+                    let hw = half.dot(&w_ax.abs());
+                    let hn = half.dot(&l.palmar.abs());
+                    for i in 0..gx {
+                        for k in 0..gz {
+                            let s = -0.75 + 1.5 * (i as f64 + 0.5) / gx as f64;
+                            let t = -0.75 + 1.5 * (k as f64 + 0.5) / gz as f64;
+                            let p = center + u_ax * (s * hu) + w_ax * (t * hw) + l.palmar * (hn + radius);
+                            contacts.push(ContactCandidate {
+                                link: li,
+                                joint: l.joint,
+                                finger: l.finger,
+                                point: p,
+                                normal: l.palmar,
+                            });
+                        }
+                    }
+                    let [sx, sz] = sr.palm_grid;
+                    for side in [-1.0, 1.0] {
+                        for i in 0..sx {
+                            for k in 0..sz {
+                                let s = -1.0 + 2.0 * i as f64 / (sx - 1).max(1) as f64;
+                                let t = -1.0 + 2.0 * k as f64 / (sz - 1).max(1) as f64;
+                                let c = center + u_ax * (s * hu) + w_ax * (t * hw) + l.palmar * (side * hn);
+                                spheres.push(Sphere {
+                                    link: li,
+                                    joint: l.joint,
+                                    finger: l.finger,
+                                    center: c,
+                                    radius: *radius,
+                                    self_radius: radius * sr.self_radius_factor,
+                                    phalanx: 0,
+                                    for_self: false,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut self_pairs = Vec::new();
+        for i in 0..spheres.len() {
+            for j in i + 1..spheres.len() {
+                let (a, b) = (&spheres[i], &spheres[j]);
+                if !a.for_self || !b.for_self || a.finger == b.finger {
+                    continue;
+                }
+                // MCP regions of neighbouring fingers and the thumb base touch at rest
+                if a.phalanx == 0 && b.phalanx == 0 && (a.finger == Finger::Thumb || b.finger == Finger::Thumb) {
+                    continue;
+                }
+                self_pairs.push((i, j));
+            }
+        }
+        let palm_checks = spheres
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.for_self && s.finger != Finger::Palm && s.phalanx >= 1)
+            .map(|(i, _)| i)
+            .collect();
+        Ok(HandModel {
+            name: raw.name,
+            joints,
+            dofs,
+            links,
+            contacts,
+            spheres,
+            self_pairs,
+            palm_checks,
+            palm_link,
+        })
+    }
+
+    /// Number of joint DoFs.
+    pub fn ndof(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// Canonical open pose (rad per DoF).
+    pub fn open_pose(&self) -> Vec<f64> {
+        self.dofs.iter().map(|d| d.open).collect()
+    }
+
+    /// Clamp joint angles into their limits.
+    pub fn clamp(&self, q: &mut [f64]) {
+        for (x, d) in q.iter_mut().zip(&self.dofs) {
+            *x = x.clamp(d.lo, d.hi);
+        }
+    }
+
+    /// Contact candidates of one digit.
+    pub fn candidates_of(&self, f: Finger) -> Vec<usize> {
+        (0..self.contacts.len()).filter(|&i| self.contacts[i].finger == f).collect()
+    }
+
+    /// Palm centre and palmar normal in the canonical frame.
+    pub fn palm_frame(&self) -> (V3, V3) {
+        let l = &self.links[self.palm_link];
+        match &l.shape {
+            Shape::RoundedBox { center, .. } => (*center, l.palmar),
+            Shape::Capsule { a, b, .. } => ((a + b) * 0.5, l.palmar),
+        }
+    }
+}
+
+/// Two unit axes spanning the plane orthogonal to the (axis-aligned) normal `n`.
+fn tangent_axes(n: &V3) -> (V3, V3) {
+    let i = n.iamax();
+    let u = if i == 0 { V3::y() } else { V3::x() };
+    let w = n.cross(&u).normalize();
+    let u = w.cross(n).normalize();
+    (u, w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn default_hand_has_mano_tree() {
+        let h = HandModel::default_hand();
+        let names: Vec<_> = h.joints.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "wrist", "index1", "index2", "index3", "middle1", "middle2", "middle3", "pinky1", "pinky2", "pinky3",
+                "ring1", "ring2", "ring3", "thumb1", "thumb2", "thumb3"
+            ]
+        );
+        assert_eq!(h.ndof(), 21);
+        assert!(h.contacts.len() > 120, "{}", h.contacts.len());
+        for f in Finger::DIGITS {
+            assert!(!h.candidates_of(f).is_empty());
+        }
+    }
+    #[test]
+    fn bad_hand_file_is_an_error() {
+        assert!(HandModel::from_json_str("{}").is_err());
+        assert!(HandModel::from_json_str("not json").is_err());
+    }
+}

@@ -1,0 +1,78 @@
+//! Small rotation helpers on `nalgebra` types (f64).
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+/// 3-vector, metres unless stated.
+pub type V3 = Vector3<f64>;
+/// 3×3 matrix.
+pub type M3 = Matrix3<f64>;
+
+/// Skew matrix `[w]ₓ` with `[w]ₓ v = w × v`.
+pub fn skew(w: &V3) -> M3 {
+    M3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
+}
+
+/// Rodrigues: `exp([w]ₓ)`, rotation by |w| radians about w/|w|.
+pub fn exp_so3(w: &V3) -> M3 {
+    *Rotation3::new(*w).matrix()
+}
+
+/// Rotation about a unit axis by angle (radians).
+pub fn axis_angle(axis: &V3, angle: f64) -> M3 {
+    exp_so3(&(axis * angle))
+}
+
+/// Logarithm of a rotation matrix: the axis-angle vector `w` (|w| ≤ π) with `exp([w]ₓ) = R`.
+pub fn log_so3(r: &M3) -> V3 {
+    let rot = Rotation3::from_matrix_unchecked(*r);
+    rot.scaled_axis()
+}
+
+/// Left Jacobian of SO(3): `exp([w + δ]ₓ) ≈ exp([J_l(w) δ]ₓ) exp([w]ₓ)`.
+///
+/// `J_l(w) = I + (1 − cos θ)/θ² [w]ₓ + (θ − sin θ)/θ³ [w]ₓ²`, θ = |w|; series near 0.
+pub fn left_jacobian(w: &V3) -> M3 {
+    let t2 = w.norm_squared();
+    let k = skew(w);
+    let (a, b) = if t2 < 1e-8 {
+        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
+    } else {
+        let t = t2.sqrt();
+        ((1.0 - t.cos()) / t2, (t - t.sin()) / (t2 * t))
+    };
+    M3::identity() + k * a + k * k * b
+}
+
+/// Re-orthonormalize a rotation matrix (Gram–Schmidt on columns); keeps long products exact.
+pub fn orthonormalize(r: &M3) -> M3 {
+    let x = r.column(0).normalize();
+    let y0 = r.column(1);
+    let y = (y0 - x * x.dot(&y0)).normalize();
+    let z = x.cross(&y);
+    M3::from_columns(&[x, y, z])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn left_jacobian_matches_finite_differences() {
+        let w = V3::new(0.3, -1.1, 0.7);
+        let jl = left_jacobian(&w);
+        let r0 = exp_so3(&w);
+        let h = 1e-6;
+        for k in 0..3 {
+            let mut d = V3::zeros();
+            d[k] = h;
+            let r1 = exp_so3(&(w + d));
+            // r1 r0ᵀ ≈ exp([J_l d]ₓ)
+            let delta = log_so3(&(r1 * r0.transpose())) / h;
+            let col = jl.column(k);
+            assert!((delta - col).norm() < 1e-5, "{delta} vs {col}");
+        }
+    }
+    #[test]
+    fn log_inverts_exp() {
+        let w = V3::new(-0.4, 0.2, 2.0);
+        assert!((log_so3(&exp_so3(&w)) - w).norm() < 1e-12);
+    }
+}

@@ -1,0 +1,161 @@
+//! Quick per-grasp metrics from exact distances (not the grids): penetration both ways,
+//! contacts per link, digits in contact, share of contacts on the target part.
+use crate::config::ValidityParams;
+use crate::hand::{Fk, Finger, HandModel};
+use crate::math::V3;
+use crate::object::Object;
+use crate::object::grid::Grid;
+use crate::object::parts::PartRequest;
+use serde::{Deserialize, Serialize};
+
+/// One contact: the link's hand-surface point nearest the object, when within the contact distance.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Contact {
+    /// Hand surface point, object frame (m).
+    pub point: [f64; 3],
+    /// Object outward normal at the closest object point.
+    pub normal: [f64; 3],
+    /// Link index in the hand model and its joint name.
+    pub link: usize,
+    pub joint: String,
+    pub finger: Finger,
+    /// Object part name at the closest object point.
+    pub part: String,
+    /// Signed distance of the hand point to the object (mm; negative = inside).
+    pub distance_mm: f64,
+}
+
+/// Metrics of one grasp.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct QuickMetrics {
+    /// max(hand_in_object_mm, object_in_hand_mm).
+    pub max_penetration_mm: f64,
+    /// Deepest hand surface sample inside the object (mm, ≥ 0).
+    pub hand_in_object_mm: f64,
+    /// Deepest object surface sample inside the hand (mm, ≥ 0).
+    pub object_in_hand_mm: f64,
+    /// Digits (thumb and fingers, not the palm) with a contact.
+    pub fingers_in_contact: usize,
+    pub contact_count: usize,
+    /// Share of contacts whose object part is a target part (1 for whole-object requests).
+    pub target_share: f64,
+    /// Any contact on an avoided part.
+    pub touches_avoided: bool,
+    /// All joints within limits (always true for returned grasps).
+    pub joints_in_limits: bool,
+    /// Passes the validity thresholds.
+    pub valid: bool,
+}
+
+/// Precomputed hand surface samples per link (joint frame) for metrics.
+#[derive(Debug, Clone)]
+pub struct MetricContext {
+    pub link_points: Vec<Vec<crate::math::V3>>,
+    obj_points: Vec<V3>,
+}
+
+impl MetricContext {
+    /// Sample every link's closed mesh (vertices, subdivision 3).
+    pub fn new(hand: &HandModel, obj: &Object) -> MetricContext {
+        let link_points = (0..hand.links.len())
+            .map(|l| hand.link_mesh_local(l, 3).vertices)
+            .collect();
+        MetricContext {
+            link_points,
+            obj_points: obj.samples.iter().map(|s| s.0).collect(),
+        }
+    }
+}
+
+/// Compute the metrics of a posed hand. `sdf` (the optimizer's grid) only pre-filters which
+/// hand points get an exact query (those within 1 cm by the grid).
+#[allow(clippy::too_many_arguments)]
+pub fn quick_metrics(
+    hand: &HandModel,
+    fk: &Fk,
+    theta: &[f64],
+    obj: &Object,
+    sdf: &Grid,
+    req: &PartRequest,
+    ctx: &MetricContext,
+    v: &ValidityParams,
+) -> (QuickMetrics, Vec<Contact>) {
+    let mut hand_in = 0.0f64;
+    let mut contacts = Vec::new();
+    let tmask = req.target_mask(obj);
+    let amask = req.avoid_mask(obj);
+    let cd = v.contact_mm * 1e-3;
+    for (li, pts) in ctx.link_points.iter().enumerate() {
+        let link = &hand.links[li];
+        let mut best: Option<(f64, V3, crate::object::Closest)> = None;
+        for p in pts {
+            let x = fk.point(link.joint, p);
+            if sdf.eval(&x).0 > 0.01 {
+                continue;
+            }
+            let c = obj.closest(&x);
+            hand_in = hand_in.max(-c.distance);
+            if best.as_ref().is_none_or(|b| c.distance < b.0) {
+                best = Some((c.distance, x, c));
+            }
+        }
+        if let Some((d, x, c)) = best
+            && d <= cd
+        {
+            contacts.push(Contact {
+                point: [x.x, x.y, x.z],
+                normal: [c.normal.x, c.normal.y, c.normal.z],
+                link: li,
+                joint: hand.joints[link.joint].name.clone(),
+                finger: link.finger,
+                part: obj.parts[c.part].clone(),
+                distance_mm: d * 1e3,
+            });
+        }
+    }
+    // object samples inside the hand
+    let mut obj_in = 0.0f64;
+    for link in &hand.links {
+        let (lo, hi) = crate::hand::geometry::link_aabb(fk, link, 0.0);
+        for y in &ctx.obj_points {
+            if y.x < lo.x || y.y < lo.y || y.z < lo.z || y.x > hi.x || y.y > hi.y || y.z > hi.z {
+                continue;
+            }
+            let (d, _) = crate::hand::geometry::link_sdf(fk, link, y);
+            obj_in = obj_in.max(-d);
+        }
+    }
+    let mut digits: Vec<Finger> = contacts.iter().map(|c| c.finger).filter(|f| *f != Finger::Palm).collect();
+    digits.sort_by_key(|f| *f as u8);
+    digits.dedup();
+    let on_target = contacts
+        .iter()
+        .filter(|c| obj.part_index(&c.part).map(|i| tmask[i]).unwrap_or(false))
+        .count();
+    let touches_avoided = contacts
+        .iter()
+        .any(|c| obj.part_index(&c.part).map(|i| amask[i]).unwrap_or(false));
+    let target_share = if contacts.is_empty() { 0.0 } else { on_target as f64 / contacts.len() as f64 };
+    let joints_in_limits = hand.dofs.iter().zip(theta).all(|(d, t)| *t >= d.lo - 1e-12 && *t <= d.hi + 1e-12);
+    let max_pen = hand_in.max(obj_in) * 1e3;
+    let partial = tmask.iter().any(|t| !t);
+    let valid = max_pen <= v.max_penetration_mm
+        && digits.len() >= v.min_fingers
+        && joints_in_limits
+        && !touches_avoided
+        && (!partial || target_share >= v.min_target_share);
+    (
+        QuickMetrics {
+            max_penetration_mm: max_pen,
+            hand_in_object_mm: hand_in * 1e3,
+            object_in_hand_mm: obj_in * 1e3,
+            fingers_in_contact: digits.len(),
+            contact_count: contacts.len(),
+            target_share,
+            touches_avoided,
+            joints_in_limits,
+            valid,
+        },
+        contacts,
+    )
+}

@@ -1,0 +1,161 @@
+//! Distance fields sampled on a regular grid, evaluated by trilinear interpolation
+//! with exact derivatives of the interpolant (gradient and Hessian).
+//!
+//! The optimizer uses these grids (about 20 ns a query); final metrics use the exact
+//! distance. Inside a cell the interpolant is `f = Σ c_ijk wᵢ(x) wⱼ(y) w_k(z)` with linear
+//! weights, so `∂²f/∂x² = 0` and the mixed second derivatives are constant per cell.
+//! Outside the grid box: `f(p) = f(clamp(p)) + |p − clamp(p)|` (a 1-Lipschitz extension).
+use crate::math::{M3, V3};
+use rayon::prelude::*;
+
+/// A scalar field on a regular grid (metres).
+#[derive(Debug, Clone)]
+pub struct Grid {
+    pub origin: V3,
+    pub spacing: f64,
+    pub dims: [usize; 3],
+    data: Vec<f32>,
+}
+
+impl Grid {
+    /// Sample `f` at every node of the box `[lo, hi]` with the given spacing; rows in
+    /// parallel (deterministic: each node's value depends only on its position).
+    pub fn build(lo: V3, hi: V3, spacing: f64, f: impl Fn(&V3) -> f64 + Sync) -> Grid {
+        let dims = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / spacing).ceil() as usize + 1).max(2));
+        let (nx, ny, nz) = (dims[0], dims[1], dims[2]);
+        let mut data = vec![0f32; nx * ny * nz];
+        data.par_chunks_mut(nx).enumerate().for_each(|(row, out)| {
+            let (j, k) = (row % ny, row / ny);
+            for (i, o) in out.iter_mut().enumerate() {
+                let p = lo + V3::new(i as f64, j as f64, k as f64) * spacing;
+                *o = f(&p) as f32;
+            }
+        });
+        Grid {
+            origin: lo,
+            spacing,
+            dims,
+            data,
+        }
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.data.len()
+    }
+    /// True when there are no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    #[inline]
+    fn at(&self, i: usize, j: usize, k: usize) -> f64 {
+        self.data[i + self.dims[0] * (j + self.dims[1] * k)] as f64
+    }
+
+    /// Value and gradient at `p`.
+    #[inline]
+    pub fn eval(&self, p: &V3) -> (f64, V3) {
+        let (v, g, _) = self.eval_impl(p, false);
+        (v, g)
+    }
+
+    /// Value, gradient and Hessian of the interpolant at `p`.
+    #[inline]
+    pub fn eval_hessian(&self, p: &V3) -> (f64, V3, M3) {
+        self.eval_impl(p, true)
+    }
+
+    fn eval_impl(&self, p: &V3, hess: bool) -> (f64, V3, M3) {
+        let h = self.spacing;
+        let mut u = [0.0; 3];
+        let mut base = [0usize; 3];
+        let mut out = V3::zeros();
+        for a in 0..3 {
+            let x = (p[a] - self.origin[a]) / h;
+            let maxc = (self.dims[a] - 1) as f64;
+            let xc = x.clamp(0.0, maxc);
+            out[a] = (x - xc) * h;
+            let b = (xc.floor() as usize).min(self.dims[a] - 2);
+            base[a] = b;
+            u[a] = xc - b as f64;
+        }
+        let mut c = [[[0.0; 2]; 2]; 2];
+        for (di, ci) in c.iter_mut().enumerate() {
+            for (dj, cj) in ci.iter_mut().enumerate() {
+                for (dk, ck) in cj.iter_mut().enumerate() {
+                    *ck = self.at(base[0] + di, base[1] + dj, base[2] + dk);
+                }
+            }
+        }
+        let w = |a: usize, d: usize| if d == 0 { 1.0 - u[a] } else { u[a] };
+        let dw = |d: usize| if d == 0 { -1.0 } else { 1.0 };
+        let mut v = 0.0;
+        let mut g = V3::zeros();
+        let mut hm = M3::zeros();
+        for di in 0..2 {
+            for dj in 0..2 {
+                for dk in 0..2 {
+                    let cv = c[di][dj][dk];
+                    let (wx, wy, wz) = (w(0, di), w(1, dj), w(2, dk));
+                    v += cv * wx * wy * wz;
+                    g.x += cv * dw(di) * wy * wz;
+                    g.y += cv * wx * dw(dj) * wz;
+                    g.z += cv * wx * wy * dw(dk);
+                    if hess {
+                        hm[(0, 1)] += cv * dw(di) * dw(dj) * wz;
+                        hm[(0, 2)] += cv * dw(di) * wy * dw(dk);
+                        hm[(1, 2)] += cv * wx * dw(dj) * dw(dk);
+                    }
+                }
+            }
+        }
+        g /= h;
+        // clamped axes: the interpolant is constant in that direction inside, so zero its slope
+        let on = out.norm();
+        if on > 0.0 {
+            for a in 0..3 {
+                if out[a] != 0.0 {
+                    g[a] = 0.0;
+                }
+            }
+            v += on;
+            g += out / on;
+            return (v, g, M3::zeros());
+        }
+        if hess {
+            hm /= h * h;
+            hm[(1, 0)] = hm[(0, 1)];
+            hm[(2, 0)] = hm[(0, 2)];
+            hm[(2, 1)] = hm[(1, 2)];
+        }
+        (v, g, hm)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn sphere_sdf_is_accurate_and_gradient_exact() {
+        let f = |p: &V3| p.norm() - 0.05;
+        let g = Grid::build(V3::repeat(-0.1), V3::repeat(0.1), 0.002, f);
+        let p = V3::new(0.031, -0.02, 0.017);
+        let (v, grad, hs) = g.eval_hessian(&p);
+        assert!((v - f(&p)).abs() < 2e-4, "{v}");
+        assert!((grad - p.normalize()).norm() < 0.05);
+        let h = 1e-7;
+        for a in 0..3 {
+            let mut d = V3::zeros();
+            d[a] = h;
+            let (vp, gp) = g.eval(&(p + d));
+            let (vm, gm) = g.eval(&(p - d));
+            assert!(((vp - vm) / (2.0 * h) - grad[a]).abs() < 1e-6);
+            let col = (gp - gm) / (2.0 * h);
+            assert!((col - hs.column(a)).norm() < 1e-4, "{col} {}", hs.column(a));
+        }
+        // outside the box: 1-Lipschitz extension
+        let (v, _) = g.eval(&V3::new(0.3, 0.0, 0.0));
+        assert!((v - 0.25).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,528 @@
+//! Objects: loading (mesh, part folder, labelled point cloud), validation, exact signed
+//! distance, sampled grids, parts and part requests, procedural objects.
+//!
+//! Inputs accepted by [`Object::load`]:
+//! - a mesh file (`.obj`, `.stl`, `.ply` with faces). Optional sidecar `<stem>.parts.json`
+//!   labels faces by regions: `{"default": "body", "regions": [{"part": "handle",
+//!   "min": [x,y,z], "max": [x,y,z]}]}` (a face takes the first region containing its
+//!   centroid, object frame, metres). Without a sidecar the single part is `object`.
+//! - a folder of part meshes: one closed mesh per part, file stem = part name; the object
+//!   is their union (signed distance = min over parts).
+//! - a point cloud: `.ply` without faces (x, y, z, optional nx, ny, nz, optional integer
+//!   `label`) or `.npy` (N×3, or N×4 with the label last); sidecar `<stem>.parts.json`
+//!   `{"labels": {"0": "body", "1": "handle"}}` names the labels.
+pub mod cloud;
+pub mod grid;
+pub mod io;
+pub mod kdtree;
+pub mod mesh;
+pub mod parts;
+pub mod procedural;
+pub mod sample;
+
+use crate::error::{Error, Result};
+use crate::math::V3;
+use cloud::CloudField;
+pub use mesh::Closest;
+use mesh::MeshComponent;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// Smallest and largest accepted bounding-box diagonal (m).
+pub const MIN_SIZE_M: f64 = 0.005;
+/// See [`MIN_SIZE_M`].
+pub const MAX_SIZE_M: f64 = 1.5;
+/// Number of dense surface samples kept per object.
+pub const DENSE_SAMPLES: usize = 20_000;
+
+/// Geometry behind an object.
+#[derive(Clone)]
+pub enum Geometry {
+    /// Triangle meshes; `patches[p]` holds the triangles of part `p` (for unsigned distance).
+    Mesh {
+        components: Vec<MeshComponent>,
+        patches: Vec<Option<MeshComponent>>,
+    },
+    /// A labelled point cloud.
+    Cloud(CloudField),
+}
+
+/// A loaded, validated object in its own frame (metres).
+#[derive(Clone)]
+pub struct Object {
+    pub name: String,
+    pub source: PathBuf,
+    /// Part names, index = part id.
+    pub parts: Vec<String>,
+    pub geometry: Geometry,
+    /// True when every mesh component is closed and consistently oriented (clouds: false).
+    pub watertight: bool,
+    /// Non-fatal problems found while loading.
+    pub warnings: Vec<String>,
+    /// Dense surface samples: point, outward normal, part.
+    pub samples: Vec<(V3, V3, usize)>,
+    pub bbox: (V3, V3),
+    /// Area-weighted surface centroid (used as the torque origin of force closure).
+    pub center: V3,
+    /// Enclosed volume in m³ (meshes that are watertight; `None` otherwise).
+    pub volume: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct Region {
+    part: String,
+    min: [f64; 3],
+    max: [f64; 3],
+}
+#[derive(Deserialize)]
+struct PartsSidecar {
+    default: Option<String>,
+    #[serde(default)]
+    regions: Vec<Region>,
+    #[serde(default)]
+    labels: std::collections::BTreeMap<String, String>,
+}
+
+fn sidecar(path: &Path) -> Result<Option<PartsSidecar>> {
+    let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+    let side = path.with_file_name(format!("{stem}.parts.json"));
+    if !side.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(&side).map_err(|e| Error::io(&side, e))?;
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| Error::malformed("parts sidecar", &side, e.to_string()))
+}
+
+fn check_finite(pts: &[V3], path: &Path) -> Result<()> {
+    if let Some(i) = pts.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err(Error::Geometry(format!("{}: coordinate {} is NaN or infinite", path.display(), i)));
+    }
+    Ok(())
+}
+
+fn check_size(pts: &[V3]) -> Result<(V3, V3)> {
+    let lo = pts.iter().fold(V3::repeat(f64::INFINITY), |a, b| a.inf(b));
+    let hi = pts.iter().fold(V3::repeat(f64::NEG_INFINITY), |a, b| a.sup(b));
+    let size = (hi - lo).norm();
+    if !(MIN_SIZE_M..=MAX_SIZE_M).contains(&size) {
+        // a power of ten that brings the diagonal to about 0.05–0.5 m
+        let k = (0.2 / size.max(1e-12)).log10().round();
+        return Err(Error::Scale {
+            size_m: size,
+            min_m: MIN_SIZE_M,
+            max_m: MAX_SIZE_M,
+            suggest: 10f64.powf(k),
+        });
+    }
+    Ok((lo, hi))
+}
+
+impl Object {
+    /// Load an object from a mesh file, a part folder or a point cloud, multiplying all
+    /// coordinates by `scale`. See the module docs for formats.
+    pub fn load(path: &Path, scale: f64) -> Result<Object> {
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(Error::Config(format!("scale must be a positive number, got {scale}")));
+        }
+        let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "object".into());
+        if meta.is_dir() {
+            return Self::load_part_folder(path, scale, name);
+        }
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_lowercase())
+            .unwrap_or_default();
+        let is_cloud = ext == "npy"
+            || (ext == "ply" && {
+                let ply = io::read_ply(path)?;
+                ply.faces.is_empty()
+            });
+        if is_cloud {
+            return Self::load_cloud(path, scale, name);
+        }
+        let raw = io::read_mesh(path)?;
+        let verts: Vec<V3> = raw.vertices.iter().map(|v| v * scale).collect();
+        check_finite(&verts, path)?;
+        let side = sidecar(path)?;
+        let (v, f) = mesh::weld(&verts, &raw.faces);
+        if f.len() < 4 {
+            return Err(Error::Geometry(format!("{}: mesh has fewer than 4 valid triangles", path.display())));
+        }
+        let (mut parts, default) = match &side {
+            Some(s) => {
+                let mut names: Vec<String> = Vec::new();
+                let d = s.default.clone().unwrap_or_else(|| "body".into());
+                names.push(d.clone());
+                for r in &s.regions {
+                    if !names.contains(&r.part) {
+                        names.push(r.part.clone());
+                    }
+                }
+                (names, 0usize)
+            }
+            None => (vec!["object".to_string()], 0),
+        };
+        let face_part: Vec<usize> = f
+            .iter()
+            .map(|t| {
+                let c = (v[t[0] as usize] + v[t[1] as usize] + v[t[2] as usize]) / 3.0;
+                side.as_ref()
+                    .and_then(|s| {
+                        s.regions.iter().find(|r| {
+                            (0..3).all(|k| c[k] >= r.min[k] * scale && c[k] <= r.max[k] * scale)
+                        })
+                    })
+                    .and_then(|r| parts.iter().position(|p| p == &r.part))
+                    .unwrap_or(default)
+            })
+            .collect();
+        // drop parts that no face received
+        let used: Vec<bool> = (0..parts.len()).map(|p| face_part.contains(&p)).collect();
+        let mut warnings = Vec::new();
+        if used.iter().any(|u| !u) {
+            let unused: Vec<_> = parts.iter().zip(&used).filter(|(_, u)| !**u).map(|(p, _)| p.clone()).collect();
+            warnings.push(format!("parts {unused:?} label no triangle and are dropped"));
+            let remap: Vec<usize> = used
+                .iter()
+                .scan(0usize, |n, &u| {
+                    let r = *n;
+                    if u {
+                        *n += 1;
+                    }
+                    Some(r)
+                })
+                .collect();
+            parts = parts.into_iter().zip(&used).filter(|(_, u)| **u).map(|(p, _)| p).collect();
+            let fp: Vec<usize> = face_part.iter().map(|&p| remap[p]).collect();
+            return Self::from_components(name, path, parts, vec![(v, f, fp)], warnings);
+        }
+        Self::from_components(name, path, parts, vec![(v, f, face_part)], warnings)
+    }
+
+    fn load_part_folder(dir: &Path, scale: f64, name: String) -> Result<Object> {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map_err(|e| Error::io(dir, e))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.extension()
+                    .map(|e| matches!(e.to_string_lossy().to_lowercase().as_str(), "obj" | "stl" | "ply"))
+                    .unwrap_or(false)
+            })
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            return Err(Error::Unsupported {
+                path: dir.into(),
+                msg: "folder holds no part meshes (.obj, .stl, .ply)".into(),
+            });
+        }
+        let mut comps = Vec::new();
+        let mut parts = Vec::new();
+        for (pi, f) in files.iter().enumerate() {
+            let raw = io::read_mesh(f)?;
+            let verts: Vec<V3> = raw.vertices.iter().map(|v| v * scale).collect();
+            check_finite(&verts, f)?;
+            let (v, fc) = mesh::weld(&verts, &raw.faces);
+            if fc.len() < 4 {
+                return Err(Error::Geometry(format!("{}: part mesh has fewer than 4 valid triangles", f.display())));
+            }
+            parts.push(f.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default());
+            let n = fc.len();
+            comps.push((v, fc, vec![pi; n]));
+        }
+        Self::from_components(name, dir, parts, comps, vec![])
+    }
+
+    /// Build an object from welded mesh components `(vertices, faces, face_part)`.
+    pub fn from_components(
+        name: String,
+        source: &Path,
+        parts: Vec<String>,
+        comps: Vec<(Vec<V3>, Vec<[u32; 3]>, Vec<usize>)>,
+        mut warnings: Vec<String>,
+    ) -> Result<Object> {
+        let all: Vec<V3> = comps.iter().flat_map(|c| c.0.iter().copied()).collect();
+        let bbox = check_size(&all)?;
+        let mut components = Vec::new();
+        let mut watertight = true;
+        let mut volume = 0.0;
+        let mut samples = Vec::new();
+        let mut patch_tris: Vec<(Vec<V3>, Vec<[u32; 3]>)> = vec![(vec![], vec![]); parts.len()];
+        let total_area: f64 = comps
+            .iter()
+            .map(|(v, f, _)| {
+                f.iter()
+                    .map(|t| 0.5 * (v[t[1] as usize] - v[t[0] as usize]).cross(&(v[t[2] as usize] - v[t[0] as usize])).norm())
+                    .sum::<f64>()
+            })
+            .sum();
+        for (ci, (v, mut f, fp)) in comps.into_iter().enumerate() {
+            let closed = mesh::is_watertight(&f);
+            if closed {
+                let vol = mesh::signed_volume(&v, &f);
+                if vol < 0.0 {
+                    warnings.push(format!("component {ci}: faces wound inward; flipped"));
+                    f.iter_mut().for_each(|t| t.swap(1, 2));
+                }
+                volume += vol.abs();
+            } else {
+                watertight = false;
+            }
+            for (t, &p) in f.iter().zip(&fp) {
+                let (pv, pf) = &mut patch_tris[p];
+                let o = pv.len() as u32;
+                pv.extend([v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]]);
+                pf.push([o, o + 1, o + 2]);
+            }
+            let area: f64 = f
+                .iter()
+                .map(|t| 0.5 * (v[t[1] as usize] - v[t[0] as usize]).cross(&(v[t[2] as usize] - v[t[0] as usize])).norm())
+                .sum();
+            let n = ((DENSE_SAMPLES as f64) * area / total_area).round() as usize;
+            for (p, nrm, fi) in sample::sample_surface(&v, &f, n.max(1), 1000 + ci as u64) {
+                samples.push((p, nrm, fp[fi]));
+            }
+            let comp = MeshComponent::new(&v, f, fp, closed)
+                .ok_or_else(|| Error::Geometry(format!("{}: mesh component {ci} is degenerate", source.display())))?;
+            if closed && !comp.oriented {
+                watertight = false;
+            }
+            components.push(comp);
+        }
+        if !watertight {
+            warnings.push(
+                "mesh is not watertight: inside/outside comes from the closest triangle's normal \
+                 (a local test); penetration figures near holes are approximate"
+                    .into(),
+            );
+        }
+        let patches = patch_tris
+            .into_iter()
+            .map(|(v, f)| if f.is_empty() { None } else { MeshComponent::new(&v, f.clone(), vec![0; f.len()], false) })
+            .collect();
+        let center = samples.iter().map(|s| s.0).sum::<V3>() / samples.len().max(1) as f64;
+        Ok(Object {
+            name,
+            source: source.into(),
+            parts,
+            geometry: Geometry::Mesh { components, patches },
+            watertight,
+            warnings,
+            samples,
+            bbox,
+            center,
+            volume: watertight.then_some(volume),
+        })
+    }
+
+    fn load_cloud(path: &Path, scale: f64, name: String) -> Result<Object> {
+        let raw = io::read_cloud(path)?;
+        if raw.points.is_empty() {
+            return Err(Error::Geometry(format!("{}: point cloud is empty", path.display())));
+        }
+        if raw.points.len() < 16 {
+            return Err(Error::Geometry(format!(
+                "{}: point cloud has {} points; at least 16 are needed",
+                path.display(),
+                raw.points.len()
+            )));
+        }
+        let pts: Vec<V3> = raw.points.iter().map(|p| p * scale).collect();
+        check_finite(&pts, path)?;
+        if let Some(n) = &raw.normals {
+            check_finite(n, path)?;
+        }
+        let bbox = check_size(&pts)?;
+        let side = sidecar(path)?;
+        let mut parts: Vec<String> = Vec::new();
+        let labels: Vec<usize> = match &raw.labels {
+            None => {
+                parts.push("object".into());
+                vec![0; pts.len()]
+            }
+            Some(l) => {
+                let mut uniq: Vec<i64> = l.clone();
+                uniq.sort();
+                uniq.dedup();
+                for u in &uniq {
+                    let nm = side
+                        .as_ref()
+                        .and_then(|s| s.labels.get(&u.to_string()).cloned())
+                        .unwrap_or_else(|| format!("part{u}"));
+                    parts.push(nm);
+                }
+                l.iter().map(|x| uniq.binary_search(x).unwrap_or(0)).collect()
+            }
+        };
+        let field = CloudField::new(pts, raw.normals, labels, parts.len());
+        let samples = (0..field.points.len())
+            .map(|i| (field.points[i], field.normals[i], field.labels[i]))
+            .collect::<Vec<_>>();
+        let center = field.points.iter().sum::<V3>() / field.points.len() as f64;
+        Ok(Object {
+            name,
+            source: path.into(),
+            parts,
+            geometry: Geometry::Cloud(field),
+            watertight: false,
+            warnings: vec![],
+            samples,
+            bbox,
+            center,
+            volume: None,
+        })
+    }
+
+    /// Exact signed distance (m, negative inside), closest point, normal and part.
+    pub fn closest(&self, p: &V3) -> Closest {
+        match &self.geometry {
+            Geometry::Mesh { components, .. } => {
+                let mut best: Option<Closest> = None;
+                for c in components {
+                    let q = c.closest(p);
+                    if best.is_none_or(|b| q.distance < b.distance) {
+                        best = Some(q);
+                    }
+                }
+                best.unwrap_or(Closest {
+                    distance: f64::INFINITY,
+                    point: *p,
+                    normal: V3::z(),
+                    part: 0,
+                })
+            }
+            Geometry::Cloud(c) => c.closest(p),
+        }
+    }
+
+    /// Signed distance only.
+    pub fn sdf(&self, p: &V3) -> f64 {
+        self.closest(p).distance
+    }
+
+    /// Unsigned distance (m) from `p` to the surface of the parts with `mask[part] == true`.
+    pub fn part_distance(&self, p: &V3, mask: &[bool]) -> f64 {
+        let mut best = f64::INFINITY;
+        match &self.geometry {
+            Geometry::Mesh { patches, .. } => {
+                for (i, pm) in patches.iter().enumerate() {
+                    if let (true, Some(m)) = (mask.get(i).copied().unwrap_or(false), pm) {
+                        best = best.min(m.unsigned(p).0);
+                    }
+                }
+            }
+            Geometry::Cloud(c) => {
+                for (i, (t, _)) in c.part_trees.iter().enumerate() {
+                    if mask.get(i).copied().unwrap_or(false) && !t.is_empty() {
+                        best = best.min(t.nearest(p).1.sqrt());
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// Part id by name.
+    pub fn part_index(&self, name: &str) -> Result<usize> {
+        self.parts.iter().position(|p| p == name).ok_or_else(|| Error::UnknownPart {
+            name: name.into(),
+            known: self.parts.join(", "),
+        })
+    }
+
+    /// True for point clouds.
+    pub fn is_cloud(&self) -> bool {
+        matches!(self.geometry, Geometry::Cloud(_))
+    }
+
+    /// Human-readable summary (size, parts, watertightness).
+    pub fn info(&self) -> String {
+        let ext = self.bbox.1 - self.bbox.0;
+        let mut counts = vec![0usize; self.parts.len()];
+        self.samples.iter().for_each(|s| counts[s.2] += 1);
+        let total = self.samples.len().max(1) as f64;
+        let parts: Vec<String> = self
+            .parts
+            .iter()
+            .zip(&counts)
+            .map(|(p, c)| format!("{p} ({:.0}% of surface)", 100.0 * *c as f64 / total))
+            .collect();
+        let mut s = format!(
+            "object: {}\nsource: {}\nkind: {}\nsize: {:.1} x {:.1} x {:.1} mm (diagonal {:.1} mm)\nparts: {}\nwatertight: {}\n",
+            self.name,
+            self.source.display(),
+            if self.is_cloud() { "point cloud" } else { "mesh" },
+            ext.x * 1e3,
+            ext.y * 1e3,
+            ext.z * 1e3,
+            ext.norm() * 1e3,
+            parts.join(", "),
+            if self.watertight { "yes" } else { "no" },
+        );
+        if let Some(v) = self.volume {
+            s.push_str(&format!("volume: {:.1} cm3\n", v * 1e6));
+        }
+        for w in &self.warnings {
+            s.push_str(&format!("warning: {w}\n"));
+        }
+        s
+    }
+}
+
+/// Write a labelled point cloud of a mesh object: `points` samples by area (seeded), part
+/// ids as `label`, and a `<stem>.parts.json` sidecar. With `view` (unit direction from the
+/// object toward the camera), keep only samples whose normal faces the camera and that are
+/// not hidden by the object (ray toward the camera is free): a one-view partial cloud.
+pub fn sample_cloud(obj: &Object, out: &Path, points: usize, view: Option<V3>, normals: bool, seed: u64) -> Result<usize> {
+    use rand::{RngExt, SeedableRng, rngs::StdRng};
+    if obj.samples.is_empty() {
+        return Err(Error::Geometry("object has no surface samples".into()));
+    }
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut pts = Vec::new();
+    let mut nrm = Vec::new();
+    let mut lab = Vec::new();
+    let mut tries = 0;
+    while pts.len() < points && tries < points * 50 {
+        tries += 1;
+        let s = obj.samples[rng.random_range(0..obj.samples.len())];
+        if let Some(v) = view {
+            if s.1.dot(&v) <= 0.05 {
+                continue;
+            }
+            // march toward the camera: occluded if any step is inside the object
+            let hidden = (1..40).any(|k| obj.sdf(&(s.0 + v * (0.003 + 0.005 * k as f64))) < 0.0);
+            if hidden {
+                continue;
+            }
+        }
+        pts.push(s.0);
+        nrm.push(s.1);
+        lab.push(s.2 as i64);
+    }
+    if pts.is_empty() {
+        return Err(Error::Geometry("no surface point is visible from that view".into()));
+    }
+    let nrm_out: Vec<V3> = if normals { nrm } else { vec![] };
+    if normals {
+        io::write_cloud_ply(out, &pts, &nrm_out, &lab)?;
+    } else {
+        let zeros = vec![V3::zeros(); pts.len()];
+        io::write_cloud_ply_no_normals(out, &pts, &lab, &zeros)?;
+    }
+    let stem = out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+    let labels: std::collections::BTreeMap<String, String> =
+        obj.parts.iter().enumerate().map(|(i, p)| (i.to_string(), p.clone())).collect();
+    let side = serde_json::json!({ "labels": labels });
+    crate::output::write_atomic(
+        &out.with_file_name(format!("{stem}.parts.json")),
+        serde_json::to_string_pretty(&side).unwrap_or_default().as_bytes(),
+    )?;
+    Ok(pts.len())
+}

@@ -1,0 +1,131 @@
+//! The batch driver: candidates in parallel (rayon), each from its own seeded RNG, so the
+//! result for a seed does not depend on the thread count.
+//!
+//! Candidates run in rounds of `num` until `num` valid grasps exist or
+//! `validity.max_candidates_factor × num` candidates were tried; valid grasps are sorted by
+//! energy (ties by candidate index) and the best `num` returned.
+use super::anneal::{TraceStep, anneal};
+use super::init::{ContactSlots, HullSampler, initial_pose};
+use super::polish::polish;
+use crate::energy::{EnergyModel, Terms};
+use crate::error::{Error, Result};
+use crate::hand::HandPose;
+use crate::metrics::{Contact, MetricContext, QuickMetrics, quick_metrics};
+use crate::object::Object;
+use crate::object::parts::PartRequest;
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// One finished candidate.
+#[derive(Debug, Clone)]
+pub struct GraspResult {
+    /// Candidate index (its RNG stream).
+    pub candidate: usize,
+    /// Final pose, object frame.
+    pub pose: HandPose,
+    /// Selected contact candidate indices (slot 0 thumb).
+    pub selected: Vec<usize>,
+    pub energy: f64,
+    pub terms: Terms,
+    pub metrics: QuickMetrics,
+    pub contacts: Vec<Contact>,
+    /// Optimizer trace, when requested.
+    pub trace: Option<Vec<TraceStep>>,
+}
+
+/// Outcome of a synthesis run.
+#[derive(Debug, Clone)]
+pub struct Synthesis {
+    pub grasps: Vec<GraspResult>,
+    pub tried: usize,
+    pub valid: usize,
+}
+
+/// RNG seed of candidate `i` (SplitMix64 of `seed` and `i`).
+pub fn candidate_seed(seed: u64, i: usize) -> u64 {
+    let mut z = seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x632B_E59B_D9B4_E019);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Optimize one candidate.
+pub fn run_candidate(
+    m: &EnergyModel,
+    obj: &Object,
+    req: &PartRequest,
+    hull: &HullSampler,
+    slots: &ContactSlots,
+    mctx: &MetricContext,
+    seed: u64,
+    i: usize,
+    with_trace: bool,
+) -> GraspResult {
+    let mut rng = StdRng::seed_from_u64(candidate_seed(seed, i));
+    let pose0 = initial_pose(&m.hand, hull, &m.config.init, &mut rng);
+    let sel0 = slots.initial(&mut rng);
+    let mut trace = with_trace.then(Vec::new);
+    let a = anneal(m, slots, &pose0, sel0, &m.config.anneal, &mut rng, trace.as_mut());
+    let (q, energy, terms) = polish(m, &a.q, &a.r_ref, &a.contacts, a.energy);
+    let pose = HandPose::from_params(&q, &a.r_ref);
+    let fk = m.hand.fk(&pose);
+    let (metrics, contacts) = quick_metrics(&m.hand, &fk, &pose.joints, obj, &m.sdf, req, mctx, &m.config.validity);
+    GraspResult {
+        candidate: i,
+        pose,
+        selected: a.contacts,
+        energy,
+        terms,
+        metrics,
+        contacts,
+        trace,
+    }
+}
+
+/// Synthesize `num` grasps (see module docs). `progress` is called with (done, planned).
+pub fn synthesize(
+    m: &EnergyModel,
+    obj: &Object,
+    req: &PartRequest,
+    num: usize,
+    seed: u64,
+    trace_first: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Synthesis> {
+    if num == 0 {
+        return Err(Error::Config("the number of grasps must be at least 1".into()));
+    }
+    let hull = HullSampler::new(obj, req, m.config.init.hull_inflation)?;
+    let slots = ContactSlots::new(&m.hand);
+    let mctx = MetricContext::new(&m.hand, obj);
+    let max = num * m.config.validity.max_candidates_factor;
+    let mut all: Vec<GraspResult> = Vec::new();
+    let done = AtomicUsize::new(0);
+    let mut start = 0;
+    while start < max && all.iter().filter(|g| g.metrics.valid).count() < num {
+        let end = (start + num).min(max);
+        let round: Vec<GraspResult> = (start..end)
+            .into_par_iter()
+            .map(|i| {
+                let r = run_candidate(m, obj, req, &hull, &slots, &mctx, seed, i, i < trace_first);
+                let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress(d, max);
+                r
+            })
+            .collect();
+        all.extend(round);
+        start = end;
+    }
+    let tried = all.len();
+    let mut valid: Vec<GraspResult> = all.iter().filter(|g| g.metrics.valid).cloned().collect();
+    let nvalid = valid.len();
+    valid.sort_by(|a, b| a.energy.total_cmp(&b.energy).then(a.candidate.cmp(&b.candidate)));
+    valid.truncate(num);
+    Ok(Synthesis {
+        grasps: valid,
+        tried,
+        valid: nvalid,
+    })
+}
