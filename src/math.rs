@@ -65,7 +65,9 @@ mod tests {
             d[k] = h;
             let r1 = exp_so3(&(w + d));
             // r1 r0ᵀ ≈ exp([J_l d]ₓ)
-            let delta = log_so3(&(r1 * r0.transpose())) / h;
+            // vee of the antisymmetric part: accurate for tiny rotations
+            let d = r1 * r0.transpose();
+            let delta = V3::new(d[(2, 1)] - d[(1, 2)], d[(0, 2)] - d[(2, 0)], d[(1, 0)] - d[(0, 1)]) / (2.0 * h);
             let col = jl.column(k);
             assert!((delta - col).norm() < 1e-5, "{delta} vs {col}");
         }

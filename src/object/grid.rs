@@ -111,23 +111,36 @@ impl Grid {
             }
         }
         g /= h;
-        // clamped axes: the interpolant is constant in that direction inside, so zero its slope
-        let on = out.norm();
-        if on > 0.0 {
-            for a in 0..3 {
-                if out[a] != 0.0 {
-                    g[a] = 0.0;
-                }
-            }
-            v += on;
-            g += out / on;
-            return (v, g, M3::zeros());
-        }
         if hess {
             hm /= h * h;
             hm[(1, 0)] = hm[(0, 1)];
             hm[(2, 0)] = hm[(0, 2)];
             hm[(2, 1)] = hm[(1, 2)];
+        }
+        let on = out.norm();
+        if on > 0.0 {
+            // clamped axes: the interpolant does not move along them; the distance to the
+            // box adds |out| with gradient out/|out| and Hessian (P_c − u uᵀ)/|out|
+            let u = out / on;
+            for a in 0..3 {
+                if out[a] != 0.0 {
+                    g[a] = 0.0;
+                    for b in 0..3 {
+                        hm[(a, b)] = 0.0;
+                        hm[(b, a)] = 0.0;
+                    }
+                }
+            }
+            if hess {
+                for a in 0..3 {
+                    if out[a] != 0.0 {
+                        hm[(a, a)] += 1.0 / on;
+                    }
+                }
+                hm -= u * u.transpose() / on;
+            }
+            v += on;
+            g += u;
         }
         (v, g, hm)
     }
@@ -140,7 +153,7 @@ mod tests {
     fn sphere_sdf_is_accurate_and_gradient_exact() {
         let f = |p: &V3| p.norm() - 0.05;
         let g = Grid::build(V3::repeat(-0.1), V3::repeat(0.1), 0.002, f);
-        let p = V3::new(0.031, -0.02, 0.017);
+        let p = V3::new(0.0313, -0.0207, 0.0171);
         let (v, grad, hs) = g.eval_hessian(&p);
         assert!((v - f(&p)).abs() < 2e-4, "{v}");
         assert!((grad - p.normalize()).norm() < 0.05);
@@ -154,8 +167,20 @@ mod tests {
             let col = (gp - gm) / (2.0 * h);
             assert!((col - hs.column(a)).norm() < 1e-4, "{col} {}", hs.column(a));
         }
-        // outside the box: 1-Lipschitz extension
+        // outside the box: 1-Lipschitz extension, derivatives still exact
         let (v, _) = g.eval(&V3::new(0.3, 0.0, 0.0));
         assert!((v - 0.25).abs() < 1e-3);
+        for p in [V3::new(0.1301, 0.0213, -0.0331), V3::new(0.1507, 0.1203, 0.0107)] {
+            let (_, grad, hs) = g.eval_hessian(&p);
+            for a in 0..3 {
+                let mut d = V3::zeros();
+                d[a] = h;
+                let (vp, gp) = g.eval(&(p + d));
+                let (vm, gm) = g.eval(&(p - d));
+                let fd = (vp - vm) / (2.0 * h);
+                assert!((fd - grad[a]).abs() < 1e-6, "{p} axis {a}: {fd} vs {}", grad[a]);
+                assert!(((gp - gm) / (2.0 * h) - hs.column(a)).norm() < 1e-4);
+            }
+        }
     }
 }

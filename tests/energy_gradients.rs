@@ -1,0 +1,170 @@
+//! Every energy term's gradient against central finite differences at random poses.
+use dexgrasp::config::{Config, Weights};
+use dexgrasp::energy::{EnergyModel, Terms};
+use dexgrasp::hand::{GradAcc, HandModel};
+use dexgrasp::math::{M3, V3, exp_so3};
+use dexgrasp::object::parts;
+use dexgrasp::object::procedural::demo_object;
+use dexgrasp::optim::init::{ContactSlots, HullSampler, initial_pose};
+use rand::{RngExt, SeedableRng, rngs::StdRng};
+use std::sync::OnceLock;
+
+fn zero_weights() -> Weights {
+    Weights {
+        fc: 0.0,
+        rank: 0.0,
+        dis: 0.0,
+        pen: 0.0,
+        hpen: 0.0,
+        spen: 0.0,
+        joints: 0.0,
+        part: 0.0,
+        table: 0.0,
+    }
+}
+
+struct Fixture {
+    base: EnergyModel,
+    hull: HullSampler,
+}
+
+fn fixture() -> &'static Fixture {
+    static F: OnceLock<Fixture> = OnceLock::new();
+    F.get_or_init(|| {
+        let obj = demo_object().unwrap();
+        let req = parts::resolve(&obj, &["handle".into()], &[], None).unwrap();
+        let mut cfg = Config::default();
+        cfg.energy.table = Some([0.0, 0.0, 1.0, 0.02]);
+        cfg.energy.rank_eps = 0.05; // large, so the rank term is active at test poses
+        let base = EnergyModel::new(HandModel::default_hand(), &obj, &req, cfg).unwrap();
+        let hull = HullSampler::new(&obj, &req, 0.0).unwrap();
+        Fixture { base, hull }
+    })
+}
+
+/// Check one term (selected by `pick`) at `n` random poses; returns how many had it active.
+fn check_term(set: fn(&mut Weights), pick: fn(&Terms) -> f64, seed: u64) -> usize {
+    let f = fixture();
+    let mut m = f.base.clone();
+    let mut w = zero_weights();
+    set(&mut w);
+    m.config.weights = w;
+    let slots = ContactSlots::new(&m.hand);
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut ip = m.config.init.clone();
+    ip.standoff = [-0.035, 0.0];
+    ip.joint_sigma = 0.35;
+    let mut active = 0;
+    for _ in 0..12 {
+        let pose = initial_pose(&m.hand, &f.hull, &ip, &mut rng);
+        let contacts = slots.initial(&mut rng);
+        let r_ref: M3 = pose.rotation;
+        let mut q = pose.to_params();
+        // a non-zero rotation parameter exercises the left Jacobian
+        for k in 3..6 {
+            q[k] = rng.random_range(-0.3..0.3);
+        }
+        // keep joints off the exact bounds (a kink), push some beyond them
+        for (k, d) in m.hand.dofs.iter().enumerate() {
+            q[6 + k] = q[6 + k].clamp(d.lo + 1e-3, d.hi - 1e-3);
+        }
+        for k in 6..q.len() {
+            if rng.random::<f64>() < 0.2 {
+                q[k] += rng.random_range(-0.3..0.3);
+            }
+        }
+        let mut g = vec![0.0; q.len()];
+        let mut acc = GradAcc::new(&m.hand);
+        let t = m.evaluate(&q, &r_ref, &contacts, Some((&mut g, &mut acc)));
+        let e0 = t.total(&m.config.weights);
+        assert!((pick(&t) - e0).abs() < 1e-12, "weights isolate the term");
+        if e0 > 0.0 {
+            active += 1;
+        }
+        for i in 0..q.len() {
+            // A kink (relu, cell boundary) inside the step makes one step size wrong; a
+            // wrong gradient is wrong at every step size.
+            let mut last = (0.0, 0.0);
+            let ok = [1e-6, 1e-7, 3e-8].iter().any(|&h| {
+                let mut qp = q.clone();
+                qp[i] += h;
+                let mut qm = q.clone();
+                qm[i] -= h;
+                let ep = m.evaluate(&qp, &r_ref, &contacts, None).total(&m.config.weights);
+                let em = m.evaluate(&qm, &r_ref, &contacts, None).total(&m.config.weights);
+                let fd = (ep - em) / (2.0 * h);
+                let tol = 1e-4 * fd.abs().max(g[i].abs()) + 1e-5 + 1e-15 * e0.abs() / h;
+                last = (fd, h);
+                if std::env::var("DEBUG_FD").is_ok() && (fd - g[i]).abs() > tol { eprintln!("i {i} h {h} fd {fd} an {} e0 {e0}", g[i]); }
+                (fd - g[i]).abs() <= tol
+            });
+            assert!(ok, "param {i}: finite difference {} (h {}) vs analytic {}", last.0, last.1, g[i]);
+        }
+    }
+    active
+}
+
+#[test]
+fn gradient_force_closure() {
+    assert!(check_term(|w| w.fc = 1.0, |t| t.fc, 1) > 5);
+}
+#[test]
+fn gradient_rank() {
+    assert!(check_term(|w| w.rank = 1.0, |t| t.rank, 2) > 3);
+}
+#[test]
+fn gradient_contact_distance() {
+    assert!(check_term(|w| w.dis = 1.0, |t| t.dis, 3) > 5);
+}
+#[test]
+fn gradient_object_into_hand() {
+    assert!(check_term(|w| w.pen = 1.0, |t| t.pen, 4) > 3);
+}
+#[test]
+fn gradient_hand_into_object() {
+    assert!(check_term(|w| w.hpen = 1.0, |t| t.hpen, 5) > 3);
+}
+#[test]
+fn gradient_self_penetration() {
+    assert!(check_term(|w| w.spen = 1.0, |t| t.spen, 6) > 3);
+}
+#[test]
+fn gradient_joint_limits() {
+    assert!(check_term(|w| w.joints = 1.0, |t| t.joints, 7) > 3);
+}
+#[test]
+fn gradient_part() {
+    assert!(check_term(|w| w.part = 1.0, |t| t.part, 8) > 3);
+}
+#[test]
+fn gradient_table() {
+    assert!(check_term(|w| w.table = 1.0, |t| t.table, 9) > 2);
+}
+#[test]
+fn gradient_total_default_weights() {
+    let f = fixture();
+    let m = f.base.clone();
+    let slots = ContactSlots::new(&m.hand);
+    let mut rng = StdRng::seed_from_u64(11);
+    let pose = initial_pose(&m.hand, &f.hull, &m.config.init, &mut rng);
+    let c = slots.initial(&mut rng);
+    let mut q = pose.to_params();
+    for (k, d) in m.hand.dofs.iter().enumerate() {
+        q[6 + k] = q[6 + k].clamp(d.lo + 1e-3, d.hi - 1e-3);
+    }
+    let mut g = vec![0.0; q.len()];
+    let mut acc = GradAcc::new(&m.hand);
+    m.evaluate(&q, &pose.rotation, &c, Some((&mut g, &mut acc)));
+    for i in 0..q.len() {
+        let h = 1e-6;
+        let mut qp = q.clone();
+        qp[i] += h;
+        let mut qm = q.clone();
+        qm[i] -= h;
+        let fd = (m.evaluate(&qp, &pose.rotation, &c, None).total(&m.config.weights)
+            - m.evaluate(&qm, &pose.rotation, &c, None).total(&m.config.weights))
+            / (2.0 * h);
+        assert!((fd - g[i]).abs() <= 1e-4 * fd.abs().max(1.0), "{i}: {fd} vs {}", g[i]);
+    }
+    let _ = (V3::zeros(), exp_so3(&V3::zeros()));
+}
