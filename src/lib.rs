@@ -31,5 +31,6 @@ pub mod optim;
 pub mod output;
 pub mod metrics;
 pub mod config;
+pub mod eval;
 
 pub use error::{Error, Result};

@@ -106,6 +106,7 @@ pub struct GraspFile {
     pub num_requested: usize,
     pub candidates_tried: usize,
     pub candidates_valid: usize,
+    pub rejections: crate::optim::driver::Rejections,
     pub config: Config,
     pub grasps: Vec<GraspRecord>,
     pub timing: Timing,
@@ -173,6 +174,7 @@ pub fn grasp_file(
         num_requested: num,
         candidates_tried: syn.tried,
         candidates_valid: syn.valid,
+        rejections: syn.rejections.clone(),
         config: model.config.clone(),
         grasps: syn
             .grasps

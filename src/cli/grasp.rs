@@ -42,7 +42,7 @@ pub struct GraspArgs {
     #[arg(long, default_value_t = 1.0)]
     pub scale: f64,
     /// Table plane nx,ny,nz,h in the object frame (hand stays where n·x > h).
-    #[arg(long, value_delimiter = ',', num_args = 4)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub table: Option<Vec<f64>>,
 }
 
@@ -56,6 +56,9 @@ pub fn run(a: GraspArgs) -> Result<()> {
         None => Config::default(),
     };
     if let Some(t) = &a.table {
+        if t.len() != 4 || !t.iter().all(|x| x.is_finite()) {
+            bail!("--table needs four numbers nx,ny,nz,h");
+        }
         config.energy.table = Some([t[0], t[1], t[2], t[3]]);
     }
     let hand = match &a.hand {

@@ -1,4 +1,5 @@
 //! Command-line definitions (clap) and the thin glue to the library.
+mod bench;
 mod grasp;
 mod objects;
 
@@ -25,6 +26,8 @@ enum Cmd {
         #[command(subcommand)]
         cmd: objects::ObjectsCmd,
     },
+    /// Synthesis + metrics on every object of a set file; resumable.
+    Bench(bench::BenchArgs),
 }
 
 pub fn run() -> Result<()> {
@@ -38,6 +41,7 @@ pub fn run() -> Result<()> {
     match cli.cmd {
         Cmd::Grasp(a) => grasp::run(a),
         Cmd::Objects { cmd } => objects::run(cmd),
+        Cmd::Bench(a) => bench::run(a),
     }
 }
 

@@ -28,7 +28,7 @@ pub enum ObjectsCmd {
         #[arg(long, default_value_t = 8000)]
         points: usize,
         /// Keep only points facing this view direction x,y,z (a one-view partial cloud).
-        #[arg(long, value_delimiter = ',', num_args = 3)]
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         view: Option<Vec<f64>>,
         /// Leave the normals out (they are then estimated when loading).
         #[arg(long)]
@@ -57,7 +57,11 @@ pub fn run(cmd: ObjectsCmd) -> Result<()> {
             seed,
         } => {
             let o = Object::load(&object, 1.0)?;
-            let view = view.map(|v| dexgrasp::math::V3::new(v[0], v[1], v[2]).normalize());
+            let view = match view {
+                Some(v) if v.len() == 3 => Some(dexgrasp::math::V3::new(v[0], v[1], v[2]).normalize()),
+                Some(_) => anyhow::bail!("--view needs three numbers x,y,z"),
+                None => None,
+            };
             let n = dexgrasp::object::sample_cloud(&o, &out, points, view, !no_normals, seed)?;
             eprintln!("wrote {n} points to {}", out.display());
         }

@@ -157,20 +157,26 @@ impl EnergyModel {
         let m = config.energy.grid_margin;
         let lo = obj.bbox.0.add_scalar(-m);
         let hi = obj.bbox.1.add_scalar(m);
-        let sdf = Grid::build(lo, hi, h, |p| obj.sdf(p));
         let tmask = req.target_mask(obj);
         if !tmask.iter().any(|&t| t) {
             return Err(Error::Config("the request leaves no target part".into()));
         }
         let partial = tmask.iter().any(|&t| !t);
-        let (target, off) = if partial {
-            let omask: Vec<bool> = tmask.iter().map(|t| !t).collect();
-            (
-                Some(Grid::build(lo, hi, h, |p| obj.part_distance(p, &tmask))),
-                Some(Grid::build(lo, hi, h, |p| obj.part_distance(p, &omask))),
-            )
+        let (sdf, target, off) = if partial {
+            let np = obj.parts.len();
+            let [s, t, o] = Grid::build_multi(lo, hi, h, |p| {
+                let mut d = vec![0.0; np];
+                let s = obj.distances(p, &mut d);
+                let mut t = f64::INFINITY;
+                let mut o = f64::INFINITY;
+                for (i, di) in d.iter().enumerate() {
+                    if tmask[i] { t = t.min(*di) } else { o = o.min(*di) }
+                }
+                [s, t, o]
+            });
+            (s, Some(t), Some(o))
         } else {
-            (None, None)
+            (Grid::build(lo, hi, h, |p| obj.sdf(p)), None, None)
         };
         let pts: Vec<V3> = obj.samples.iter().map(|s| s.0).collect();
         let idx = sample::farthest_point_sampling(&pts, config.energy.object_points);

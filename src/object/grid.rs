@@ -39,6 +39,27 @@ impl Grid {
         }
     }
 
+    /// Sample a function returning `K` values per node into `K` grids (one pass).
+    pub fn build_multi<const K: usize>(lo: V3, hi: V3, spacing: f64, f: impl Fn(&V3) -> [f64; K] + Sync) -> [Grid; K] {
+        let dims = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / spacing).ceil() as usize + 1).max(2));
+        let (nx, ny, nz) = (dims[0], dims[1], dims[2]);
+        let rows: Vec<Vec<[f64; K]>> = (0..ny * nz)
+            .into_par_iter()
+            .map(|row| {
+                let (j, k) = (row % ny, row / ny);
+                (0..nx)
+                    .map(|i| f(&(lo + V3::new(i as f64, j as f64, k as f64) * spacing)))
+                    .collect()
+            })
+            .collect();
+        std::array::from_fn(|c| Grid {
+            origin: lo,
+            spacing,
+            dims,
+            data: rows.iter().flat_map(|r| r.iter().map(move |v| v[c] as f32)).collect(),
+        })
+    }
+
     /// Number of nodes.
     pub fn len(&self) -> usize {
         self.data.len()

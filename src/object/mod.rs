@@ -428,6 +428,37 @@ impl Object {
         best
     }
 
+    /// Signed distance of the whole object and, in `out[p]`, the unsigned distance to each
+    /// part's surface, from one pass where possible (part folders reuse the per-part query).
+    pub fn distances(&self, p: &V3, out: &mut [f64]) -> f64 {
+        match &self.geometry {
+            Geometry::Mesh { components, patches } => {
+                let one_part_each = components.len() == self.parts.len()
+                    && components.iter().enumerate().all(|(i, c)| c.face_part.iter().all(|&f| f == i));
+                if one_part_each {
+                    let mut best = f64::INFINITY;
+                    for (i, c) in components.iter().enumerate() {
+                        let q = c.closest(p);
+                        out[i] = q.distance.abs();
+                        best = best.min(q.distance);
+                    }
+                    best
+                } else {
+                    for (i, pm) in patches.iter().enumerate() {
+                        out[i] = pm.as_ref().map(|m| m.unsigned(p).0).unwrap_or(f64::INFINITY);
+                    }
+                    self.sdf(p)
+                }
+            }
+            Geometry::Cloud(c) => {
+                for (i, (t, _)) in c.part_trees.iter().enumerate() {
+                    out[i] = if t.is_empty() { f64::INFINITY } else { t.nearest(p).1.sqrt() };
+                }
+                c.closest(p).distance
+            }
+        }
+    }
+
     /// Part id by name.
     pub fn part_index(&self, name: &str) -> Result<usize> {
         self.parts.iter().position(|p| p == name).ok_or_else(|| Error::UnknownPart {

@@ -1,7 +1,8 @@
 //! The batch driver: candidates in parallel (rayon), each from its own seeded RNG, so the
 //! result for a seed does not depend on the thread count.
 //!
-//! Candidates run in rounds of `num` until `num` valid grasps exist or
+//! Candidates run in rounds (first `num`, then the missing count divided by the yield so
+//! far, × 1.2) until `num` valid grasps exist or
 //! `validity.max_candidates_factor × num` candidates were tried; valid grasps are sorted by
 //! energy (ties by candidate index) and the best `num` returned.
 use super::anneal::{TraceStep, anneal};
@@ -41,6 +42,17 @@ pub struct Synthesis {
     pub grasps: Vec<GraspResult>,
     pub tried: usize,
     pub valid: usize,
+    /// Why candidates failed (a candidate can fail several checks).
+    pub rejections: Rejections,
+}
+
+/// Counts of failed validity checks over all candidates.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize, PartialEq)]
+pub struct Rejections {
+    pub penetration: usize,
+    pub too_few_fingers: usize,
+    pub off_target: usize,
+    pub touches_avoided: usize,
 }
 
 /// RNG seed of candidate `i` (SplitMix64 of `seed` and `i`).
@@ -104,8 +116,16 @@ pub fn synthesize(
     let mut all: Vec<GraspResult> = Vec::new();
     let done = AtomicUsize::new(0);
     let mut start = 0;
-    while start < max && all.iter().filter(|g| g.metrics.valid).count() < num {
-        let end = (start + num).min(max);
+    let mut nvalid = 0;
+    while start < max && nvalid < num {
+        // first round: `num`; later rounds: what is missing, scaled by the yield so far
+        let size = if start == 0 {
+            num
+        } else {
+            let y = (nvalid as f64 / start as f64).max(0.2);
+            (((num - nvalid) as f64 / y) * 1.2).ceil() as usize
+        };
+        let end = (start + size.max(1)).min(max);
         let round: Vec<GraspResult> = (start..end)
             .into_par_iter()
             .map(|i| {
@@ -115,17 +135,28 @@ pub fn synthesize(
                 r
             })
             .collect();
+        nvalid += round.iter().filter(|g| g.metrics.valid).count();
         all.extend(round);
         start = end;
     }
     let tried = all.len();
+    let v = &m.config.validity;
+    let partial = req.is_partial(obj);
+    let mut rejections = Rejections::default();
+    for g in &all {
+        let q = &g.metrics;
+        rejections.penetration += (q.max_penetration_mm > v.max_penetration_mm) as usize;
+        rejections.too_few_fingers += (q.fingers_in_contact < v.min_fingers) as usize;
+        rejections.off_target += (partial && q.target_share < v.min_target_share) as usize;
+        rejections.touches_avoided += q.touches_avoided as usize;
+    }
     let mut valid: Vec<GraspResult> = all.iter().filter(|g| g.metrics.valid).cloned().collect();
-    let nvalid = valid.len();
     valid.sort_by(|a, b| a.energy.total_cmp(&b.energy).then(a.candidate.cmp(&b.candidate)));
     valid.truncate(num);
     Ok(Synthesis {
         grasps: valid,
         tried,
         valid: nvalid,
+        rejections,
     })
 }

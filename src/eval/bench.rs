@@ -1,0 +1,245 @@
+//! `dexgrasp bench`: synthesis on every object of a set, with per-object results written
+//! as soon as each object finishes (`DIR/objects/<k>.json`), so a killed run resumes
+//! without redoing finished objects. Then `summary.json`, `per_object.csv`, `report.md`.
+//!
+//! Figures (all from exact distances, see [`crate::metrics`]):
+//! - over returned grasps: median and mean of max penetration (either direction, mm),
+//!   share with ≥ 3 digits in contact, share with ≥ 80 % of contacts on the target part,
+//!   share with both, joints always within limits;
+//! - over all candidates tried: the share that passed the validity thresholds (yield);
+//! - speed: returned grasps / (grid build + optimization time), pooled over objects.
+use super::set::{SetEntry, read_set};
+use crate::config::Config;
+use crate::energy::EnergyModel;
+use crate::error::{Error, Result};
+use crate::hand::HandModel;
+use crate::object::{Object, parts};
+use crate::output::write_atomic;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::time::Instant;
+
+/// Per-object result.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ObjectResult {
+    pub index: usize,
+    pub name: String,
+    pub part: Option<String>,
+    pub kind: String,
+    pub grasps: usize,
+    pub tried: usize,
+    pub valid: usize,
+    pub time_s: f64,
+    /// Per returned grasp: max penetration (mm), digits in contact, target share.
+    pub max_penetration_mm: Vec<f64>,
+    pub fingers: Vec<usize>,
+    pub target_share: Vec<f64>,
+    pub joints_in_limits: bool,
+    pub error: Option<String>,
+}
+
+/// Pooled summary.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Summary {
+    pub set: String,
+    pub objects: usize,
+    pub objects_failed: usize,
+    pub grasps: usize,
+    pub candidates_tried: usize,
+    pub candidate_yield: f64,
+    pub penetration_mm_median: f64,
+    pub penetration_mm_mean: f64,
+    pub share_3_fingers: f64,
+    pub share_target_80: f64,
+    pub share_3_fingers_and_target_80: f64,
+    pub joints_always_in_limits: bool,
+    pub grasps_per_second: f64,
+    pub num_per_object: usize,
+    pub seed: u64,
+    pub config: Config,
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+}
+
+fn run_one(e: &SetEntry, index: usize, num: usize, seed: u64, cfg: &Config, hand: &HandModel) -> ObjectResult {
+    let t0 = Instant::now();
+    let res = (|| -> Result<ObjectResult> {
+        let obj = Object::load(&e.path, 1.0)?;
+        let part: Vec<String> = e.part.iter().cloned().collect();
+        let req = parts::resolve(&obj, &part, &[], None)?;
+        let model = EnergyModel::new(hand.clone(), &obj, &req, cfg.clone())?;
+        let mut syn = crate::optim::synthesize(&model, &obj, &req, num, seed, 0, &|_, _| {})?;
+        let time_s = t0.elapsed().as_secs_f64();
+        if let Some(gt) = &e.gt {
+            // metrics against the ground-truth mesh
+            let gobj = Object::load(gt, 1.0)?;
+            let greq = parts::resolve(&gobj, &part, &[], None)?;
+            let m = cfg.energy.grid_margin;
+            let grid = crate::object::grid::Grid::build(
+                gobj.bbox.0.add_scalar(-m),
+                gobj.bbox.1.add_scalar(m),
+                crate::energy::grid_spacing(&gobj, cfg),
+                |p| gobj.sdf(p),
+            );
+            let ctx = crate::metrics::MetricContext::new(hand, &gobj);
+            for g in &mut syn.grasps {
+                let fk = hand.fk(&g.pose);
+                let (qm, c) = crate::metrics::quick_metrics(hand, &fk, &g.pose.joints, &gobj, &grid, &greq, &ctx, &cfg.validity);
+                g.metrics = qm;
+                g.contacts = c;
+            }
+        }
+        Ok(ObjectResult {
+            index,
+            name: e.name.clone(),
+            part: e.part.clone(),
+            kind: if obj.is_cloud() { "point_cloud".into() } else { "mesh".into() },
+            grasps: syn.grasps.len(),
+            tried: syn.tried,
+            valid: syn.valid,
+            time_s,
+            max_penetration_mm: syn.grasps.iter().map(|g| g.metrics.max_penetration_mm).collect(),
+            fingers: syn.grasps.iter().map(|g| g.metrics.fingers_in_contact).collect(),
+            target_share: syn.grasps.iter().map(|g| g.metrics.target_share).collect(),
+            joints_in_limits: syn.grasps.iter().all(|g| g.metrics.joints_in_limits),
+            error: None,
+        })
+    })();
+    res.unwrap_or_else(|err| ObjectResult {
+        index,
+        name: e.name.clone(),
+        part: e.part.clone(),
+        kind: String::new(),
+        grasps: 0,
+        tried: 0,
+        valid: 0,
+        time_s: t0.elapsed().as_secs_f64(),
+        max_penetration_mm: vec![],
+        fingers: vec![],
+        target_share: vec![],
+        joints_in_limits: true,
+        error: Some(err.to_string()),
+    })
+}
+
+/// Run (or resume) a bench; returns the summary. `progress(done, total, name)`.
+pub fn bench(
+    set: &Path,
+    out: &Path,
+    num: usize,
+    seed: u64,
+    cfg: &Config,
+    hand: &HandModel,
+    progress: &dyn Fn(usize, usize, &str),
+) -> Result<Summary> {
+    if num == 0 {
+        return Err(Error::Config("--num must be at least 1".into()));
+    }
+    let entries = read_set(set)?;
+    let dir = out.join("objects");
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let mut results = Vec::new();
+    for (k, e) in entries.iter().enumerate() {
+        let f = dir.join(format!("{k:04}.json"));
+        let cached = std::fs::read_to_string(&f)
+            .ok()
+            .and_then(|t| serde_json::from_str::<ObjectResult>(&t).ok())
+            .filter(|r| r.name == e.name && r.part == e.part);
+        let r = match cached {
+            Some(r) => r,
+            None => {
+                let r = run_one(e, k, num, seed, cfg, hand);
+                write_atomic(&f, serde_json::to_string_pretty(&r).unwrap_or_default().as_bytes())?;
+                r
+            }
+        };
+        progress(k + 1, entries.len(), &e.name);
+        results.push(r);
+    }
+    let mut pen: Vec<f64> = results.iter().flat_map(|r| r.max_penetration_mm.iter().copied()).collect();
+    let n = pen.len();
+    let nf = n.max(1) as f64;
+    let fingers: Vec<usize> = results.iter().flat_map(|r| r.fingers.iter().copied()).collect();
+    let share: Vec<f64> = results.iter().flat_map(|r| r.target_share.iter().copied()).collect();
+    let both = fingers.iter().zip(&share).filter(|(f, s)| **f >= 3 && **s >= 0.8).count();
+    let tried: usize = results.iter().map(|r| r.tried).sum();
+    let valid: usize = results.iter().map(|r| r.valid).sum();
+    let time: f64 = results.iter().map(|r| r.time_s).sum();
+    let summary = Summary {
+        set: set.display().to_string(),
+        objects: results.len(),
+        objects_failed: results.iter().filter(|r| r.error.is_some()).count(),
+        grasps: n,
+        candidates_tried: tried,
+        candidate_yield: valid as f64 / tried.max(1) as f64,
+        penetration_mm_mean: pen.iter().sum::<f64>() / nf,
+        penetration_mm_median: median(&mut pen),
+        share_3_fingers: fingers.iter().filter(|f| **f >= 3).count() as f64 / nf,
+        share_target_80: share.iter().filter(|s| **s >= 0.8).count() as f64 / nf,
+        share_3_fingers_and_target_80: both as f64 / nf,
+        joints_always_in_limits: results.iter().all(|r| r.joints_in_limits),
+        grasps_per_second: n as f64 / time.max(1e-9),
+        num_per_object: num,
+        seed,
+        config: cfg.clone(),
+    };
+    write_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&summary).unwrap_or_default().as_bytes(),
+    )?;
+    let mut csv = String::from(
+        "object,part,kind,grasps,tried,valid,time_s,penetration_mm_median,share_3_fingers,target_share_mean,error\n",
+    );
+    for r in &results {
+        let mut p = r.max_penetration_mm.clone();
+        let g = r.grasps.max(1) as f64;
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{}\n",
+            r.name,
+            r.part.clone().unwrap_or_else(|| "-".into()),
+            r.kind,
+            r.grasps,
+            r.tried,
+            r.valid,
+            r.time_s,
+            median(&mut p),
+            r.fingers.iter().filter(|f| **f >= 3).count() as f64 / g,
+            r.target_share.iter().sum::<f64>() / g,
+            r.error.clone().unwrap_or_default().replace(',', ";")
+        ));
+    }
+    write_atomic(&out.join("per_object.csv"), csv.as_bytes())?;
+    let s = &summary;
+    let md = format!(
+        "# dexgrasp bench: {}\n\n{} objects ({} failed), {} grasps ({} per object requested), seed {}.\n\n\
+         | figure | value |\n|---|---|\n\
+         | median max penetration (mm) | {:.2} |\n| mean max penetration (mm) | {:.2} |\n\
+         | grasps with ≥ 3 digits in contact | {:.1}% |\n| grasps with ≥ 80% contacts on target | {:.1}% |\n\
+         | both | {:.1}% |\n| joints always within limits | {} |\n| candidate yield (valid / tried) | {:.1}% ({} tried) |\n\
+         | grasps per second (grid + optimization) | {:.1} |\n",
+        s.set,
+        s.objects,
+        s.objects_failed,
+        s.grasps,
+        s.num_per_object,
+        s.seed,
+        s.penetration_mm_median,
+        s.penetration_mm_mean,
+        100.0 * s.share_3_fingers,
+        100.0 * s.share_target_80,
+        100.0 * s.share_3_fingers_and_target_80,
+        s.joints_always_in_limits,
+        100.0 * s.candidate_yield,
+        s.candidates_tried,
+        s.grasps_per_second
+    );
+    write_atomic(&out.join("report.md"), md.as_bytes())?;
+    Ok(summary)
+}
