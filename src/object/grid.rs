@@ -8,6 +8,11 @@
 use crate::math::{M3, V3};
 use rayon::prelude::*;
 
+/// Coarse stride of [`Grid::build_multi`].
+pub const COARSE: usize = 4;
+/// Distance (m) from every surface beyond which grid nodes are interpolated from the coarse pass.
+pub const BAND: f64 = 0.01;
+
 /// A scalar field on a regular grid (metres).
 #[derive(Debug, Clone)]
 pub struct Grid {
@@ -18,37 +23,79 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// Sample `f` at every node of the box `[lo, hi]` with the given spacing; rows in
-    /// parallel (deterministic: each node's value depends only on its position).
+    /// Sample `f` at every node of the box `[lo, hi]` with the given spacing (see
+    /// [`Grid::build_multi`]).
     pub fn build(lo: V3, hi: V3, spacing: f64, f: impl Fn(&V3) -> f64 + Sync) -> Grid {
-        let dims = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / spacing).ceil() as usize + 1).max(2));
-        let (nx, ny, nz) = (dims[0], dims[1], dims[2]);
-        let mut data = vec![0f32; nx * ny * nz];
-        data.par_chunks_mut(nx).enumerate().for_each(|(row, out)| {
-            let (j, k) = (row % ny, row / ny);
-            for (i, o) in out.iter_mut().enumerate() {
-                let p = lo + V3::new(i as f64, j as f64, k as f64) * spacing;
-                *o = f(&p) as f32;
-            }
-        });
-        Grid {
-            origin: lo,
-            spacing,
-            dims,
-            data,
-        }
+        let [g] = Self::build_multi(lo, hi, spacing, |p| [f(p)]);
+        g
     }
 
-    /// Sample a function returning `K` values per node into `K` grids (one pass).
+    /// Sample a function returning `K` distance values per node into `K` grids.
+    ///
+    /// Coarse to fine: `f` is first evaluated on every [`COARSE`]-th node; a fine node whose
+    /// coarse cell has all corner values (every channel) farther than
+    /// `diag + BAND` from zero (diag: the coarse cell diagonal) lies at least [`BAND`] from
+    /// every surface and is interpolated trilinearly from the coarse corners; every other
+    /// node is evaluated exactly. For a distance function the interpolation error there is
+    /// about `h_c² / (8 d)` (sub-millimetre). Rows run in parallel; each node's value depends
+    /// only on its position, so the result is deterministic.
     pub fn build_multi<const K: usize>(lo: V3, hi: V3, spacing: f64, f: impl Fn(&V3) -> [f64; K] + Sync) -> [Grid; K] {
         let dims = [0, 1, 2].map(|k| (((hi[k] - lo[k]) / spacing).ceil() as usize + 1).max(2));
         let (nx, ny, nz) = (dims[0], dims[1], dims[2]);
+        let cdims = dims.map(|d| (d - 1).div_ceil(COARSE) + 1);
+        let (cx, cy, cz) = (cdims[0], cdims[1], cdims[2]);
+        let ch = spacing * COARSE as f64;
+        let coarse: Vec<[f64; K]> = (0..cx * cy * cz)
+            .into_par_iter()
+            .map(|n| {
+                let (i, j, k) = (n % cx, (n / cx) % cy, n / (cx * cy));
+                f(&(lo + V3::new(i as f64, j as f64, k as f64) * ch))
+            })
+            .collect();
+        let thresh = ch * 3f64.sqrt() + BAND;
         let rows: Vec<Vec<[f64; K]>> = (0..ny * nz)
             .into_par_iter()
             .map(|row| {
                 let (j, k) = (row % ny, row / ny);
                 (0..nx)
-                    .map(|i| f(&(lo + V3::new(i as f64, j as f64, k as f64) * spacing)))
+                    .map(|i| {
+                        let idx = [i, j, k];
+                        let mut b = [0usize; 3];
+                        let mut u = [0f64; 3];
+                        for a in 0..3 {
+                            b[a] = (idx[a] / COARSE).min(cdims[a] - 2);
+                            u[a] = (idx[a] as f64 - (b[a] * COARSE) as f64) / COARSE as f64;
+                        }
+                        let corner = |di: usize, dj: usize, dk: usize| &coarse[(b[0] + di) + cx * ((b[1] + dj) + cy * (b[2] + dk))];
+                        let mut far = true;
+                        'c: for di in 0..2 {
+                            for dj in 0..2 {
+                                for dk in 0..2 {
+                                    if corner(di, dj, dk).iter().any(|v| v.abs() <= thresh) {
+                                        far = false;
+                                        break 'c;
+                                    }
+                                }
+                            }
+                        }
+                        if !far {
+                            return f(&(lo + V3::new(i as f64, j as f64, k as f64) * spacing));
+                        }
+                        let mut out = [0.0; K];
+                        for di in 0..2 {
+                            for dj in 0..2 {
+                                for dk in 0..2 {
+                                    let w = (if di == 0 { 1.0 - u[0] } else { u[0] })
+                                        * (if dj == 0 { 1.0 - u[1] } else { u[1] })
+                                        * (if dk == 0 { 1.0 - u[2] } else { u[2] });
+                                    for (o, v) in out.iter_mut().zip(corner(di, dj, dk)) {
+                                        *o += w * v;
+                                    }
+                                }
+                            }
+                        }
+                        out
+                    })
                     .collect()
             })
             .collect();
