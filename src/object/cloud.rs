@@ -1,9 +1,10 @@
 //! Point-cloud distance: nearest sample with an estimated, consistently oriented normal.
 //!
-//! Normals: PCA of the 16 nearest neighbours (smallest-eigenvalue direction). Orientation:
-//! first away from the cloud centroid, then propagated over the 16-NN graph from the point
-//! farthest from the centroid (breadth first, in index order; flipping a normal when its
-//! dot product with the neighbour it was reached from is negative). Supplied normals are kept.
+//! Normals: PCA of the 12 nearest neighbours (smallest-eigenvalue direction). Orientation
+//! (after Hoppe et al. 1992): the point farthest from the centroid points away from it; the
+//! orientation then propagates along a minimum spanning tree of the 12-NN graph whose edge
+//! cost favours neighbours with parallel normals lying in each other's tangent plane (so it
+//! goes around the rim of a thin wall rather than through it). Supplied normals are kept.
 //!
 //! Signed distance to the nearest sample `q` with normal `n`:
 //! `d(p) = sign((p − q)·n) · |p − q|`, gradient `sign · (p − q)/|p − q|`.
@@ -13,12 +14,11 @@
 //! space, so penetration through the unseen side is not detected.
 use super::kdtree::KdTree;
 use crate::math::V3;
-use std::collections::VecDeque;
 
 /// Estimate oriented normals (see module docs).
 pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     let n = pts.len();
-    let k = 16.min(n);
+    let k = 12.min(n);
     let centroid = pts.iter().sum::<V3>() / n.max(1) as f64;
     let mut nbrs = Vec::with_capacity(n);
     let mut normals = Vec::with_capacity(n);
@@ -32,40 +32,77 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
         }
         let eig = nalgebra::SymmetricEigen::new(cov);
         let i = eig.eigenvalues.imin();
-        let mut nv: V3 = eig.eigenvectors.column(i).into_owned();
-        if nv.dot(&(p - centroid)) < 0.0 {
-            nv = -nv;
-        }
+        let nv: V3 = eig.eigenvectors.column(i).into_owned();
         normals.push(nv);
-        nbrs.push(nb.iter().map(|e| e.0).collect::<Vec<_>>());
+        nbrs.push(nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect::<Vec<_>>());
     }
     if n == 0 {
         return normals;
     }
+    // Prim's minimum spanning tree over the kNN graph; an edge costs
+    // 1 − |nᵢ·nⱼ| + |(pⱼ − pᵢ)·nᵢ| / |pⱼ − pᵢ|, so the orientation travels along the surface
+    // (similar normals, neighbours in the tangent plane) before it crosses a thin wall.
+    let raw = normals.clone();
+    let cost = |i: usize, j: usize| -> f64 {
+        let d = pts[j] - pts[i];
+        let l = d.norm().max(1e-12);
+        1.0 - raw[i].dot(&raw[j]).abs() + (d.dot(&raw[i]) / l).abs()
+    };
     let start = (0..n)
         .max_by(|&a, &b| (pts[a] - centroid).norm_squared().total_cmp(&(pts[b] - centroid).norm_squared()))
         .unwrap_or(0);
-    let mut seen = vec![false; n];
-    let mut queue = VecDeque::new();
+    let mut done = vec![false; n];
+    let mut heap = std::collections::BinaryHeap::new();
+    let mut flip = vec![false; n];
     for s in std::iter::once(start).chain(0..n) {
-        if seen[s] {
+        if done[s] {
             continue;
         }
-        seen[s] = true;
-        queue.push_back(s);
-        while let Some(i) = queue.pop_front() {
-            for &j in &nbrs[i] {
-                if !seen[j] {
-                    seen[j] = true;
-                    if normals[j].dot(&normals[i]) < 0.0 {
-                        normals[j] = -normals[j];
-                    }
-                    queue.push_back(j);
+        // a new component: orient its seed away from the centroid
+        if normals[s].dot(&(pts[s] - centroid)) < 0.0 {
+            flip[s] = true;
+        }
+        done[s] = true;
+        let ns = if flip[s] { -normals[s] } else { normals[s] };
+        normals[s] = ns;
+        for &j in &nbrs[s] {
+            heap.push(Edge(cost(s, j), s, j));
+        }
+        while let Some(Edge(_, from, to)) = heap.pop() {
+            if done[to] {
+                continue;
+            }
+            done[to] = true;
+            if normals[to].dot(&normals[from]) < 0.0 {
+                normals[to] = -normals[to];
+            }
+            for &j in &nbrs[to] {
+                if !done[j] {
+                    heap.push(Edge(cost(to, j), to, j));
                 }
             }
         }
     }
     normals
+}
+
+/// Min-heap edge (cost, from, to); ties broken by indices for determinism.
+struct Edge(f64, usize, usize);
+impl PartialEq for Edge {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == std::cmp::Ordering::Equal
+    }
+}
+impl Eq for Edge {}
+impl PartialOrd for Edge {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Edge {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1)).then(o.2.cmp(&self.2))
+    }
 }
 
 /// A labelled point cloud with a kd-tree and oriented normals.

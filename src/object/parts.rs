@@ -186,7 +186,11 @@ fn read_prompt(obj: &Object, prompt: &str) -> Result<(Vec<String>, Vec<String>, 
     }
     let has = |l: &[&str]| words.iter().any(|w| l.contains(&w.as_str()));
     let is_use = has(USE);
-    let is_handover = has(HANDOVER);
+    // "hand it over", "hand me …"
+    let hand_phrase = words.iter().enumerate().any(|(i, w)| {
+        w == "hand" && words[i + 1..(i + 3).min(words.len())].iter().any(|x| x == "me" || x == "over")
+    });
+    let is_handover = has(HANDOVER) || hand_phrase;
     let grip = ["handle", "grip", "body"]
         .iter()
         .find(|g| obj.parts.iter().any(|p| p == *g))

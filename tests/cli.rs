@@ -1,0 +1,208 @@
+//! The `dexgrasp` binary end to end: main job, bad input, determinism.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("dexgrasp_cli_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+/// Run and expect failure with a message; no output file left behind, no panic.
+fn expect_error(args: &[&str], out: &Path, needle: &str) {
+    let o = bin().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "args {args:?}: stderr {err}");
+    assert!(err.contains(needle), "args {args:?}: expected '{needle}' in: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert!(!out.exists(), "output file left behind for {args:?}");
+    // no temp files either
+    if let Some(dir) = out.parent() {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let n = e.unwrap().file_name().to_string_lossy().to_string();
+            assert!(!n.contains(".tmp"), "temp file {n} left behind");
+        }
+    }
+}
+
+fn strip_timing(json: &str) -> String {
+    let mut v: serde_json::Value = serde_json::from_str(json).unwrap();
+    v.as_object_mut().unwrap().remove("timing");
+    v.to_string()
+}
+
+#[test]
+fn demo_grasp_writes_valid_output_and_meshes() {
+    let d = tmp("demo");
+    let out = d.join("g.json");
+    let meshes = d.join("m");
+    let o = bin()
+        .args(["grasp", "--num", "6", "--seed", "3", "--out"])
+        .arg(&out)
+        .arg("--export-meshes")
+        .arg(&meshes)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["schema"], "dexgrasp.grasps/1");
+    let g = v["grasps"].as_array().unwrap();
+    assert_eq!(g.len(), 6);
+    assert_eq!(v["request"]["target"][0], "handle");
+    for (i, x) in g.iter().enumerate() {
+        assert_eq!(x["mano"]["hand_pose"].as_array().unwrap().len(), 45);
+        assert!(x["metrics"]["valid"].as_bool().unwrap());
+        assert!(x["metrics"]["fingers_in_contact"].as_u64().unwrap() >= 3);
+        assert!(x["metrics"]["max_penetration_mm"].as_f64().unwrap() <= 5.0);
+        assert!(meshes.join(format!("grasp_{i:03}.ply")).exists());
+        // energies sorted best first
+        if i > 0 {
+            assert!(g[i - 1]["energy"].as_f64().unwrap() <= x["energy"].as_f64().unwrap());
+        }
+    }
+    let ply = std::fs::read_to_string(meshes.join("grasp_000.ply")).unwrap();
+    assert!(ply.starts_with("ply\nformat ascii 1.0"));
+}
+
+#[test]
+fn same_seed_same_output_whatever_the_thread_count() {
+    let d = tmp("det");
+    let mut outs = Vec::new();
+    for (k, threads) in ["1", "2", "2"].iter().enumerate() {
+        let out = d.join(format!("g{k}.json"));
+        let o = bin()
+            .args(["--threads", threads, "grasp", "--num", "4", "--seed", "11", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        outs.push(strip_timing(&std::fs::read_to_string(&out).unwrap()));
+    }
+    assert_eq!(outs[0], outs[1], "1 vs 2 threads");
+    assert_eq!(outs[1], outs[2], "repeat");
+    // a different seed gives a different result
+    let out = d.join("other.json");
+    let o = bin().args(["grasp", "--num", "4", "--seed", "12", "--out"]).arg(&out).output().unwrap();
+    assert!(o.status.success());
+    assert_ne!(strip_timing(&std::fs::read_to_string(&out).unwrap()), outs[0]);
+}
+
+#[test]
+fn bad_inputs_fail_cleanly() {
+    let d = tmp("bad");
+    let out = d.join("g.json");
+    let o = out.to_str().unwrap();
+    // unreadable
+    expect_error(&["grasp", "/nonexistent/x.obj", "--out", o], &out, "cannot access");
+    // malformed OBJ
+    let bad = d.join("bad.obj");
+    std::fs::write(&bad, "v 0 0 zero\nf 1 2 3\n").unwrap();
+    expect_error(&["grasp", bad.to_str().unwrap(), "--out", o], &out, "malformed OBJ");
+    // NaN coordinates
+    let nan = d.join("nan.obj");
+    std::fs::write(&nan, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 NaN\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n").unwrap();
+    expect_error(&["grasp", nan.to_str().unwrap(), "--out", o], &out, "NaN");
+    // millimetres
+    let mm = d.join("mm.obj");
+    std::fs::write(&mm, "v 0 0 0\nv 80 0 0\nv 0 80 0\nv 0 0 80\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n").unwrap();
+    expect_error(&["grasp", mm.to_str().unwrap(), "--out", o], &out, "--scale 0.001");
+    // empty cloud
+    let empty = d.join("empty.ply");
+    std::fs::write(&empty, "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n").unwrap();
+    expect_error(&["grasp", empty.to_str().unwrap(), "--out", o], &out, "empty");
+    // unsupported extension
+    let txt = d.join("x.txt");
+    std::fs::write(&txt, "hello").unwrap();
+    expect_error(&["grasp", txt.to_str().unwrap(), "--out", o], &out, "unsupported");
+    // unknown part lists the known ones
+    let mug = repo("objects/procedural/mug_00");
+    expect_error(&["grasp", mug.to_str().unwrap(), "--part", "spout", "--out", o], &out, "body, handle");
+    // zero grasps
+    expect_error(&["grasp", "--num", "0", "--out", o], &out, "at least 1");
+    // ambiguous prompt
+    expect_error(
+        &["grasp", mug.to_str().unwrap(), "--prompt", "grasp the handle and the body", "--out", o],
+        &out,
+        "several parts",
+    );
+    // prompt naming a part the object lacks
+    expect_error(&["grasp", mug.to_str().unwrap(), "--prompt", "hold it by the blade", "--out", o], &out, "no part 'blade'");
+    // bad config
+    let cfg = d.join("c.json");
+    std::fs::write(&cfg, "{\"weights\": {\"nope\": 1}}").unwrap();
+    expect_error(&["grasp", "--config", cfg.to_str().unwrap(), "--out", o], &out, "malformed config");
+}
+
+#[test]
+fn scale_flag_accepts_millimetre_meshes() {
+    let d = tmp("scale");
+    let mm = d.join("box.obj");
+    // an 80 mm tetrahedron-ish box in millimetres
+    std::fs::write(
+        &mm,
+        "v -30 -30 -30\nv 30 -30 -30\nv 30 30 -30\nv -30 30 -30\nv -30 -30 30\nv 30 -30 30\nv 30 30 30\nv -30 30 30\n\
+         f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n",
+    )
+    .unwrap();
+    let o = bin().args(["objects", "info", mm.to_str().unwrap(), "--scale", "0.001"]).output().unwrap();
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success());
+    assert!(s.contains("60.0 x 60.0 x 60.0 mm"), "{s}");
+    assert!(s.contains("watertight: yes"));
+}
+
+#[test]
+fn non_watertight_mesh_warns_and_still_works() {
+    let d = tmp("open");
+    // a box with one face missing
+    let f = d.join("open.obj");
+    std::fs::write(
+        &f,
+        "v -0.03 -0.03 -0.03\nv 0.03 -0.03 -0.03\nv 0.03 0.03 -0.03\nv -0.03 0.03 -0.03\nv -0.03 -0.03 0.03\nv 0.03 -0.03 0.03\nv 0.03 0.03 0.03\nv -0.03 0.03 0.03\n\
+         f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\n",
+    )
+    .unwrap();
+    let o = bin().args(["objects", "info", f.to_str().unwrap()]).output().unwrap();
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success());
+    assert!(s.contains("watertight: no") && s.contains("warning"), "{s}");
+}
+
+#[test]
+fn labelled_point_cloud_grasp() {
+    let d = tmp("cloud");
+    let out = d.join("g.json");
+    let cloud = repo("objects/clouds/mug_04.ply");
+    let o = bin()
+        .args(["grasp", cloud.to_str().unwrap(), "--prompt", "grasp the mug by its handle", "--num", "4", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["object"]["kind"], "point_cloud");
+    assert_eq!(v["request"]["target"][0], "handle");
+    assert!(!v["grasps"].as_array().unwrap().is_empty());
+    // a one-view partial cloud does not crash
+    let out2 = d.join("g2.json");
+    let view = repo("objects/clouds/mug_04_view.ply");
+    let o = bin().args(["grasp", view.to_str().unwrap(), "--num", "2", "--out"]).arg(&out2).output().unwrap();
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
+}
+
+#[test]
+fn objects_info_lists_parts() {
+    let o = bin().args(["objects", "info"]).arg(repo("objects/ycb/032_knife.stl")).output().unwrap();
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success());
+    assert!(s.contains("handle") && s.contains("blade"), "{s}");
+}

@@ -1,0 +1,122 @@
+//! Library-level checks: prompts, objects, MANO export, procedural library, distances.
+use dexgrasp::hand::{HandModel, HandPose};
+use dexgrasp::math::{M3, V3, exp_so3};
+use dexgrasp::object::parts::resolve;
+use dexgrasp::object::{Object, procedural};
+use std::path::Path;
+
+fn repo(p: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+#[test]
+fn prompts_map_to_parts() {
+    let mug = Object::load(&repo("objects/procedural/mug_00"), 1.0).unwrap();
+    let knife = Object::load(&repo("objects/procedural/knife_00"), 1.0).unwrap();
+    let hammer = Object::load(&repo("objects/procedural/hammer_00"), 1.0).unwrap();
+    let r = resolve(&knife, &[], &[], Some("grasp the knife by its handle")).unwrap();
+    assert_eq!(r.target, ["handle"]);
+    let r = resolve(&knife, &[], &[], Some("hold the knife by the handle, not the blade")).unwrap();
+    assert_eq!((r.target.as_slice(), r.avoid.as_slice()), (&["handle".to_string()][..], &["blade".to_string()][..]));
+    let r = resolve(&mug, &[], &[], Some("hand me the mug")).unwrap();
+    assert!(r.target.is_empty());
+    assert_eq!(r.avoid, ["handle"]);
+    let r = resolve(&hammer, &[], &[], Some("use the hammer")).unwrap();
+    assert_eq!(r.target, ["handle"]);
+    let r = resolve(&mug, &[], &[], Some("pick up the mug")).unwrap();
+    assert!(r.target.is_empty() && r.avoid.is_empty());
+    let r = resolve(&knife, &[], &[], Some("grab it by the grip")).unwrap();
+    assert_eq!(r.target, ["handle"], "synonym");
+    assert!(resolve(&knife, &[], &[], Some("grasp the handle or the blade")).is_err());
+    assert!(resolve(&knife, &[], &[], Some("use it and hand it over")).is_err());
+    assert!(resolve(&mug, &[], &[], Some("hold the blade")).is_err());
+    assert!(resolve(&mug, &["handle".into()], &["handle".into()], None).is_err());
+    let e = resolve(&mug, &["spout".into()], &[], None).unwrap_err().to_string();
+    assert!(e.contains("body, handle"), "{e}");
+}
+
+#[test]
+fn mano_export_is_consistent() {
+    let hand = HandModel::default_hand();
+    let mut pose = HandPose {
+        translation: V3::new(0.1, -0.2, 0.05),
+        rotation: exp_so3(&V3::new(0.3, -0.5, 1.1)),
+        joints: hand.open_pose(),
+    };
+    let p = hand.mano_params(&pose);
+    assert_eq!(p.hand_pose.len(), 45);
+    assert!((exp_so3(&V3::new(p.global_orient[0], p.global_orient[1], p.global_orient[2])) - pose.rotation).norm() < 1e-9);
+    // every joint's axis-angle reproduces its local rotation
+    for j in 1..16 {
+        let w = V3::new(p.hand_pose[3 * (j - 1)], p.hand_pose[3 * (j - 1) + 1], p.hand_pose[3 * (j - 1) + 2]);
+        assert!((exp_so3(&w) - hand.joint_local_rotation(j, &pose.joints)).norm() < 1e-9, "joint {j}");
+    }
+    // the flat hand exports zero pose
+    pose.joints = vec![0.0; hand.ndof()];
+    pose.rotation = M3::identity();
+    assert!(hand.mano_params(&pose).hand_pose.iter().all(|x| x.abs() < 1e-12));
+}
+
+#[test]
+fn part_folder_signed_distance_is_exact_on_a_cylinder() {
+    // procedural flashlight body: cylinder radius r along x
+    let o = Object::load(&repo("objects/procedural/flashlight_00"), 1.0).unwrap();
+    assert!(o.watertight);
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("objects/procedural/flashlight_00/meta.json")).unwrap()).unwrap();
+    let r = meta["params_m"]["body_radius"].as_f64().unwrap();
+    // a 40-gon prism: find a vertex direction from the mesh itself, then check distances
+    // outside along it (to the edge line at radius r) and at the axis (to a face, r cos(π/40))
+    let ri = r * (std::f64::consts::PI / 40.0).cos();
+    let p_axis = V3::new(0.05, 0.0, 0.0);
+    let d_axis = o.sdf(&p_axis);
+    assert!((d_axis + ri).abs() < 1e-6, "{d_axis} vs {}", -ri);
+    let c = o.closest(&V3::new(0.05, 0.0, r + 0.01));
+    assert_eq!(o.parts[c.part], "body");
+    let dir = (c.point - p_axis).normalize();
+    let d_out = o.sdf(&(p_axis + dir * (r + 0.01)));
+    assert!(d_out > 0.0099 && d_out < 0.0101, "{d_out}");
+}
+
+#[test]
+fn demo_object_equals_library_mug() {
+    let demo = procedural::demo_object().unwrap();
+    let lib = Object::load(&repo("objects/procedural/mug_00"), 1.0).unwrap();
+    assert_eq!(demo.parts, lib.parts);
+    for p in [V3::new(0.06, 0.0, 0.05), V3::new(0.0, 0.0, 0.05), V3::new(0.08, 0.01, 0.04)] {
+        assert!((demo.sdf(&p) - lib.sdf(&p)).abs() < 1e-5);
+    }
+}
+
+#[test]
+fn procedural_generation_is_seeded() {
+    let d = std::env::temp_dir().join(format!("dexgrasp_gen_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    procedural::generate_library(&d, 1, 7).unwrap();
+    for cat in procedural::CATEGORIES {
+        for part in std::fs::read_dir(d.join(format!("{cat}_00"))).unwrap() {
+            let p = part.unwrap().path();
+            let committed = repo("objects/procedural").join(format!("{cat}_00")).join(p.file_name().unwrap());
+            assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(&committed).unwrap(), "{}", p.display());
+        }
+    }
+}
+
+#[test]
+fn cloud_normals_are_consistently_outward() {
+    let o = Object::load(&repo("objects/clouds/mug_04.ply"), 1.0).unwrap();
+    assert!(o.is_cloud());
+    assert_eq!(o.parts, ["body", "handle"]);
+    let mesh = Object::load(&repo("objects/procedural/mug_04"), 1.0).unwrap();
+    // estimated normals agree with the mesh normal at most points
+    let agree = o
+        .samples
+        .iter()
+        .step_by(20)
+        .filter(|s| mesh.closest(&s.0).normal.dot(&s.1) > 0.5 || mesh.closest(&(s.0 + s.1 * 0.002)).distance > 0.0)
+        .count();
+    let total = o.samples.iter().step_by(20).count();
+    assert!(agree as f64 > 0.9 * total as f64, "{agree}/{total}");
+    // cloud sdf sign outside/inside the body wall
+    assert!(o.sdf(&V3::new(0.0, 0.0, -0.01)) > 0.0);
+}
