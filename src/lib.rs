@@ -22,15 +22,15 @@
 //! - [`energy`]: one file per energy term, each with value and exact gradient.
 //! - [`optim`]: initialization, annealing, quasi-Newton polish, the batch driver.
 //! - [`output`]: the versioned `grasps.json` schema.
-pub mod error;
-pub mod math;
-pub mod hand;
-pub mod object;
+pub mod config;
 pub mod energy;
+pub mod error;
+pub mod eval;
+pub mod hand;
+pub mod math;
+pub mod metrics;
+pub mod object;
 pub mod optim;
 pub mod output;
-pub mod metrics;
-pub mod config;
-pub mod eval;
 
 pub use error::{Error, Result};

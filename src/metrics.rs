@@ -1,7 +1,7 @@
 //! Quick per-grasp metrics from exact distances (not the grids): penetration both ways,
 //! contacts per link, digits in contact, share of contacts on the target part.
 use crate::config::ValidityParams;
-use crate::hand::{Fk, Finger, HandModel};
+use crate::hand::{Finger, Fk, HandModel};
 use crate::math::V3;
 use crate::object::Object;
 use crate::object::grid::Grid;
@@ -125,7 +125,11 @@ pub fn quick_metrics(
             obj_in = obj_in.max(-d);
         }
     }
-    let mut digits: Vec<Finger> = contacts.iter().map(|c| c.finger).filter(|f| *f != Finger::Palm).collect();
+    let mut digits: Vec<Finger> = contacts
+        .iter()
+        .map(|c| c.finger)
+        .filter(|f| *f != Finger::Palm)
+        .collect();
     digits.sort_by_key(|f| *f as u8);
     digits.dedup();
     let on_target = contacts
@@ -135,8 +139,16 @@ pub fn quick_metrics(
     let touches_avoided = contacts
         .iter()
         .any(|c| obj.part_index(&c.part).map(|i| amask[i]).unwrap_or(false));
-    let target_share = if contacts.is_empty() { 0.0 } else { on_target as f64 / contacts.len() as f64 };
-    let joints_in_limits = hand.dofs.iter().zip(theta).all(|(d, t)| *t >= d.lo - 1e-12 && *t <= d.hi + 1e-12);
+    let target_share = if contacts.is_empty() {
+        0.0
+    } else {
+        on_target as f64 / contacts.len() as f64
+    };
+    let joints_in_limits = hand
+        .dofs
+        .iter()
+        .zip(theta)
+        .all(|(d, t)| *t >= d.lo - 1e-12 && *t <= d.hi + 1e-12);
     let max_pen = hand_in.max(obj_in) * 1e3;
     let partial = tmask.iter().any(|t| !t);
     let valid = max_pen <= v.max_penetration_mm

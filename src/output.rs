@@ -158,7 +158,11 @@ pub fn grasp_file(
         object: ObjectRecord {
             name: obj.name.clone(),
             source: obj.source.display().to_string(),
-            kind: if obj.is_cloud() { "point_cloud".into() } else { "mesh".into() },
+            kind: if obj.is_cloud() {
+                "point_cloud".into()
+            } else {
+                "mesh".into()
+            },
             parts: obj.parts.clone(),
             watertight: obj.watertight,
             bbox_min: arr(&obj.bbox.0),
@@ -191,11 +195,19 @@ impl GraspRecord {
     pub fn pose(&self, hand: &HandModel) -> crate::hand::HandPose {
         let r = self.wrist.rotation;
         crate::hand::HandPose {
-            translation: crate::math::V3::new(self.wrist.translation[0], self.wrist.translation[1], self.wrist.translation[2]),
+            translation: crate::math::V3::new(
+                self.wrist.translation[0],
+                self.wrist.translation[1],
+                self.wrist.translation[2],
+            ),
             rotation: crate::math::M3::new(
                 r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
             ),
-            joints: hand.dofs.iter().map(|d| self.joints.get(&d.name).copied().unwrap_or(d.open)).collect(),
+            joints: hand
+                .dofs
+                .iter()
+                .map(|d| self.joints.get(&d.name).copied().unwrap_or(d.open))
+                .collect(),
         }
     }
 }

@@ -91,7 +91,11 @@ fn same_seed_same_output_whatever_the_thread_count() {
     assert_eq!(outs[1], outs[2], "repeat");
     // a different seed gives a different result
     let out = d.join("other.json");
-    let o = bin().args(["grasp", "--num", "4", "--seed", "12", "--out"]).arg(&out).output().unwrap();
+    let o = bin()
+        .args(["grasp", "--num", "4", "--seed", "12", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(o.status.success());
     assert_ne!(strip_timing(&std::fs::read_to_string(&out).unwrap()), outs[0]);
 }
@@ -109,15 +113,27 @@ fn bad_inputs_fail_cleanly() {
     expect_error(&["grasp", bad.to_str().unwrap(), "--out", o], &out, "malformed OBJ");
     // NaN coordinates
     let nan = d.join("nan.obj");
-    std::fs::write(&nan, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 NaN\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n").unwrap();
+    std::fs::write(
+        &nan,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 NaN\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n",
+    )
+    .unwrap();
     expect_error(&["grasp", nan.to_str().unwrap(), "--out", o], &out, "NaN");
     // millimetres
     let mm = d.join("mm.obj");
-    std::fs::write(&mm, "v 0 0 0\nv 80 0 0\nv 0 80 0\nv 0 0 80\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n").unwrap();
+    std::fs::write(
+        &mm,
+        "v 0 0 0\nv 80 0 0\nv 0 80 0\nv 0 0 80\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+    )
+    .unwrap();
     expect_error(&["grasp", mm.to_str().unwrap(), "--out", o], &out, "--scale 0.001");
     // empty cloud
     let empty = d.join("empty.ply");
-    std::fs::write(&empty, "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n").unwrap();
+    std::fs::write(
+        &empty,
+        "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+    )
+    .unwrap();
     expect_error(&["grasp", empty.to_str().unwrap(), "--out", o], &out, "empty");
     // unsupported extension
     let txt = d.join("x.txt");
@@ -125,21 +141,47 @@ fn bad_inputs_fail_cleanly() {
     expect_error(&["grasp", txt.to_str().unwrap(), "--out", o], &out, "unsupported");
     // unknown part lists the known ones
     let mug = repo("objects/procedural/mug_00");
-    expect_error(&["grasp", mug.to_str().unwrap(), "--part", "spout", "--out", o], &out, "body, handle");
+    expect_error(
+        &["grasp", mug.to_str().unwrap(), "--part", "spout", "--out", o],
+        &out,
+        "body, handle",
+    );
     // zero grasps
     expect_error(&["grasp", "--num", "0", "--out", o], &out, "at least 1");
     // ambiguous prompt
     expect_error(
-        &["grasp", mug.to_str().unwrap(), "--prompt", "grasp the handle and the body", "--out", o],
+        &[
+            "grasp",
+            mug.to_str().unwrap(),
+            "--prompt",
+            "grasp the handle and the body",
+            "--out",
+            o,
+        ],
         &out,
         "several parts",
     );
     // prompt naming a part the object lacks
-    expect_error(&["grasp", mug.to_str().unwrap(), "--prompt", "hold it by the blade", "--out", o], &out, "no part 'blade'");
+    expect_error(
+        &[
+            "grasp",
+            mug.to_str().unwrap(),
+            "--prompt",
+            "hold it by the blade",
+            "--out",
+            o,
+        ],
+        &out,
+        "no part 'blade'",
+    );
     // bad config
     let cfg = d.join("c.json");
     std::fs::write(&cfg, "{\"weights\": {\"nope\": 1}}").unwrap();
-    expect_error(&["grasp", "--config", cfg.to_str().unwrap(), "--out", o], &out, "malformed config");
+    expect_error(
+        &["grasp", "--config", cfg.to_str().unwrap(), "--out", o],
+        &out,
+        "malformed config",
+    );
 }
 
 #[test]
@@ -153,7 +195,10 @@ fn scale_flag_accepts_millimetre_meshes() {
          f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n",
     )
     .unwrap();
-    let o = bin().args(["objects", "info", mm.to_str().unwrap(), "--scale", "0.001"]).output().unwrap();
+    let o = bin()
+        .args(["objects", "info", mm.to_str().unwrap(), "--scale", "0.001"])
+        .output()
+        .unwrap();
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success());
     assert!(s.contains("60.0 x 60.0 x 60.0 mm"), "{s}");
@@ -183,7 +228,15 @@ fn labelled_point_cloud_grasp() {
     let out = d.join("g.json");
     let cloud = repo("objects/clouds/mug_04.ply");
     let o = bin()
-        .args(["grasp", cloud.to_str().unwrap(), "--prompt", "grasp the mug by its handle", "--num", "4", "--out"])
+        .args([
+            "grasp",
+            cloud.to_str().unwrap(),
+            "--prompt",
+            "grasp the mug by its handle",
+            "--num",
+            "4",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
@@ -195,13 +248,21 @@ fn labelled_point_cloud_grasp() {
     // a one-view partial cloud does not crash
     let out2 = d.join("g2.json");
     let view = repo("objects/clouds/mug_04_view.ply");
-    let o = bin().args(["grasp", view.to_str().unwrap(), "--num", "2", "--out"]).arg(&out2).output().unwrap();
+    let o = bin()
+        .args(["grasp", view.to_str().unwrap(), "--num", "2", "--out"])
+        .arg(&out2)
+        .output()
+        .unwrap();
     assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
 }
 
 #[test]
 fn objects_info_lists_parts() {
-    let o = bin().args(["objects", "info"]).arg(repo("objects/ycb/032_knife.stl")).output().unwrap();
+    let o = bin()
+        .args(["objects", "info"])
+        .arg(repo("objects/ycb/032_knife.stl"))
+        .output()
+        .unwrap();
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success());
     assert!(s.contains("handle") && s.contains("blade"), "{s}");

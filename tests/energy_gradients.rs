@@ -61,16 +61,16 @@ fn check_term(set: fn(&mut Weights), pick: fn(&Terms) -> f64, seed: u64) -> usiz
         let r_ref: M3 = pose.rotation;
         let mut q = pose.to_params();
         // a non-zero rotation parameter exercises the left Jacobian
-        for k in 3..6 {
-            q[k] = rng.random_range(-0.3..0.3);
+        for x in &mut q[3..6] {
+            *x = rng.random_range(-0.3..0.3);
         }
         // keep joints off the exact bounds (a kink), push some beyond them
         for (k, d) in m.hand.dofs.iter().enumerate() {
             q[6 + k] = q[6 + k].clamp(d.lo + 1e-3, d.hi - 1e-3);
         }
-        for k in 6..q.len() {
+        for x in &mut q[6..] {
             if rng.random::<f64>() < 0.2 {
-                q[k] += rng.random_range(-0.3..0.3);
+                *x += rng.random_range(-0.3..0.3);
             }
         }
         let mut g = vec![0.0; q.len()];
@@ -95,10 +95,13 @@ fn check_term(set: fn(&mut Weights), pick: fn(&Terms) -> f64, seed: u64) -> usiz
                 let fd = (ep - em) / (2.0 * h);
                 let tol = 1e-4 * fd.abs().max(g[i].abs()) + 1e-5 + 1e-15 * e0.abs() / h;
                 last = (fd, h);
-                if std::env::var("DEBUG_FD").is_ok() && (fd - g[i]).abs() > tol { eprintln!("i {i} h {h} fd {fd} an {} e0 {e0}", g[i]); }
                 (fd - g[i]).abs() <= tol
             });
-            assert!(ok, "param {i}: finite difference {} (h {}) vs analytic {}", last.0, last.1, g[i]);
+            assert!(
+                ok,
+                "param {i}: finite difference {} (h {}) vs analytic {}",
+                last.0, last.1, g[i]
+            );
         }
     }
     active

@@ -17,7 +17,10 @@ fn prompts_map_to_parts() {
     let r = resolve(&knife, &[], &[], Some("grasp the knife by its handle")).unwrap();
     assert_eq!(r.target, ["handle"]);
     let r = resolve(&knife, &[], &[], Some("hold the knife by the handle, not the blade")).unwrap();
-    assert_eq!((r.target.as_slice(), r.avoid.as_slice()), (&["handle".to_string()][..], &["blade".to_string()][..]));
+    assert_eq!(
+        (r.target.as_slice(), r.avoid.as_slice()),
+        (&["handle".to_string()][..], &["blade".to_string()][..])
+    );
     let r = resolve(&mug, &[], &[], Some("hand me the mug")).unwrap();
     assert!(r.target.is_empty());
     assert_eq!(r.avoid, ["handle"]);
@@ -45,11 +48,20 @@ fn mano_export_is_consistent() {
     };
     let p = hand.mano_params(&pose);
     assert_eq!(p.hand_pose.len(), 45);
-    assert!((exp_so3(&V3::new(p.global_orient[0], p.global_orient[1], p.global_orient[2])) - pose.rotation).norm() < 1e-9);
+    assert!(
+        (exp_so3(&V3::new(p.global_orient[0], p.global_orient[1], p.global_orient[2])) - pose.rotation).norm() < 1e-9
+    );
     // every joint's axis-angle reproduces its local rotation
     for j in 1..16 {
-        let w = V3::new(p.hand_pose[3 * (j - 1)], p.hand_pose[3 * (j - 1) + 1], p.hand_pose[3 * (j - 1) + 2]);
-        assert!((exp_so3(&w) - hand.joint_local_rotation(j, &pose.joints)).norm() < 1e-9, "joint {j}");
+        let w = V3::new(
+            p.hand_pose[3 * (j - 1)],
+            p.hand_pose[3 * (j - 1) + 1],
+            p.hand_pose[3 * (j - 1) + 2],
+        );
+        assert!(
+            (exp_so3(&w) - hand.joint_local_rotation(j, &pose.joints)).norm() < 1e-9,
+            "joint {j}"
+        );
     }
     // the flat hand exports zero pose
     pose.joints = vec![0.0; hand.ndof()];
@@ -63,7 +75,8 @@ fn part_folder_signed_distance_is_exact_on_a_cylinder() {
     let o = Object::load(&repo("objects/procedural/flashlight_00"), 1.0).unwrap();
     assert!(o.watertight);
     let meta: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(repo("objects/procedural/flashlight_00/meta.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(repo("objects/procedural/flashlight_00/meta.json")).unwrap())
+            .unwrap();
     let r = meta["params_m"]["body_radius"].as_f64().unwrap();
     // a 40-gon prism: find a vertex direction from the mesh itself, then check distances
     // outside along it (to the edge line at radius r) and at the axis (to a face, r cos(π/40))
@@ -83,7 +96,11 @@ fn demo_object_equals_library_mug() {
     let demo = procedural::demo_object().unwrap();
     let lib = Object::load(&repo("objects/procedural/mug_00"), 1.0).unwrap();
     assert_eq!(demo.parts, lib.parts);
-    for p in [V3::new(0.06, 0.0, 0.05), V3::new(0.0, 0.0, 0.05), V3::new(0.08, 0.01, 0.04)] {
+    for p in [
+        V3::new(0.06, 0.0, 0.05),
+        V3::new(0.0, 0.0, 0.05),
+        V3::new(0.08, 0.01, 0.04),
+    ] {
         assert!((demo.sdf(&p) - lib.sdf(&p)).abs() < 1e-5);
     }
 }
@@ -96,8 +113,15 @@ fn procedural_generation_is_seeded() {
     for cat in procedural::CATEGORIES {
         for part in std::fs::read_dir(d.join(format!("{cat}_00"))).unwrap() {
             let p = part.unwrap().path();
-            let committed = repo("objects/procedural").join(format!("{cat}_00")).join(p.file_name().unwrap());
-            assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(&committed).unwrap(), "{}", p.display());
+            let committed = repo("objects/procedural")
+                .join(format!("{cat}_00"))
+                .join(p.file_name().unwrap());
+            assert_eq!(
+                std::fs::read(&p).unwrap(),
+                std::fs::read(&committed).unwrap(),
+                "{}",
+                p.display()
+            );
         }
     }
 }

@@ -8,7 +8,11 @@ use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 
 #[derive(Parser)]
-#[command(name = "dexgrasp", version, about = "Dexterous grasp synthesis for a MANO-style hand")]
+#[command(
+    name = "dexgrasp",
+    version,
+    about = "Dexterous grasp synthesis for a MANO-style hand"
+)]
 struct Cli {
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, global = true)]

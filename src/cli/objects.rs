@@ -44,7 +44,11 @@ pub fn run(cmd: ObjectsCmd) -> Result<()> {
             let o = Object::load(&object, scale)?;
             print!("{}", o.info());
         }
-        ObjectsCmd::Generate { out, per_category, seed } => {
+        ObjectsCmd::Generate {
+            out,
+            per_category,
+            seed,
+        } => {
             let names = procedural::generate_library(&out, per_category, seed)?;
             eprintln!("wrote {} objects under {}", names.len(), out.display());
         }

@@ -1,8 +1,8 @@
 //! Grasp energy: one file per term, each returning its value and adding its exact
 //! gradient to a [`GradAcc`].
 //!
-//! `E = w_fc E_fc + w_rank E_rank + w_dis E_dis + w_pen E_pen + w_hpen E_hpen
-//!    + w_spen E_spen + w_joints E_joints + w_part E_part + w_table E_table`
+//! `E = w_fc E_fc + w_rank E_rank + w_dis E_dis + w_pen E_pen + w_hpen E_hpen +
+//! w_spen E_spen + w_joints E_joints + w_part E_part + w_table E_table`
 //! (weights in [`crate::config::Weights`]). The terms use sampled distance grids
 //! ([`crate::object::grid`]) of the object; gradients are exact for those grids and are
 //! checked against central finite differences in tests.
@@ -209,13 +209,25 @@ impl EnergyModel {
     /// Evaluate all terms at `q = [t, ω, θ]` (see [`crate::hand::kinematics`]) with the
     /// selected contact candidates. When `grad` is given it receives `∂E/∂q` of the
     /// weighted total.
-    pub fn evaluate(&self, q: &[f64], r_ref: &M3, contacts: &[usize], grad: Option<(&mut [f64], &mut GradAcc)>) -> Terms {
+    pub fn evaluate(
+        &self,
+        q: &[f64],
+        r_ref: &M3,
+        contacts: &[usize],
+        grad: Option<(&mut [f64], &mut GradAcc)>,
+    ) -> Terms {
         let fk = self.hand.fk_params(q, r_ref);
         self.evaluate_fk(&fk, &q[6..], contacts, grad)
     }
 
     /// As [`Self::evaluate`], from a finished forward kinematics.
-    pub fn evaluate_fk(&self, fk: &Fk, theta: &[f64], contacts: &[usize], grad: Option<(&mut [f64], &mut GradAcc)>) -> Terms {
+    pub fn evaluate_fk(
+        &self,
+        fk: &Fk,
+        theta: &[f64],
+        contacts: &[usize],
+        grad: Option<(&mut [f64], &mut GradAcc)>,
+    ) -> Terms {
         let w = &self.config.weights;
         match grad {
             None => Terms {

@@ -6,7 +6,9 @@ use crate::hand::Fk;
 use crate::math::V3;
 
 pub fn eval(m: &EnergyModel, fk: &Fk, mut sink: Sink) -> f64 {
-    let Some([nx, ny, nz, h]) = m.config.energy.table else { return 0.0 };
+    let Some([nx, ny, nz, h]) = m.config.energy.table else {
+        return 0.0;
+    };
     let n = V3::new(nx, ny, nz).normalize();
     let mut e = 0.0;
     for s in &m.hand.spheres {

@@ -65,7 +65,11 @@ fn median(v: &mut [f64]) -> f64 {
     }
     v.sort_by(|a, b| a.total_cmp(b));
     let n = v.len();
-    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 fn run_one(e: &SetEntry, index: usize, num: usize, seed: u64, cfg: &Config, hand: &HandModel) -> ObjectResult {
@@ -91,7 +95,8 @@ fn run_one(e: &SetEntry, index: usize, num: usize, seed: u64, cfg: &Config, hand
             let ctx = crate::metrics::MetricContext::new(hand, &gobj);
             for g in &mut syn.grasps {
                 let fk = hand.fk(&g.pose);
-                let (qm, c) = crate::metrics::quick_metrics(hand, &fk, &g.pose.joints, &gobj, &grid, &greq, &ctx, &cfg.validity);
+                let (qm, c) =
+                    crate::metrics::quick_metrics(hand, &fk, &g.pose.joints, &gobj, &grid, &greq, &ctx, &cfg.validity);
                 g.metrics = qm;
                 g.contacts = c;
             }
@@ -100,7 +105,11 @@ fn run_one(e: &SetEntry, index: usize, num: usize, seed: u64, cfg: &Config, hand
             index,
             name: e.name.clone(),
             part: e.part.clone(),
-            kind: if obj.is_cloud() { "point_cloud".into() } else { "mesh".into() },
+            kind: if obj.is_cloud() {
+                "point_cloud".into()
+            } else {
+                "mesh".into()
+            },
             grasps: syn.grasps.len(),
             tried: syn.tried,
             valid: syn.valid,
@@ -163,12 +172,19 @@ pub fn bench(
         progress(k + 1, entries.len(), &e.name);
         results.push(r);
     }
-    let mut pen: Vec<f64> = results.iter().flat_map(|r| r.max_penetration_mm.iter().copied()).collect();
+    let mut pen: Vec<f64> = results
+        .iter()
+        .flat_map(|r| r.max_penetration_mm.iter().copied())
+        .collect();
     let n = pen.len();
     let nf = n.max(1) as f64;
     let fingers: Vec<usize> = results.iter().flat_map(|r| r.fingers.iter().copied()).collect();
     let share: Vec<f64> = results.iter().flat_map(|r| r.target_share.iter().copied()).collect();
-    let both = fingers.iter().zip(&share).filter(|(f, s)| **f >= 3 && **s >= 0.8).count();
+    let both = fingers
+        .iter()
+        .zip(&share)
+        .filter(|(f, s)| **f >= 3 && **s >= 0.8)
+        .count();
     let tried: usize = results.iter().map(|r| r.tried).sum();
     let valid: usize = results.iter().map(|r| r.valid).sum();
     let time: f64 = results.iter().map(|r| r.time_s).sum();

@@ -43,7 +43,11 @@ pub fn read_set(path: &Path) -> Result<Vec<SetEntry>> {
             },
         };
         if it.next().is_some() {
-            return Err(Error::malformed("set file", path, format!("line {}: expected '<path> [part] [gt=<mesh>]'", i + 1)));
+            return Err(Error::malformed(
+                "set file",
+                path,
+                format!("line {}: expected '<path> [part] [gt=<mesh>]'", i + 1),
+            ));
         }
         out.push(SetEntry {
             path: base.join(p),

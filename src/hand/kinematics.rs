@@ -44,7 +44,14 @@ impl HandPose {
     }
     /// Parameter vector with `ω = 0` (so `R_ref` must be `self.rotation`).
     pub fn to_params(&self) -> Vec<f64> {
-        let mut q = vec![self.translation.x, self.translation.y, self.translation.z, 0.0, 0.0, 0.0];
+        let mut q = vec![
+            self.translation.x,
+            self.translation.y,
+            self.translation.z,
+            0.0,
+            0.0,
+            0.0,
+        ];
         q.extend_from_slice(&self.joints);
         q
     }
@@ -277,7 +284,11 @@ mod tests {
             joints: vec![0.0; hand.ndof()],
         };
         let fk = hand.fk(&pose);
-        for l in hand.links.iter().filter(|l| l.tip.is_some() && l.finger != crate::hand::Finger::Thumb) {
+        for l in hand
+            .links
+            .iter()
+            .filter(|l| l.tip.is_some() && l.finger != crate::hand::Finger::Thumb)
+        {
             let tip = fk.point(l.joint, &l.tip.unwrap_or_default());
             assert!(tip.x < -0.14 && tip.x > -0.2, "{:?} tip {tip}", l.finger);
         }

@@ -115,8 +115,14 @@ impl HandModel {
 pub fn write_ply(path: &Path, mesh: &TriMeshData) -> Result<()> {
     let mut s = String::new();
     s.push_str("ply\nformat ascii 1.0\ncomment dexgrasp posed hand, object frame, metres\n");
-    s.push_str(&format!("element vertex {}\nproperty float x\nproperty float y\nproperty float z\n", mesh.vertices.len()));
-    s.push_str(&format!("element face {}\nproperty list uchar int vertex_indices\nend_header\n", mesh.faces.len()));
+    s.push_str(&format!(
+        "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n",
+        mesh.vertices.len()
+    ));
+    s.push_str(&format!(
+        "element face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        mesh.faces.len()
+    ));
     for v in &mesh.vertices {
         s.push_str(&format!("{:.6} {:.6} {:.6}\n", v.x, v.y, v.z));
     }
@@ -128,8 +134,14 @@ pub fn write_ply(path: &Path, mesh: &TriMeshData) -> Result<()> {
 
 /// Write bytes with a temp file in the same folder, then rename.
 pub(crate) fn write_atomic_impl(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
     let res = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -167,7 +179,11 @@ mod tests {
                 .faces
                 .iter()
                 .map(|f| {
-                    let (a, b, c) = (m.vertices[f[0] as usize], m.vertices[f[1] as usize], m.vertices[f[2] as usize]);
+                    let (a, b, c) = (
+                        m.vertices[f[0] as usize],
+                        m.vertices[f[1] as usize],
+                        m.vertices[f[2] as usize],
+                    );
                     a.dot(&b.cross(&c)) / 6.0
                 })
                 .sum();

@@ -22,7 +22,13 @@ pub enum Finger {
 
 impl Finger {
     /// All digits that are fingers (not the palm), thumb first.
-    pub const DIGITS: [Finger; 5] = [Finger::Thumb, Finger::Index, Finger::Middle, Finger::Ring, Finger::Pinky];
+    pub const DIGITS: [Finger; 5] = [
+        Finger::Thumb,
+        Finger::Index,
+        Finger::Middle,
+        Finger::Ring,
+        Finger::Pinky,
+    ];
     /// Lower-case name.
     pub fn name(self) -> &'static str {
         match self {
@@ -151,8 +157,16 @@ struct RawJoint {
 #[derive(Deserialize)]
 #[serde(rename_all = "snake_case")]
 enum RawShape {
-    Capsule { a: [f64; 3], b: [f64; 3], radius: f64 },
-    RoundedBox { center: [f64; 3], half_extents: [f64; 3], radius: f64 },
+    Capsule {
+        a: [f64; 3],
+        b: [f64; 3],
+        radius: f64,
+    },
+    RoundedBox {
+        center: [f64; 3],
+        half_extents: [f64; 3],
+        radius: f64,
+    },
 }
 #[derive(Deserialize)]
 struct RawLink {
@@ -211,22 +225,27 @@ impl HandModel {
             let parent = match &rj.parent {
                 None => {
                     if ji != 0 {
-                        return Err(Error::Hand(format!("joint '{}' has no parent but is not first", rj.name)));
+                        return Err(Error::Hand(format!(
+                            "joint '{}' has no parent but is not first",
+                            rj.name
+                        )));
                     }
                     None
                 }
                 Some(p) => {
-                    let pi = joints
-                        .iter()
-                        .position(|j: &Joint| &j.name == p)
-                        .ok_or_else(|| Error::Hand(format!("joint '{}': parent '{}' must come before it", rj.name, p)))?;
+                    let pi = joints.iter().position(|j: &Joint| &j.name == p).ok_or_else(|| {
+                        Error::Hand(format!("joint '{}': parent '{}' must come before it", rj.name, p))
+                    })?;
                     Some(pi)
                 }
             };
             let start = dofs.len();
             for d in &rj.dofs {
                 let axis = v(d.axis);
-                if !(axis.norm() > 0.5) || d.limits[0] > d.limits[1] || !(d.limits[0] <= d.open && d.open <= d.limits[1])
+                if axis.norm() <= 0.5
+                    || !axis.norm().is_finite()
+                    || d.limits[0] > d.limits[1]
+                    || !(d.limits[0] <= d.open && d.open <= d.limits[1])
                 {
                     return Err(Error::Hand(format!("dof '{}': bad axis, limits or open angle", d.name)));
                 }
@@ -256,7 +275,11 @@ impl HandModel {
                 .position(|j| j.name == rl.joint)
                 .ok_or_else(|| Error::Hand(format!("link on unknown joint '{}'", rl.joint)))?;
             let shape = match rl.shape {
-                RawShape::Capsule { a, b, radius } => Shape::Capsule { a: v(a), b: v(b), radius },
+                RawShape::Capsule { a, b, radius } => Shape::Capsule {
+                    a: v(a),
+                    b: v(b),
+                    radius,
+                },
                 RawShape::RoundedBox {
                     center,
                     half_extents,
@@ -437,7 +460,9 @@ impl HandModel {
 
     /// Contact candidates of one digit.
     pub fn candidates_of(&self, f: Finger) -> Vec<usize> {
-        (0..self.contacts.len()).filter(|&i| self.contacts[i].finger == f).collect()
+        (0..self.contacts.len())
+            .filter(|&i| self.contacts[i].finger == f)
+            .collect()
     }
 
     /// Palm centre and palmar normal in the canonical frame.

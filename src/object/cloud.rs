@@ -49,7 +49,11 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
         1.0 - raw[i].dot(&raw[j]).abs() + (d.dot(&raw[i]) / l).abs()
     };
     let start = (0..n)
-        .max_by(|&a, &b| (pts[a] - centroid).norm_squared().total_cmp(&(pts[b] - centroid).norm_squared()))
+        .max_by(|&a, &b| {
+            (pts[a] - centroid)
+                .norm_squared()
+                .total_cmp(&(pts[b] - centroid).norm_squared())
+        })
         .unwrap_or(0);
     let mut done = vec![false; n];
     let mut heap = std::collections::BinaryHeap::new();
@@ -121,7 +125,10 @@ impl CloudField {
     pub fn new(points: Vec<V3>, normals: Option<Vec<V3>>, labels: Vec<usize>, nparts: usize) -> CloudField {
         let tree = KdTree::new(&points);
         let normals = match normals {
-            Some(n) => n.into_iter().map(|v| v.try_normalize(1e-12).unwrap_or(V3::z())).collect(),
+            Some(n) => n
+                .into_iter()
+                .map(|v| v.try_normalize(1e-12).unwrap_or(V3::z()))
+                .collect(),
             None => estimate_normals(&points, &tree),
         };
         let part_trees = (0..nparts)

@@ -66,7 +66,9 @@ impl Grid {
                             b[a] = (idx[a] / COARSE).min(cdims[a] - 2);
                             u[a] = (idx[a] as f64 - (b[a] * COARSE) as f64) / COARSE as f64;
                         }
-                        let corner = |di: usize, dj: usize, dk: usize| &coarse[(b[0] + di) + cx * ((b[1] + dj) + cy * (b[2] + dk))];
+                        let corner = |di: usize, dj: usize, dk: usize| {
+                            &coarse[(b[0] + di) + cx * ((b[1] + dj) + cy * (b[2] + dk))]
+                        };
                         let mut far = true;
                         'c: for di in 0..2 {
                             for dj in 0..2 {
@@ -134,6 +136,7 @@ impl Grid {
         self.eval_impl(p, true)
     }
 
+    #[allow(clippy::needless_range_loop)]
     fn eval_impl(&self, p: &V3, hess: bool) -> (f64, V3, M3) {
         let h = self.spacing;
         let mut u = [0.0; 3];

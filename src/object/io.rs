@@ -58,11 +58,17 @@ fn read_obj(path: &Path) -> Result<RawMesh> {
         let mut it = line.split_whitespace();
         match it.next() {
             Some("v") => {
-                let c: Vec<f64> = it.take(3).map(|s| s.parse::<f64>()).collect::<std::result::Result<_, _>>().map_err(
-                    |e| Error::malformed("OBJ", path, format!("line {}: {e}", ln + 1)),
-                )?;
+                let c: Vec<f64> = it
+                    .take(3)
+                    .map(|s| s.parse::<f64>())
+                    .collect::<std::result::Result<_, _>>()
+                    .map_err(|e| Error::malformed("OBJ", path, format!("line {}: {e}", ln + 1)))?;
                 if c.len() != 3 {
-                    return Err(Error::malformed("OBJ", path, format!("line {}: vertex needs 3 numbers", ln + 1)));
+                    return Err(Error::malformed(
+                        "OBJ",
+                        path,
+                        format!("line {}: vertex needs 3 numbers", ln + 1),
+                    ));
                 }
                 m.vertices.push(V3::new(c[0], c[1], c[2]));
             }
@@ -76,12 +82,20 @@ fn read_obj(path: &Path) -> Result<RawMesh> {
                     let n = m.vertices.len() as i64;
                     let i = if i < 0 { n + i } else { i - 1 };
                     if i < 0 || i >= n {
-                        return Err(Error::malformed("OBJ", path, format!("line {}: index out of range", ln + 1)));
+                        return Err(Error::malformed(
+                            "OBJ",
+                            path,
+                            format!("line {}: index out of range", ln + 1),
+                        ));
                     }
                     idx.push(i as u32);
                 }
                 if idx.len() < 3 {
-                    return Err(Error::malformed("OBJ", path, format!("line {}: face needs 3 vertices", ln + 1)));
+                    return Err(Error::malformed(
+                        "OBJ",
+                        path,
+                        format!("line {}: face needs 3 vertices", ln + 1),
+                    ));
                 }
                 for k in 1..idx.len() - 1 {
                     m.faces.push([idx[0], idx[k], idx[k + 1]]);
@@ -123,7 +137,11 @@ fn read_stl(path: &Path) -> Result<RawMesh> {
         }
         let n = u32::from_le_bytes([b[80], b[81], b[82], b[83]]) as usize;
         if b.len() < 84 + n * 50 {
-            return Err(Error::malformed("STL", path, format!("header says {n} triangles, file is too short")));
+            return Err(Error::malformed(
+                "STL",
+                path,
+                format!("header says {n} triangles, file is too short"),
+            ));
         }
         for t in 0..n {
             let base = 84 + t * 50 + 12;
@@ -247,7 +265,10 @@ pub fn read_ply(path: &Path) -> Result<Ply> {
         match t.first().copied() {
             Some("format") => format = t.get(1).unwrap_or(&"").to_string(),
             Some("element") => {
-                let count = t.get(2).and_then(|c| c.parse().ok()).ok_or_else(|| bad("bad element line"))?;
+                let count = t
+                    .get(2)
+                    .and_then(|c| c.parse().ok())
+                    .ok_or_else(|| bad("bad element line"))?;
                 elems.push(Elem {
                     name: t.get(1).unwrap_or(&"").to_string(),
                     count,
@@ -278,7 +299,11 @@ pub fn read_ply(path: &Path) -> Result<Ply> {
     if !ascii && !be && format != "binary_little_endian" {
         return Err(bad("unknown format"));
     }
-    let text = if ascii { String::from_utf8_lossy(data).to_string() } else { String::new() };
+    let text = if ascii {
+        String::from_utf8_lossy(data).to_string()
+    } else {
+        String::new()
+    };
     let mut toks = text.split_whitespace();
     let mut next_val = |t: Ty, pos: &mut usize| -> Result<f64> {
         if ascii {
@@ -366,12 +391,20 @@ pub fn read_cloud(path: &Path) -> Result<RawCloud> {
                 _ => None,
             };
             let labels = ply.col("label").map(|l| l.iter().map(|&x| x as i64).collect());
-            Ok(RawCloud { points, normals, labels })
+            Ok(RawCloud {
+                points,
+                normals,
+                labels,
+            })
         }
         "npy" => {
             let (shape, vals) = read_npy(path)?;
             if shape.len() != 2 || !(shape[1] == 3 || shape[1] == 4) {
-                return Err(Error::malformed("npy", path, format!("shape {shape:?}; expected N×3 or N×4")));
+                return Err(Error::malformed(
+                    "npy",
+                    path,
+                    format!("shape {shape:?}; expected N×3 or N×4"),
+                ));
             }
             let c = shape[1];
             let points = (0..shape[0])

@@ -60,7 +60,11 @@ impl KdTree {
         }
         let ax = depth % 3;
         let diff = q[ax] - p[ax];
-        let (first, second) = if diff < 0.0 { ((lo, mid), (mid + 1, hi)) } else { ((mid + 1, hi), (lo, mid)) };
+        let (first, second) = if diff < 0.0 {
+            ((lo, mid), (mid + 1, hi))
+        } else {
+            ((mid + 1, hi), (lo, mid))
+        };
         self.nn(q, first.0, first.1, depth + 1, best);
         if diff * diff <= best.1 {
             self.nn(q, second.0, second.1, depth + 1, best);
@@ -87,7 +91,11 @@ impl KdTree {
         }
         let ax = depth % 3;
         let diff = q[ax] - p[ax];
-        let (first, second) = if diff < 0.0 { ((lo, mid), (mid + 1, hi)) } else { ((mid + 1, hi), (lo, mid)) };
+        let (first, second) = if diff < 0.0 {
+            ((lo, mid), (mid + 1, hi))
+        } else {
+            ((mid + 1, hi), (lo, mid))
+        };
         self.knn_rec(q, k, first.0, first.1, depth + 1, heap);
         if heap.len() < k || diff * diff <= heap[heap.len() - 1].1 {
             self.knn_rec(q, k, second.0, second.1, depth + 1, heap);
@@ -108,11 +116,18 @@ mod tests {
         let t = KdTree::new(&pts);
         for _ in 0..50 {
             let q = V3::new(rng.random(), rng.random(), rng.random());
-            let mut all: Vec<(usize, f64)> = pts.iter().enumerate().map(|(i, p)| (i, (p - q).norm_squared())).collect();
+            let mut all: Vec<(usize, f64)> = pts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (i, (p - q).norm_squared()))
+                .collect();
             all.sort_by(|a, b| a.1.total_cmp(&b.1));
             assert_eq!(t.nearest(&q).0, all[0].0);
             let k = t.knn(&q, 8);
-            assert_eq!(k.iter().map(|e| e.0).collect::<Vec<_>>(), all[..8].iter().map(|e| e.0).collect::<Vec<_>>());
+            assert_eq!(
+                k.iter().map(|e| e.0).collect::<Vec<_>>(),
+                all[..8].iter().map(|e| e.0).collect::<Vec<_>>()
+            );
         }
     }
 }

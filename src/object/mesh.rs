@@ -92,7 +92,11 @@ impl MeshComponent {
         let face_normal = faces
             .iter()
             .map(|f| {
-                let (a, b, c) = (vertices[f[0] as usize], vertices[f[1] as usize], vertices[f[2] as usize]);
+                let (a, b, c) = (
+                    vertices[f[0] as usize],
+                    vertices[f[1] as usize],
+                    vertices[f[2] as usize],
+                );
                 (b - a).cross(&(c - a)).normalize()
             })
             .collect();
@@ -121,7 +125,11 @@ impl MeshComponent {
         let d = p - c;
         let dist = d.norm();
         let fnrm = self.face_normal.get(tri).copied().unwrap_or(V3::z());
-        let inside = if self.oriented { proj.is_inside } else { d.dot(&fnrm) < 0.0 };
+        let inside = if self.oriented {
+            proj.is_inside
+        } else {
+            d.dot(&fnrm) < 0.0
+        };
         let s = if inside { -1.0 } else { 1.0 };
         let normal = if dist > 1e-9 { d * (s / dist) } else { fnrm };
         Closest {

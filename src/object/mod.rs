@@ -28,6 +28,9 @@ use mesh::MeshComponent;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
+/// One welded mesh component: vertices, faces, part id per face.
+pub type Component = (Vec<V3>, Vec<[u32; 3]>, Vec<usize>);
+
 /// Smallest and largest accepted bounding-box diagonal (m).
 pub const MIN_SIZE_M: f64 = 0.005;
 /// See [`MIN_SIZE_M`].
@@ -84,7 +87,10 @@ struct PartsSidecar {
 }
 
 fn sidecar(path: &Path) -> Result<Option<PartsSidecar>> {
-    let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
     let side = path.with_file_name(format!("{stem}.parts.json"));
     if !side.exists() {
         return Ok(None);
@@ -97,7 +103,11 @@ fn sidecar(path: &Path) -> Result<Option<PartsSidecar>> {
 
 fn check_finite(pts: &[V3], path: &Path) -> Result<()> {
     if let Some(i) = pts.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
-        return Err(Error::Geometry(format!("{}: coordinate {} is NaN or infinite", path.display(), i)));
+        return Err(Error::Geometry(format!(
+            "{}: coordinate {} is NaN or infinite",
+            path.display(),
+            i
+        )));
     }
     Ok(())
 }
@@ -152,7 +162,10 @@ impl Object {
         let side = sidecar(path)?;
         let (v, f) = mesh::weld(&verts, &raw.faces);
         if f.len() < 4 {
-            return Err(Error::Geometry(format!("{}: mesh has fewer than 4 valid triangles", path.display())));
+            return Err(Error::Geometry(format!(
+                "{}: mesh has fewer than 4 valid triangles",
+                path.display()
+            )));
         }
         let (mut parts, default) = match &side {
             Some(s) => {
@@ -174,9 +187,9 @@ impl Object {
                 let c = (v[t[0] as usize] + v[t[1] as usize] + v[t[2] as usize]) / 3.0;
                 side.as_ref()
                     .and_then(|s| {
-                        s.regions.iter().find(|r| {
-                            (0..3).all(|k| c[k] >= r.min[k] * scale && c[k] <= r.max[k] * scale)
-                        })
+                        s.regions
+                            .iter()
+                            .find(|r| (0..3).all(|k| c[k] >= r.min[k] * scale && c[k] <= r.max[k] * scale))
                     })
                     .and_then(|r| parts.iter().position(|p| p == &r.part))
                     .unwrap_or(default)
@@ -186,7 +199,12 @@ impl Object {
         let used: Vec<bool> = (0..parts.len()).map(|p| face_part.contains(&p)).collect();
         let mut warnings = Vec::new();
         if used.iter().any(|u| !u) {
-            let unused: Vec<_> = parts.iter().zip(&used).filter(|(_, u)| !**u).map(|(p, _)| p.clone()).collect();
+            let unused: Vec<_> = parts
+                .iter()
+                .zip(&used)
+                .filter(|(_, u)| !**u)
+                .map(|(p, _)| p.clone())
+                .collect();
             warnings.push(format!("parts {unused:?} label no triangle and are dropped"));
             let remap: Vec<usize> = used
                 .iter()
@@ -198,7 +216,12 @@ impl Object {
                     Some(r)
                 })
                 .collect();
-            parts = parts.into_iter().zip(&used).filter(|(_, u)| **u).map(|(p, _)| p).collect();
+            parts = parts
+                .into_iter()
+                .zip(&used)
+                .filter(|(_, u)| **u)
+                .map(|(p, _)| p)
+                .collect();
             let fp: Vec<usize> = face_part.iter().map(|&p| remap[p]).collect();
             return Self::from_components(name, path, parts, vec![(v, f, fp)], warnings);
         }
@@ -230,9 +253,16 @@ impl Object {
             check_finite(&verts, f)?;
             let (v, fc) = mesh::weld(&verts, &raw.faces);
             if fc.len() < 4 {
-                return Err(Error::Geometry(format!("{}: part mesh has fewer than 4 valid triangles", f.display())));
+                return Err(Error::Geometry(format!(
+                    "{}: part mesh has fewer than 4 valid triangles",
+                    f.display()
+                )));
             }
-            parts.push(f.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default());
+            parts.push(
+                f.file_stem()
+                    .map(|s| s.to_string_lossy().to_string())
+                    .unwrap_or_default(),
+            );
             let n = fc.len();
             comps.push((v, fc, vec![pi; n]));
         }
@@ -244,7 +274,7 @@ impl Object {
         name: String,
         source: &Path,
         parts: Vec<String>,
-        comps: Vec<(Vec<V3>, Vec<[u32; 3]>, Vec<usize>)>,
+        comps: Vec<Component>,
         mut warnings: Vec<String>,
     ) -> Result<Object> {
         let all: Vec<V3> = comps.iter().flat_map(|c| c.0.iter().copied()).collect();
@@ -258,7 +288,11 @@ impl Object {
             .iter()
             .map(|(v, f, _)| {
                 f.iter()
-                    .map(|t| 0.5 * (v[t[1] as usize] - v[t[0] as usize]).cross(&(v[t[2] as usize] - v[t[0] as usize])).norm())
+                    .map(|t| {
+                        0.5 * (v[t[1] as usize] - v[t[0] as usize])
+                            .cross(&(v[t[2] as usize] - v[t[0] as usize]))
+                            .norm()
+                    })
                     .sum::<f64>()
             })
             .sum();
@@ -282,7 +316,11 @@ impl Object {
             }
             let area: f64 = f
                 .iter()
-                .map(|t| 0.5 * (v[t[1] as usize] - v[t[0] as usize]).cross(&(v[t[2] as usize] - v[t[0] as usize])).norm())
+                .map(|t| {
+                    0.5 * (v[t[1] as usize] - v[t[0] as usize])
+                        .cross(&(v[t[2] as usize] - v[t[0] as usize]))
+                        .norm()
+                })
                 .sum();
             let n = ((DENSE_SAMPLES as f64) * area / total_area).round() as usize;
             for (p, nrm, fi) in sample::sample_surface(&v, &f, n.max(1), 1000 + ci as u64) {
@@ -304,7 +342,13 @@ impl Object {
         }
         let patches = patch_tris
             .into_iter()
-            .map(|(v, f)| if f.is_empty() { None } else { MeshComponent::new(&v, f.clone(), vec![0; f.len()], false) })
+            .map(|(v, f)| {
+                if f.is_empty() {
+                    None
+                } else {
+                    MeshComponent::new(&v, f.clone(), vec![0; f.len()], false)
+                }
+            })
             .collect();
         let center = samples.iter().map(|s| s.0).sum::<V3>() / samples.len().max(1) as f64;
         Ok(Object {
@@ -434,7 +478,10 @@ impl Object {
         match &self.geometry {
             Geometry::Mesh { components, patches } => {
                 let one_part_each = components.len() == self.parts.len()
-                    && components.iter().enumerate().all(|(i, c)| c.face_part.iter().all(|&f| f == i));
+                    && components
+                        .iter()
+                        .enumerate()
+                        .all(|(i, c)| c.face_part.iter().all(|&f| f == i));
                 if one_part_each {
                     let mut best = f64::INFINITY;
                     for (i, c) in components.iter().enumerate() {
@@ -452,7 +499,11 @@ impl Object {
             }
             Geometry::Cloud(c) => {
                 for (i, (t, _)) in c.part_trees.iter().enumerate() {
-                    out[i] = if t.is_empty() { f64::INFINITY } else { t.nearest(p).1.sqrt() };
+                    out[i] = if t.is_empty() {
+                        f64::INFINITY
+                    } else {
+                        t.nearest(p).1.sqrt()
+                    };
                 }
                 c.closest(p).distance
             }
@@ -461,10 +512,13 @@ impl Object {
 
     /// Part id by name.
     pub fn part_index(&self, name: &str) -> Result<usize> {
-        self.parts.iter().position(|p| p == name).ok_or_else(|| Error::UnknownPart {
-            name: name.into(),
-            known: self.parts.join(", "),
-        })
+        self.parts
+            .iter()
+            .position(|p| p == name)
+            .ok_or_else(|| Error::UnknownPart {
+                name: name.into(),
+                known: self.parts.join(", "),
+            })
     }
 
     /// True for point clouds.
@@ -510,7 +564,14 @@ impl Object {
 /// ids as `label`, and a `<stem>.parts.json` sidecar. With `view` (unit direction from the
 /// object toward the camera), keep only samples whose normal faces the camera and that are
 /// not hidden by the object (ray toward the camera is free): a one-view partial cloud.
-pub fn sample_cloud(obj: &Object, out: &Path, points: usize, view: Option<V3>, normals: bool, seed: u64) -> Result<usize> {
+pub fn sample_cloud(
+    obj: &Object,
+    out: &Path,
+    points: usize,
+    view: Option<V3>,
+    normals: bool,
+    seed: u64,
+) -> Result<usize> {
     use rand::{RngExt, SeedableRng, rngs::StdRng};
     if obj.samples.is_empty() {
         return Err(Error::Geometry("object has no surface samples".into()));
@@ -547,9 +608,16 @@ pub fn sample_cloud(obj: &Object, out: &Path, points: usize, view: Option<V3>, n
         let zeros = vec![V3::zeros(); pts.len()];
         io::write_cloud_ply_no_normals(out, &pts, &lab, &zeros)?;
     }
-    let stem = out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
-    let labels: std::collections::BTreeMap<String, String> =
-        obj.parts.iter().enumerate().map(|(i, p)| (i.to_string(), p.clone())).collect();
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let labels: std::collections::BTreeMap<String, String> = obj
+        .parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (i.to_string(), p.clone()))
+        .collect();
     let side = serde_json::json!({ "labels": labels });
     crate::output::write_atomic(
         &out.with_file_name(format!("{stem}.parts.json")),

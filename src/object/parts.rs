@@ -46,8 +46,12 @@ pub const SYNONYMS: &[(&str, &str)] = &[
     ("trigger", "head"),
 ];
 
-const NEGATIONS: &[&str] = &["not", "avoid", "avoiding", "without", "never", "except", "away", "dont", "don"];
-const USE: &[&str] = &["use", "using", "operate", "cut", "hammer", "pour", "drink", "spray", "drill", "screw", "stir"];
+const NEGATIONS: &[&str] = &[
+    "not", "avoid", "avoiding", "without", "never", "except", "away", "dont", "don",
+];
+const USE: &[&str] = &[
+    "use", "using", "operate", "cut", "hammer", "pour", "drink", "spray", "drill", "screw", "stir",
+];
 const HANDOVER: &[&str] = &["give", "pass", "handover", "hand-over"];
 
 /// Resolved request: which parts contacts should lie on, which they must avoid.
@@ -88,7 +92,11 @@ impl PartRequest {
 }
 
 fn canonical(word: &str) -> &str {
-    SYNONYMS.iter().find(|(s, _)| *s == word).map(|(_, c)| *c).unwrap_or(word)
+    SYNONYMS
+        .iter()
+        .find(|(s, _)| *s == word)
+        .map(|(_, c)| *c)
+        .unwrap_or(word)
 }
 
 /// Build a request from explicit `--part` / `--avoid` names and an optional `--prompt`.
@@ -123,7 +131,9 @@ pub fn resolve(obj: &Object, part: &[String], avoid: &[String], prompt: Option<&
         });
     }
     if req.target.is_empty() && !req.avoid.is_empty() && obj.parts.iter().all(|p| req.avoid.contains(p)) {
-        return Err(Error::Config("every part of the object is avoided; nothing is left to grasp".into()));
+        return Err(Error::Config(
+            "every part of the object is avoided; nothing is left to grasp".into(),
+        ));
     }
     Ok(req)
 }
@@ -133,7 +143,10 @@ fn read_prompt(obj: &Object, prompt: &str) -> Result<(Vec<String>, Vec<String>, 
         prompt: prompt.into(),
         why,
     };
-    let lower = prompt.to_lowercase().replace("hand over", "handover").replace("hand me", "handover me");
+    let lower = prompt
+        .to_lowercase()
+        .replace("hand over", "handover")
+        .replace("hand me", "handover me");
     let words: Vec<String> = lower
         .split(|c: char| !c.is_alphabetic() && c != '-')
         .filter(|w| !w.is_empty())
@@ -148,9 +161,16 @@ fn read_prompt(obj: &Object, prompt: &str) -> Result<(Vec<String>, Vec<String>, 
     let known_part_words: Vec<&str> = SYNONYMS
         .iter()
         .flat_map(|(s, c)| [*s, *c])
-        .chain(["handle", "blade", "body", "head", "cap", "shaft", "spout", "rim", "base"])
+        .chain([
+            "handle", "blade", "body", "head", "cap", "shaft", "spout", "rim", "base",
+        ])
         .collect();
-    let obj_name_words: Vec<String> = obj.name.to_lowercase().split(|c: char| !c.is_alphabetic()).map(String::from).collect();
+    let obj_name_words: Vec<String> = obj
+        .name
+        .to_lowercase()
+        .split(|c: char| !c.is_alphabetic())
+        .map(String::from)
+        .collect();
     for (i, w) in words.iter().enumerate() {
         if NEGATIONS.contains(&w.as_str()) {
             last_neg = Some(i);
@@ -188,7 +208,10 @@ fn read_prompt(obj: &Object, prompt: &str) -> Result<(Vec<String>, Vec<String>, 
     let is_use = has(USE);
     // "hand it over", "hand me …"
     let hand_phrase = words.iter().enumerate().any(|(i, w)| {
-        w == "hand" && words[i + 1..(i + 3).min(words.len())].iter().any(|x| x == "me" || x == "over")
+        w == "hand"
+            && words[i + 1..(i + 3).min(words.len())]
+                .iter()
+                .any(|x| x == "me" || x == "over")
     });
     let is_handover = has(HANDOVER) || hand_phrase;
     let grip = ["handle", "grip", "body"]

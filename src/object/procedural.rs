@@ -95,7 +95,14 @@ pub fn cuboid(center: V3, half: V3) -> RawMesh {
         );
         m.vertices.push(center + half.component_mul(&s));
     }
-    let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
     for q in quads {
         m.faces.push([q[0], q[1], q[2]]);
         m.faces.push([q[0], q[2], q[3]]);
@@ -187,7 +194,11 @@ fn fix_caps(m: &mut RawMesh, seg: u32, path: &[V3]) {
     let nf = m.faces.len();
     let caps_start = nf - 2 * seg as usize;
     for (k, f) in m.faces[caps_start..].iter_mut().enumerate() {
-        let (a, b, c) = (m.vertices[f[0] as usize], m.vertices[f[1] as usize], m.vertices[f[2] as usize]);
+        let (a, b, c) = (
+            m.vertices[f[0] as usize],
+            m.vertices[f[1] as usize],
+            m.vertices[f[2] as usize],
+        );
         let nrm = (b - a).cross(&(c - a));
         let want = if k < seg as usize { -t_start } else { t_end };
         if nrm.dot(&want) < 0.0 {
@@ -218,7 +229,17 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
             let zc = put(&mut p, "handle_height", h * u(rng, 0.5, 0.58));
             parts.insert(
                 "body".into(),
-                revolve(&[(0.0, 0.0), (r, 0.0), (r, h), (r - wall, h), (r - wall, 0.007), (0.0, 0.007)], SEG),
+                revolve(
+                    &[
+                        (0.0, 0.0),
+                        (r, 0.0),
+                        (r, h),
+                        (r - wall, h),
+                        (r - wall, 0.007),
+                        (0.0, 0.007),
+                    ],
+                    SEG,
+                ),
             );
             let cx = r + 0.002;
             let mut path = vec![V3::new(r - 0.004, 0.0, zc - a)];
@@ -234,10 +255,16 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
             let hr = put(&mut p, "handle_radius", u(rng, 0.012, 0.016));
             let hl = put(&mut p, "head_length", u(rng, 0.1, 0.13));
             let hs = put(&mut p, "head_section", u(rng, 0.022, 0.028));
-            parts.insert("handle".into(), cylinder(V3::zeros(), V3::new(len - hs * 0.5, 0.0, 0.0), hr));
+            parts.insert(
+                "handle".into(),
+                cylinder(V3::zeros(), V3::new(len - hs * 0.5, 0.0, 0.0), hr),
+            );
             parts.insert(
                 "head".into(),
-                cuboid(V3::new(len - hs * 0.5, hl * 0.15, 0.0), V3::new(hs * 0.5, hl * 0.5, hs * 0.5)),
+                cuboid(
+                    V3::new(len - hs * 0.5, hl * 0.15, 0.0),
+                    V3::new(hs * 0.5, hl * 0.5, hs * 0.5),
+                ),
             );
         }
         "knife" => {
@@ -247,12 +274,21 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
             let bl = put(&mut p, "blade_length", u(rng, 0.11, 0.15));
             let bh = put(&mut p, "blade_height", u(rng, 0.02, 0.028));
             let bt = put(&mut p, "blade_thickness", u(rng, 0.003, 0.004));
-            parts.insert("handle".into(), cuboid(V3::new(hl * 0.5, 0.0, 0.0), V3::new(hl * 0.5, hw * 0.5, ht * 0.5)));
+            parts.insert(
+                "handle".into(),
+                cuboid(V3::new(hl * 0.5, 0.0, 0.0), V3::new(hl * 0.5, hw * 0.5, ht * 0.5)),
+            );
             let x0 = hl - 0.01;
             parts.insert(
                 "blade".into(),
                 prism(
-                    &[(x0, -bh * 0.5), (x0 + bl * 0.8, -bh * 0.5), (x0 + bl, bh * 0.3), (x0 + bl * 0.9, bh * 0.5), (x0, bh * 0.5)],
+                    &[
+                        (x0, -bh * 0.5),
+                        (x0 + bl * 0.8, -bh * 0.5),
+                        (x0 + bl, bh * 0.3),
+                        (x0 + bl * 0.9, bh * 0.5),
+                        (x0, bh * 0.5),
+                    ],
                     bt,
                 ),
             );
@@ -263,9 +299,22 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
             let nr = put(&mut p, "neck_radius", u(rng, 0.011, 0.014));
             parts.insert(
                 "body".into(),
-                revolve(&[(0.0, 0.0), (r, 0.0), (r, 0.62 * h), (nr, 0.82 * h), (nr, 0.92 * h), (0.0, 0.92 * h)], SEG),
+                revolve(
+                    &[
+                        (0.0, 0.0),
+                        (r, 0.0),
+                        (r, 0.62 * h),
+                        (nr, 0.82 * h),
+                        (nr, 0.92 * h),
+                        (0.0, 0.92 * h),
+                    ],
+                    SEG,
+                ),
             );
-            parts.insert("cap".into(), cylinder(V3::new(0.0, 0.0, 0.86 * h), V3::new(0.0, 0.0, h), nr + 0.0025));
+            parts.insert(
+                "cap".into(),
+                cylinder(V3::new(0.0, 0.0, 0.86 * h), V3::new(0.0, 0.0, h), nr + 0.0025),
+            );
         }
         "spray_bottle" => {
             let r = put(&mut p, "radius", u(rng, 0.034, 0.042));
@@ -275,12 +324,20 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
                 "body".into(),
                 revolve(&[(0.0, 0.0), (r, 0.0), (r, 0.8 * h), (0.015, h), (0.0, h)], SEG),
             );
-            let mut head = cuboid(V3::new(0.008, 0.0, h + hh * 0.5 - 0.006), V3::new(0.028, 0.016, hh * 0.5));
-            let nozzle = cylinder(V3::new(0.03, 0.0, h + hh * 0.7), V3::new(0.05, 0.0, h + hh * 0.7), 0.007);
+            let mut head = cuboid(
+                V3::new(0.008, 0.0, h + hh * 0.5 - 0.006),
+                V3::new(0.028, 0.016, hh * 0.5),
+            );
+            let nozzle = cylinder(
+                V3::new(0.03, 0.0, h + hh * 0.7),
+                V3::new(0.05, 0.0, h + hh * 0.7),
+                0.007,
+            );
             // one part, two closed shells
             let off = head.vertices.len() as u32;
             head.vertices.extend(nozzle.vertices);
-            head.faces.extend(nozzle.faces.iter().map(|f| [f[0] + off, f[1] + off, f[2] + off]));
+            head.faces
+                .extend(nozzle.faces.iter().map(|f| [f[0] + off, f[1] + off, f[2] + off]));
             parts.insert("head".into(), head);
         }
         "saucepan" => {
@@ -291,7 +348,17 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
             let hr = put(&mut p, "handle_radius", u(rng, 0.01, 0.013));
             parts.insert(
                 "body".into(),
-                revolve(&[(0.0, 0.0), (r, 0.0), (r, h), (r - wall, h), (r - wall, 0.005), (0.0, 0.005)], SEG),
+                revolve(
+                    &[
+                        (0.0, 0.0),
+                        (r, 0.0),
+                        (r, h),
+                        (r - wall, h),
+                        (r - wall, 0.005),
+                        (0.0, 0.005),
+                    ],
+                    SEG,
+                ),
             );
             let z = 0.8 * h;
             parts.insert(
@@ -305,7 +372,10 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
             let sl = put(&mut p, "shaft_length", u(rng, 0.08, 0.12));
             let sr = put(&mut p, "shaft_radius", u(rng, 0.003, 0.0035));
             parts.insert("handle".into(), cylinder(V3::zeros(), V3::new(hl, 0.0, 0.0), hr));
-            parts.insert("shaft".into(), cylinder(V3::new(hl - 0.01, 0.0, 0.0), V3::new(hl + sl, 0.0, 0.0), sr));
+            parts.insert(
+                "shaft".into(),
+                cylinder(V3::new(hl - 0.01, 0.0, 0.0), V3::new(hl + sl, 0.0, 0.0), sr),
+            );
         }
         "flashlight" => {
             let bl = put(&mut p, "body_length", u(rng, 0.12, 0.16));
@@ -356,24 +426,6 @@ pub fn generate_library(out: &Path, per_category: usize, seed: u64) -> Result<Ve
     Ok(names)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    #[test]
-    fn every_category_makes_closed_outward_parts() {
-        for cat in CATEGORIES {
-            let mut rng = StdRng::seed_from_u64(1);
-            let (parts, _) = generate(cat, &mut rng).unwrap();
-            assert!(parts.len() >= 2, "{cat}");
-            for (name, m) in parts {
-                let (v, f) = super::super::mesh::weld(&m.vertices, &m.faces);
-                assert!(super::super::mesh::is_watertight(&f), "{cat}/{name} not closed");
-                assert!(super::super::mesh::signed_volume(&v, &f) > 0.0, "{cat}/{name} inward");
-            }
-        }
-    }
-}
-
 /// Seed of the embedded demo object.
 pub const DEMO_SEED: u64 = 7_000;
 
@@ -392,5 +444,29 @@ pub fn demo_object() -> Result<super::Object> {
             (v, f, vec![i; n])
         })
         .collect();
-    super::Object::from_components("demo_mug".into(), Path::new("<embedded demo mug>"), names, comps, vec![])
+    super::Object::from_components(
+        "demo_mug".into(),
+        Path::new("<embedded demo mug>"),
+        names,
+        comps,
+        vec![],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn every_category_makes_closed_outward_parts() {
+        for cat in CATEGORIES {
+            let mut rng = StdRng::seed_from_u64(1);
+            let (parts, _) = generate(cat, &mut rng).unwrap();
+            assert!(parts.len() >= 2, "{cat}");
+            for (name, m) in parts {
+                let (v, f) = super::super::mesh::weld(&m.vertices, &m.faces);
+                assert!(super::super::mesh::is_watertight(&f), "{cat}/{name} not closed");
+                assert!(super::super::mesh::signed_volume(&v, &f) > 0.0, "{cat}/{name} inward");
+            }
+        }
+    }
 }

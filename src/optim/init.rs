@@ -36,7 +36,9 @@ impl HullSampler {
             .map(|p| parry3d_f64::math::Vector::new(p.x, p.y, p.z))
             .collect();
         if sub.len() < 4 {
-            return Err(Error::Geometry("target part has too few surface points for a hull".into()));
+            return Err(Error::Geometry(
+                "target part has too few surface points for a hull".into(),
+            ));
         }
         let (v, f) = try_convex_hull(&sub).map_err(|e| Error::Geometry(format!("convex hull failed: {e:?}")))?;
         let v: Vec<V3> = v.iter().map(|p| V3::new(p.x, p.y, p.z)).collect();

@@ -1,0 +1,52 @@
+//! Criterion benchmarks: one energy + gradient evaluation (2000 object points) and one
+//! full grasp (initialization, annealing, polish, metrics) on the demo mug's handle.
+use criterion::{Criterion, criterion_group, criterion_main};
+use dexgrasp::config::Config;
+use dexgrasp::energy::EnergyModel;
+use dexgrasp::hand::{GradAcc, HandModel};
+use dexgrasp::metrics::MetricContext;
+use dexgrasp::object::parts;
+use dexgrasp::object::procedural::demo_object;
+use dexgrasp::optim::driver::run_candidate;
+use dexgrasp::optim::init::{ContactSlots, HullSampler, initial_pose};
+use rand::{SeedableRng, rngs::StdRng};
+use std::hint::black_box;
+
+fn benches(c: &mut Criterion) {
+    let obj = demo_object().unwrap();
+    let req = parts::resolve(&obj, &["handle".into()], &[], None).unwrap();
+    let cfg = Config::default();
+    assert_eq!(cfg.energy.object_points, 2000);
+    let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, cfg).unwrap();
+    let hull = HullSampler::new(&obj, &req, m.config.init.hull_inflation).unwrap();
+    let slots = ContactSlots::new(&m.hand);
+    let mut rng = StdRng::seed_from_u64(1);
+    // a pose in contact with the handle: the result of one optimization
+    let mctx = MetricContext::new(&m.hand, &obj);
+    let done = run_candidate(&m, &obj, &req, &hull, &slots, &mctx, 1, 0, false);
+    let q = done.pose.to_params();
+    let r = done.pose.rotation;
+    let contacts = done.selected.clone();
+    let mut g = vec![0.0; q.len()];
+    let mut acc = GradAcc::new(&m.hand);
+    c.bench_function("energy_and_gradient_2000_points", |b| {
+        b.iter(|| black_box(m.evaluate(black_box(&q), &r, &contacts, Some((&mut g, &mut acc)))))
+    });
+    c.bench_function("energy_only_2000_points", |b| {
+        b.iter(|| black_box(m.evaluate(black_box(&q), &r, &contacts, None)))
+    });
+    let _ = initial_pose(&m.hand, &hull, &m.config.init, &mut rng);
+    let mut group = c.benchmark_group("full_grasp");
+    group.sample_size(20);
+    let mut i = 0;
+    group.bench_function("one_candidate_single_thread", |b| {
+        b.iter(|| {
+            i += 1;
+            black_box(run_candidate(&m, &obj, &req, &hull, &slots, &mctx, 1, i, false))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(grasp, benches);
+criterion_main!(grasp);
