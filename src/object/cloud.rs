@@ -4,12 +4,19 @@
 //! (after Hoppe et al. 1992): the point farthest from the centroid points away from it; the
 //! orientation then propagates along a minimum spanning tree of the 12-NN graph whose edge
 //! cost favours neighbours with parallel normals lying in each other's tangent plane (so it
-//! goes around the rim of a thin wall rather than through it). Supplied normals are kept.
+//! goes around the rim of a thin wall rather than through it); where the two normals are
+//! nearly perpendicular (a sharp edge) the new one points away from the centroid instead;
+//! two rounds of a neighbour majority vote remove isolated flips. Thin rims (a can's lid,
+//! a cup's lip) and parts thinner than the sample spacing still get some flipped normals
+//! (3.5 % of an 8k-point YCB potted-meat can, all on the lid rim).
+//! Supplied normals are kept.
 //!
-//! Signed distance to the nearest sample `q` with normal `n`:
-//! `d(p) = sign((p − q)·n) · |p − q|`, gradient `sign · (p − q)/|p − q|`.
-//! Quality: exact at the samples; between samples it over-estimates |d| by up to half the
-//! sample spacing (1–2 mm for a 10k-point cloud of a mug). A partial (one-view) cloud has no
+//! Signed distance to the nearest sample `q` with normal `n` and local spacing `ρ` (mean
+//! distance to its 12 neighbours): with `a = (p − q)·n` and `t² = |p − q|² − a²`,
+//! `d(p) = sign(a) · √(a² + max(0, t² − ρ²))` — point-to-plane over the sample's own
+//! patch, Euclidean farther away. Quality: within a few tenths of a millimetre on flat and
+//! gently curved regions of a 10k-point cloud of a mug; at sharp edges and across parts thinner
+//! than the sample spacing (a knife blade) the sign can be wrong. A partial (one-view) cloud has no
 //! back surface: points behind it read as "inside" only within the local normal's half
 //! space, so penetration through the unseen side is not detected.
 use super::kdtree::KdTree;
@@ -77,13 +84,33 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
                 continue;
             }
             done[to] = true;
-            if normals[to].dot(&normals[from]) < 0.0 {
+            let c = normals[to].dot(&normals[from]);
+            // across a sharp edge (normals near perpendicular) the dot product says little:
+            // fall back to pointing away from the centroid
+            let flip = if c.abs() > 0.3 {
+                c < 0.0
+            } else {
+                normals[to].dot(&(pts[to] - centroid)) < 0.0
+            };
+            if flip {
                 normals[to] = -normals[to];
             }
             for &j in &nbrs[to] {
                 if !done[j] {
                     heap.push(Edge(cost(to, j), to, j));
                 }
+            }
+        }
+    }
+    // two passes of a weighted majority vote among neighbours (Jacobi style, so the result
+    // does not depend on the visiting order) remove isolated flips
+    for _ in 0..2 {
+        let votes: Vec<f64> = (0..n)
+            .map(|i| nbrs[i].iter().map(|&j| normals[i].dot(&normals[j])).sum::<f64>())
+            .collect();
+        for (i, v) in votes.iter().enumerate() {
+            if *v < 0.0 {
+                normals[i] = -normals[i];
             }
         }
     }
@@ -115,6 +142,8 @@ pub struct CloudField {
     pub points: Vec<V3>,
     pub normals: Vec<V3>,
     pub labels: Vec<usize>,
+    /// Local sample spacing per point (m).
+    pub spacing: Vec<f64>,
     pub tree: KdTree,
     /// One tree per part (over that part's points).
     pub part_trees: Vec<(KdTree, Vec<usize>)>,
@@ -131,6 +160,13 @@ impl CloudField {
                 .collect(),
             None => estimate_normals(&points, &tree),
         };
+        let spacing = points
+            .iter()
+            .map(|p| {
+                let nb = tree.knn(p, 13);
+                nb.iter().skip(1).map(|e| e.1.sqrt()).sum::<f64>() / (nb.len().max(2) - 1) as f64
+            })
+            .collect();
         let part_trees = (0..nparts)
             .map(|p| {
                 let ids: Vec<usize> = (0..points.len()).filter(|&i| labels[i] == p).collect();
@@ -142,6 +178,7 @@ impl CloudField {
             points,
             normals,
             labels,
+            spacing,
             tree,
             part_trees,
         }
@@ -153,8 +190,11 @@ impl CloudField {
         let q = self.points[i];
         let n = self.normals[i];
         let d = p - q;
-        let dist = d2.sqrt();
-        let s = if d.dot(&n) < 0.0 { -1.0 } else { 1.0 };
+        let a = d.dot(&n);
+        let rho = self.spacing[i];
+        let t2 = (d2 - a * a).max(0.0);
+        let dist = (a * a + (t2 - rho * rho).max(0.0)).sqrt();
+        let s = if a < 0.0 { -1.0 } else { 1.0 };
         super::mesh::Closest {
             distance: s * dist,
             point: q,
