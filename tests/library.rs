@@ -132,15 +132,14 @@ fn cloud_normals_are_consistently_outward() {
     assert!(o.is_cloud());
     assert_eq!(o.parts, ["body", "handle"]);
     let mesh = Object::load(&repo("objects/procedural/mug_04"), 1.0).unwrap();
-    // estimated normals agree with the mesh normal at most points
+    // moving along an estimated normal leaves the object at most points
+    let total = o.samples.len();
     let agree = o
         .samples
         .iter()
-        .step_by(20)
-        .filter(|s| mesh.closest(&s.0).normal.dot(&s.1) > 0.5 || mesh.closest(&(s.0 + s.1 * 0.002)).distance > 0.0)
+        .filter(|s| mesh.sdf(&(s.0 + s.1 * 0.0015)) > mesh.sdf(&(s.0 - s.1 * 0.0015)))
         .count();
-    let total = o.samples.iter().step_by(20).count();
-    assert!(agree as f64 > 0.9 * total as f64, "{agree}/{total}");
+    assert!(agree as f64 > 0.95 * total as f64, "{agree}/{total}");
     // cloud sdf sign outside/inside the body wall
     assert!(o.sdf(&V3::new(0.0, 0.0, -0.01)) > 0.0);
 }

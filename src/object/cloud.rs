@@ -1,15 +1,17 @@
 //! Point-cloud distance: nearest sample with an estimated, consistently oriented normal.
 //!
-//! Normals: PCA of the 12 nearest neighbours (smallest-eigenvalue direction). Orientation
-//! (after Hoppe et al. 1992): the point farthest from the centroid points away from it; the
-//! orientation then propagates along a minimum spanning tree of the 12-NN graph whose edge
-//! cost favours neighbours with parallel normals lying in each other's tangent plane (so it
-//! goes around the rim of a thin wall rather than through it); where the two normals are
-//! nearly perpendicular (a sharp edge) the new one points away from the centroid instead;
-//! two rounds of a neighbour majority vote remove isolated flips. Thin rims (a can's lid,
-//! a cup's lip) and parts thinner than the sample spacing still get some flipped normals
-//! (3.5 % of an 8k-point YCB potted-meat can, all on the lid rim).
-//! Supplied normals are kept.
+//! Normals: PCA of the 12 nearest neighbours (smallest-eigenvalue direction). Orientation:
+//! a sample is *confident* when ray parity decides: marching from it along +n and −n
+//! (sphere tracing on the kd-tree, sheets of half-thickness ρ = the mean neighbour distance),
+//! a closed surface is crossed an even number of times going outward and an odd number going
+//! inward; the even side is outward. The orientation then spreads
+//! from all confident samples along a minimum spanning forest of the 12-NN graph (after
+//! Hoppe et al. 1992) whose edge cost favours neighbours with parallel normals lying in each
+//! other's tangent plane, and drops edges that run across a thin wall (offset mostly along
+//! both normals); across a sharp crease (normals within 73° of perpendicular) it takes the
+//! orientation that makes the crease convex; two rounds of a neighbour majority vote remove isolated flips.
+//! Parts thinner than the sample spacing (a knife blade) and thin rims (a can's lid) can
+//! still get flipped normals. Supplied normals are kept.
 //!
 //! Signed distance to the nearest sample `q` with normal `n` and local spacing `ρ` (mean
 //! distance to its 12 neighbours): with `a = (p − q)·n` and `t² = |p − q|² − a²`,
@@ -27,22 +29,24 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     let n = pts.len();
     let k = 12.min(n);
     let centroid = pts.iter().sum::<V3>() / n.max(1) as f64;
-    let mut nbrs = Vec::with_capacity(n);
-    let mut normals = Vec::with_capacity(n);
-    for p in pts {
-        let nb = tree.knn(p, k);
-        let mean = nb.iter().map(|e| pts[e.0]).sum::<V3>() / nb.len() as f64;
-        let mut cov = nalgebra::Matrix3::<f64>::zeros();
-        for e in &nb {
-            let d = pts[e.0] - mean;
-            cov += d * d.transpose();
-        }
-        let eig = nalgebra::SymmetricEigen::new(cov);
-        let i = eig.eigenvalues.imin();
-        let nv: V3 = eig.eigenvectors.column(i).into_owned();
-        normals.push(nv);
-        nbrs.push(nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect::<Vec<_>>());
-    }
+    use rayon::prelude::*;
+    let est: Vec<(V3, Vec<usize>)> = pts
+        .par_iter()
+        .map(|p| {
+            let nb = tree.knn(p, k);
+            let mean = nb.iter().map(|e| pts[e.0]).sum::<V3>() / nb.len() as f64;
+            let mut cov = nalgebra::Matrix3::<f64>::zeros();
+            for e in &nb {
+                let d = pts[e.0] - mean;
+                cov += d * d.transpose();
+            }
+            let eig = nalgebra::SymmetricEigen::new(cov);
+            let i = eig.eigenvalues.imin();
+            let nv: V3 = eig.eigenvectors.column(i).into_owned();
+            (nv, nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect::<Vec<_>>())
+        })
+        .collect();
+    let (mut normals, nbrs): (Vec<V3>, Vec<Vec<usize>>) = est.into_iter().unzip();
     if n == 0 {
         return normals;
     }
@@ -50,34 +54,96 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     // 1 − |nᵢ·nⱼ| + |(pⱼ − pᵢ)·nᵢ| / |pⱼ − pᵢ|, so the orientation travels along the surface
     // (similar normals, neighbours in the tangent plane) before it crosses a thin wall.
     let raw = normals.clone();
+    // the orientation graph keeps only edges that run along the surface at one end at least:
+    // an edge whose offset is mostly along both normals crosses a thin wall (inner to outer
+    // wall of a cup) and would carry the orientation through it
+    let nbrs: Vec<Vec<usize>> = (0..n)
+        .map(|i| {
+            nbrs[i]
+                .iter()
+                .copied()
+                .filter(|&j| {
+                    let d = pts[j] - pts[i];
+                    let l = d.norm().max(1e-12);
+                    !((d.dot(&raw[i]) / l).abs() > 0.7 && (d.dot(&raw[j]) / l).abs() > 0.7)
+                })
+                .collect()
+        })
+        .collect();
     let cost = |i: usize, j: usize| -> f64 {
         let d = pts[j] - pts[i];
         let l = d.norm().max(1e-12);
         1.0 - raw[i].dot(&raw[j]).abs() + (d.dot(&raw[i]) / l).abs()
     };
-    let start = (0..n)
-        .max_by(|&a, &b| {
-            (pts[a] - centroid)
-                .norm_squared()
-                .total_cmp(&(pts[b] - centroid).norm_squared())
-        })
-        .unwrap_or(0);
+    // Confident samples: ray parity. From a sample, march (sphere tracing on the kd-tree)
+    // along +n and −n and count the sample sheets crossed; toward the outside of a closed
+    // surface the count is even, toward the inside odd. Where the two parities differ the
+    // even side is outward; elsewhere (one-view clouds, noisy spots) the sample is undecided.
+    let rho: Vec<f64> = (0..n)
+        .map(|i| nbrs[i].iter().map(|&j| (pts[j] - pts[i]).norm()).sum::<f64>() / nbrs[i].len().max(1) as f64)
+        .collect();
+    let (blo, bhi) = pts.iter().fold(
+        (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY)),
+        |(a, b), p| (a.inf(p), b.sup(p)),
+    );
+    let diag = (bhi - blo).norm();
+    let crossings = |i: usize, dir: V3| -> usize {
+        let mut t = 1.2 * rho[i];
+        let mut in_sheet = false;
+        let mut count = 0;
+        while t < diag {
+            let (j, d2) = tree.nearest(&(pts[i] + dir * t));
+            let d = d2.sqrt();
+            let thr = 0.9 * rho[j];
+            if d < thr {
+                if !in_sheet {
+                    count += 1;
+                    in_sheet = true;
+                }
+                t += 0.5 * rho[j];
+            } else {
+                in_sheet = false;
+                t += (d - thr).max(0.5 * rho[j]);
+            }
+        }
+        count
+    };
+    let parity: Vec<(usize, usize)> = (0..n)
+        .into_par_iter()
+        .map(|i| (crossings(i, raw[i]) % 2, crossings(i, -raw[i]) % 2))
+        .collect();
+    let mut confident = vec![false; n];
+    for (i, &(f, b)) in parity.iter().enumerate() {
+        if f != b {
+            confident[i] = true;
+            if f == 1 {
+                normals[i] = -normals[i];
+            }
+        }
+    }
+    // Orientation spreads from all confident samples at once along a minimum spanning
+    // forest; a component without any confident sample is seeded pointing away from the
+    // centroid.
     let mut done = vec![false; n];
     let mut heap = std::collections::BinaryHeap::new();
-    let mut flip = vec![false; n];
-    for s in std::iter::once(start).chain(0..n) {
-        if done[s] {
-            continue;
+    for i in (0..n).filter(|&i| confident[i]) {
+        done[i] = true;
+        for &j in &nbrs[i] {
+            heap.push(Edge(cost(i, j), i, j));
         }
-        // a new component: orient its seed away from the centroid
-        if normals[s].dot(&(pts[s] - centroid)) < 0.0 {
-            flip[s] = true;
-        }
-        done[s] = true;
-        let ns = if flip[s] { -normals[s] } else { normals[s] };
-        normals[s] = ns;
-        for &j in &nbrs[s] {
-            heap.push(Edge(cost(s, j), s, j));
+    }
+    for s in std::iter::once(usize::MAX).chain(0..n) {
+        if s != usize::MAX {
+            if done[s] {
+                continue;
+            }
+            done[s] = true;
+            if normals[s].dot(&(pts[s] - centroid)) < 0.0 {
+                normals[s] = -normals[s];
+            }
+            for &j in &nbrs[s] {
+                heap.push(Edge(cost(s, j), s, j));
+            }
         }
         while let Some(Edge(_, from, to)) = heap.pop() {
             if done[to] {
@@ -85,12 +151,13 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
             }
             done[to] = true;
             let c = normals[to].dot(&normals[from]);
-            // across a sharp edge (normals near perpendicular) the dot product says little:
-            // fall back to pointing away from the centroid
+            // across a sharp crease the dot product says little: take the orientation that
+            // makes the crease convex, (n_to − n_from)·(p_to − p_from) > 0
             let flip = if c.abs() > 0.3 {
                 c < 0.0
             } else {
-                normals[to].dot(&(pts[to] - centroid)) < 0.0
+                (normals[to] - normals[from]).dot(&(pts[to] - pts[from]))
+                    < (-normals[to] - normals[from]).dot(&(pts[to] - pts[from]))
             };
             if flip {
                 normals[to] = -normals[to];
@@ -201,5 +268,26 @@ impl CloudField {
             normal: if dist > 1e-9 { d * (s / dist) } else { n },
             part: self.labels[i],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn sphere_normals_point_outward() {
+        // points on a sphere of radius 4 cm
+        let mut pts = Vec::new();
+        let n = 3000;
+        for i in 0..n {
+            let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+            let phi = i as f64 * 2.399_963_229_728_653;
+            let r = (1.0 - z * z).sqrt();
+            pts.push(V3::new(r * phi.cos(), r * phi.sin(), z) * 0.04);
+        }
+        let tree = KdTree::new(&pts);
+        let nr = estimate_normals(&pts, &tree);
+        let bad = pts.iter().zip(&nr).filter(|(p, n)| p.dot(n) < 0.0).count();
+        assert_eq!(bad, 0, "sphere: {bad} inward normals");
     }
 }
