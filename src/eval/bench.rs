@@ -45,6 +45,10 @@ pub struct Summary {
     pub objects: usize,
     pub objects_failed: usize,
     pub grasps: usize,
+    /// Returned grasps / requested grasps (objects × num).
+    pub delivered: f64,
+    /// Objects for which no grasp passed the validity thresholds.
+    pub objects_without_grasps: usize,
     pub candidates_tried: usize,
     pub candidate_yield: f64,
     pub penetration_mm_median: f64,
@@ -193,6 +197,8 @@ pub fn bench(
         objects: results.len(),
         objects_failed: results.iter().filter(|r| r.error.is_some()).count(),
         grasps: n,
+        delivered: n as f64 / (results.len() * num).max(1) as f64,
+        objects_without_grasps: results.iter().filter(|r| r.grasps == 0).count(),
         candidates_tried: tried,
         candidate_yield: valid as f64 / tried.max(1) as f64,
         penetration_mm_mean: pen.iter().sum::<f64>() / nf,
@@ -234,7 +240,7 @@ pub fn bench(
     write_atomic(&out.join("per_object.csv"), csv.as_bytes())?;
     let s = &summary;
     let md = format!(
-        "# dexgrasp bench: {}\n\n{} objects ({} failed), {} grasps ({} per object requested), seed {}.\n\n\
+        "# dexgrasp bench: {}\n\n{} objects ({} failed, {} without any valid grasp), {} grasps ({} per object requested, {:.1}% delivered), seed {}.\n\n\
          | figure | value |\n|---|---|\n\
          | median max penetration (mm) | {:.2} |\n| mean max penetration (mm) | {:.2} |\n\
          | grasps with ≥ 3 digits in contact | {:.1}% |\n| grasps with ≥ 80% contacts on target | {:.1}% |\n\
@@ -243,8 +249,10 @@ pub fn bench(
         s.set,
         s.objects,
         s.objects_failed,
+        s.objects_without_grasps,
         s.grasps,
         s.num_per_object,
+        100.0 * s.delivered,
         s.seed,
         s.penetration_mm_median,
         s.penetration_mm_mean,
