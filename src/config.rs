@@ -9,7 +9,9 @@ use std::path::Path;
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct Weights {
-    /// Force closure (net wrench of unit normal forces), DexGraspNet weight 1.
+    /// Force closure (net wrench of unit normal forces), DexGraspNet weight 1. (On 64
+    /// development grasps, 10 raised the hold-test success from 44 % to 55 % but halved the
+    /// candidate yield on the demo mug; 3 gave 45 %.)
     pub fc: f64,
     /// Grasp-matrix rank term (keeps `G Gᵀ` well conditioned).
     pub rank: f64,
@@ -94,6 +96,8 @@ pub struct InitParams {
     pub cone: f64,
     /// Joint jitter σ as a fraction of each joint's range (truncated normal at ±2σ).
     pub joint_sigma: f64,
+    /// Selected contacts besides the thumb's, each on a different finger (1–4).
+    pub finger_contacts: usize,
 }
 
 impl Default for InitParams {
@@ -103,6 +107,7 @@ impl Default for InitParams {
             standoff: [0.02, 0.04],
             cone: 30f64.to_radians(),
             joint_sigma: 0.1,
+            finger_contacts: 3,
         }
     }
 }
@@ -241,6 +246,9 @@ impl Config {
         }
         if !(0.0..=1.0).contains(&self.anneal.switch_probability) {
             return Err(Error::Config("anneal.switch_probability must be in [0, 1]".into()));
+        }
+        if !(1..=4).contains(&self.init.finger_contacts) {
+            return Err(Error::Config("init.finger_contacts must be 1 to 4".into()));
         }
         if self.validity.max_candidates_factor == 0 {
             return Err(Error::Config("validity.max_candidates_factor must be ≥ 1".into()));

@@ -57,7 +57,7 @@ fn check_term(set: fn(&mut Weights), pick: fn(&Terms) -> f64, seed: u64) -> usiz
     let mut active = 0;
     for _ in 0..12 {
         let pose = initial_pose(&m.hand, &f.hull, &ip, &mut rng);
-        let contacts = slots.initial(&mut rng);
+        let contacts = slots.initial(&mut rng, 3);
         let r_ref: M3 = pose.rotation;
         let mut q = pose.to_params();
         // a non-zero rotation parameter exercises the left Jacobian
@@ -150,7 +150,7 @@ fn gradient_total_default_weights() {
     let slots = ContactSlots::new(&m.hand);
     let mut rng = StdRng::seed_from_u64(11);
     let pose = initial_pose(&m.hand, &f.hull, &m.config.init, &mut rng);
-    let c = slots.initial(&mut rng);
+    let c = slots.initial(&mut rng, 3);
     let mut q = pose.to_params();
     for (k, d) in m.hand.dofs.iter().enumerate() {
         q[6 + k] = q[6 + k].clamp(d.lo + 1e-3, d.hi - 1e-3);

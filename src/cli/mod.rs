@@ -1,5 +1,6 @@
 //! Command-line definitions (clap) and the thin glue to the library.
 mod bench;
+mod eval;
 mod grasp;
 mod objects;
 
@@ -32,6 +33,8 @@ enum Cmd {
     },
     /// Synthesis + metrics on every object of a set file; resumable.
     Bench(bench::BenchArgs),
+    /// Add the field's metrics and physics results to a grasps.json.
+    Eval(eval::EvalArgs),
 }
 
 pub fn run() -> Result<()> {
@@ -46,6 +49,7 @@ pub fn run() -> Result<()> {
         Cmd::Grasp(a) => grasp::run(a),
         Cmd::Objects { cmd } => objects::run(cmd),
         Cmd::Bench(a) => bench::run(a),
+        Cmd::Eval(a) => eval::run(a),
     }
 }
 

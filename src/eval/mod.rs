@@ -1,3 +1,6 @@
 //! Evaluation: object sets and the `bench` runner.
 pub mod bench;
+pub mod evaluate;
+pub mod metrics;
 pub mod set;
+pub mod sim;

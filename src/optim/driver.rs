@@ -81,7 +81,7 @@ pub fn run_candidate(
 ) -> GraspResult {
     let mut rng = StdRng::seed_from_u64(candidate_seed(seed, i));
     let pose0 = initial_pose(&m.hand, hull, &m.config.init, &mut rng);
-    let sel0 = slots.initial(&mut rng);
+    let sel0 = slots.initial(&mut rng, m.config.init.finger_contacts);
     let mut trace = with_trace.then(Vec::new);
     let a = anneal(m, slots, &pose0, sel0, &m.config.anneal, &mut rng, trace.as_mut());
     let (q, energy, terms) = polish(m, &a.q, &a.r_ref, &a.contacts, a.energy);

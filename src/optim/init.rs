@@ -131,7 +131,7 @@ pub fn initial_pose(hand: &HandModel, hull: &HullSampler, p: &InitParams, rng: &
     }
 }
 
-/// Contact slots: slot 0 on the thumb, slots 1–3 on three different fingers.
+/// Contact slots: slot 0 on the thumb, the others on different fingers.
 #[derive(Debug, Clone)]
 pub struct ContactSlots {
     pub by_finger: Vec<(Finger, Vec<usize>)>,
@@ -146,12 +146,12 @@ impl ContactSlots {
     fn finger_of(&self, hand: &HandModel, c: usize) -> Finger {
         hand.contacts[c].finger
     }
-    /// Initial selection.
-    pub fn initial(&self, rng: &mut StdRng) -> Vec<usize> {
+    /// Initial selection: the thumb and `fingers` other digits.
+    pub fn initial(&self, rng: &mut StdRng, fingers_n: usize) -> Vec<usize> {
         let thumb = &self.by_finger[0].1;
         let mut out = vec![thumb[rng.random_range(0..thumb.len())]];
         let mut fingers: Vec<usize> = (1..self.by_finger.len()).collect();
-        for _ in 0..3.min(fingers.len()) {
+        for _ in 0..fingers_n.min(fingers.len()) {
             let k = fingers.remove(rng.random_range(0..fingers.len()));
             let c = &self.by_finger[k].1;
             out.push(c[rng.random_range(0..c.len())]);

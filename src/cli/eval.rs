@@ -1,0 +1,76 @@
+use anyhow::{Context, Result};
+use clap::Args;
+use dexgrasp::eval::evaluate::{EvalParams, Evaluator};
+use dexgrasp::hand::HandModel;
+use dexgrasp::object::{Object, parts, procedural};
+use dexgrasp::output::{GraspFile, write_atomic};
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct EvalArgs {
+    /// A grasps.json written by `dexgrasp grasp`.
+    pub grasps: PathBuf,
+    /// The object to evaluate against (a mesh for physics; for a cloud run, its mesh).
+    /// Omitted: the embedded demo mug.
+    #[arg(long)]
+    pub object: Option<PathBuf>,
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
+    /// Output (default: <grasps stem>.eval.json next to the input).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Skip the physics tests.
+    #[arg(long)]
+    pub no_physics: bool,
+    /// JSON overriding evaluation settings (EvalParams).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    #[arg(long)]
+    pub hand: Option<PathBuf>,
+}
+
+pub fn run(a: EvalArgs) -> Result<()> {
+    let text = std::fs::read_to_string(&a.grasps).with_context(|| format!("reading {}", a.grasps.display()))?;
+    let file: GraspFile =
+        serde_json::from_str(&text).with_context(|| format!("{} is not a dexgrasp grasps file", a.grasps.display()))?;
+    let hand = match &a.hand {
+        Some(p) => HandModel::load(p)?,
+        None => HandModel::default_hand(),
+    };
+    let obj = match &a.object {
+        Some(p) => Object::load(p, a.scale)?,
+        None => procedural::demo_object()?,
+    };
+    let mut params = match &a.config {
+        Some(p) => serde_json::from_str::<EvalParams>(&std::fs::read_to_string(p)?)
+            .with_context(|| format!("malformed eval config {}", p.display()))?,
+        None => EvalParams::default(),
+    };
+    if a.no_physics {
+        params.physics = false;
+    }
+    let req = parts::resolve(&obj, &file.request.target, &file.request.avoid, None)?;
+    let ev = Evaluator::new(&hand, &obj, req, params.clone());
+    if let Some(n) = &ev.sim_note {
+        eprintln!("note: no physics: {n}");
+    }
+    let poses: Vec<_> = file.grasps.iter().map(|g| g.pose(&hand)).collect();
+    let (evals, summary) = ev.all(&poses);
+    let mut v: serde_json::Value = serde_json::from_str(&text)?;
+    if let Some(gs) = v.get_mut("grasps").and_then(|g| g.as_array_mut()) {
+        for (g, e) in gs.iter_mut().zip(&evals) {
+            g["eval"] = serde_json::to_value(e)?;
+        }
+    }
+    v["eval_summary"] = serde_json::to_value(&summary)?;
+    v["eval_params"] = serde_json::to_value(&params)?;
+    v["eval_object"] = serde_json::Value::String(obj.source.display().to_string());
+    let out = a.out.unwrap_or_else(|| {
+        let stem = a.grasps.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+        a.grasps.with_file_name(format!("{stem}.eval.json"))
+    });
+    write_atomic(&out, serde_json::to_string_pretty(&v)?.as_bytes())?;
+    println!("{}", serde_json::to_string_pretty(&summary)?);
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
