@@ -20,6 +20,9 @@ pub struct BenchArgs {
     pub config: Option<PathBuf>,
     #[arg(long)]
     pub hand: Option<PathBuf>,
+    /// Skip the physics tests.
+    #[arg(long)]
+    pub no_physics: bool,
 }
 
 pub fn run(a: BenchArgs) -> Result<()> {
@@ -32,7 +35,11 @@ pub fn run(a: BenchArgs) -> Result<()> {
         None => HandModel::default_hand(),
     };
     let tty = std::io::stderr().is_terminal();
-    let s = dexgrasp::eval::bench::bench(&a.set, &a.out, a.num, a.seed, &cfg, &hand, &|d, t, n| {
+    let mut ev = dexgrasp::eval::evaluate::EvalParams::default();
+    if a.no_physics {
+        ev.physics = false;
+    }
+    let s = dexgrasp::eval::bench::bench(&a.set, &a.out, a.num, a.seed, &cfg, &ev, &hand, &|d, t, n| {
         if tty {
             eprint!("\rbench: {d}/{t} {n:<40}");
             if d == t {

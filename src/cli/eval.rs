@@ -66,7 +66,11 @@ pub fn run(a: EvalArgs) -> Result<()> {
     v["eval_params"] = serde_json::to_value(&params)?;
     v["eval_object"] = serde_json::Value::String(obj.source.display().to_string());
     let out = a.out.unwrap_or_else(|| {
-        let stem = a.grasps.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+        let stem = a
+            .grasps
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
         a.grasps.with_file_name(format!("{stem}.eval.json"))
     });
     write_atomic(&out, serde_json::to_string_pretty(&v)?.as_bytes())?;

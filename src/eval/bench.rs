@@ -8,6 +8,7 @@
 //!   share with both, joints always within limits;
 //! - over all candidates tried: the share that passed the validity thresholds (yield);
 //! - speed: returned grasps / (grid build + optimization time), pooled over objects.
+use super::evaluate::{EvalParams, EvalSummary, Evaluator, GraspEval};
 use super::set::{SetEntry, read_set};
 use crate::config::Config;
 use crate::energy::EnergyModel;
@@ -35,32 +36,12 @@ pub struct ObjectResult {
     pub fingers: Vec<usize>,
     pub target_share: Vec<f64>,
     pub joints_in_limits: bool,
+    /// The field's metrics and physics of the returned grasps (module docs).
+    pub eval: Option<EvalSummary>,
+    pub grasp_evals: Vec<GraspEval>,
+    /// Why physics was not run, if it was not.
+    pub sim_note: Option<String>,
     pub error: Option<String>,
-}
-
-/// Pooled summary.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-pub struct Summary {
-    pub set: String,
-    pub objects: usize,
-    pub objects_failed: usize,
-    pub grasps: usize,
-    /// Returned grasps / requested grasps (objects × num).
-    pub delivered: f64,
-    /// Objects for which no grasp passed the validity thresholds.
-    pub objects_without_grasps: usize,
-    pub candidates_tried: usize,
-    pub candidate_yield: f64,
-    pub penetration_mm_median: f64,
-    pub penetration_mm_mean: f64,
-    pub share_3_fingers: f64,
-    pub share_target_80: f64,
-    pub share_3_fingers_and_target_80: f64,
-    pub joints_always_in_limits: bool,
-    pub grasps_per_second: f64,
-    pub num_per_object: usize,
-    pub seed: u64,
-    pub config: Config,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -76,7 +57,15 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-fn run_one(e: &SetEntry, index: usize, num: usize, seed: u64, cfg: &Config, hand: &HandModel) -> ObjectResult {
+fn run_one(
+    e: &SetEntry,
+    index: usize,
+    num: usize,
+    seed: u64,
+    cfg: &Config,
+    eval: &EvalParams,
+    hand: &HandModel,
+) -> ObjectResult {
     let t0 = Instant::now();
     let res = (|| -> Result<ObjectResult> {
         let obj = Object::load(&e.path, 1.0)?;
@@ -85,26 +74,33 @@ fn run_one(e: &SetEntry, index: usize, num: usize, seed: u64, cfg: &Config, hand
         let model = EnergyModel::new(hand.clone(), &obj, &req, cfg.clone())?;
         let mut syn = crate::optim::synthesize(&model, &obj, &req, num, seed, 0, &|_, _| {})?;
         let time_s = t0.elapsed().as_secs_f64();
-        if let Some(gt) = &e.gt {
-            // metrics against the ground-truth mesh
-            let gobj = Object::load(gt, 1.0)?;
-            let greq = parts::resolve(&gobj, &part, &[], None)?;
+        // metrics (and physics) against the ground-truth mesh when given
+        let gobj = match &e.gt {
+            Some(gt) => Some(Object::load(gt, 1.0)?),
+            None => None,
+        };
+        let eobj = gobj.as_ref().unwrap_or(&obj);
+        let ereq = parts::resolve(eobj, &part, &[], None)?;
+        let ev = Evaluator::new(hand, eobj, ereq.clone(), eval.clone());
+        if gobj.is_some() {
             let m = cfg.energy.grid_margin;
             let grid = crate::object::grid::Grid::build(
-                gobj.bbox.0.add_scalar(-m),
-                gobj.bbox.1.add_scalar(m),
-                crate::energy::grid_spacing(&gobj, cfg),
-                |p| gobj.sdf(p),
+                eobj.bbox.0.add_scalar(-m),
+                eobj.bbox.1.add_scalar(m),
+                crate::energy::grid_spacing(eobj, cfg),
+                |p| eobj.sdf(p),
             );
-            let ctx = crate::metrics::MetricContext::new(hand, &gobj);
+            let ctx = crate::metrics::MetricContext::new(hand, eobj);
             for g in &mut syn.grasps {
                 let fk = hand.fk(&g.pose);
                 let (qm, c) =
-                    crate::metrics::quick_metrics(hand, &fk, &g.pose.joints, &gobj, &grid, &greq, &ctx, &cfg.validity);
+                    crate::metrics::quick_metrics(hand, &fk, &g.pose.joints, eobj, &grid, &ereq, &ctx, &cfg.validity);
                 g.metrics = qm;
                 g.contacts = c;
             }
         }
+        let poses: Vec<_> = syn.grasps.iter().map(|g| g.pose.clone()).collect();
+        let (grasp_evals, summary) = ev.all(&poses);
         Ok(ObjectResult {
             index,
             name: e.name.clone(),
@@ -122,6 +118,9 @@ fn run_one(e: &SetEntry, index: usize, num: usize, seed: u64, cfg: &Config, hand
             fingers: syn.grasps.iter().map(|g| g.metrics.fingers_in_contact).collect(),
             target_share: syn.grasps.iter().map(|g| g.metrics.target_share).collect(),
             joints_in_limits: syn.grasps.iter().all(|g| g.metrics.joints_in_limits),
+            eval: (!poses.is_empty()).then_some(summary),
+            grasp_evals,
+            sim_note: ev.sim_note.clone(),
             error: None,
         })
     })();
@@ -138,17 +137,22 @@ fn run_one(e: &SetEntry, index: usize, num: usize, seed: u64, cfg: &Config, hand
         fingers: vec![],
         target_share: vec![],
         joints_in_limits: true,
+        eval: None,
+        grasp_evals: vec![],
+        sim_note: None,
         error: Some(err.to_string()),
     })
 }
 
 /// Run (or resume) a bench; returns the summary. `progress(done, total, name)`.
+#[allow(clippy::too_many_arguments)]
 pub fn bench(
     set: &Path,
     out: &Path,
     num: usize,
     seed: u64,
     cfg: &Config,
+    eval: &EvalParams,
     hand: &HandModel,
     progress: &dyn Fn(usize, usize, &str),
 ) -> Result<Summary> {
@@ -168,7 +172,7 @@ pub fn bench(
         let r = match cached {
             Some(r) => r,
             None => {
-                let r = run_one(e, k, num, seed, cfg, hand);
+                let r = run_one(e, k, num, seed, cfg, eval, hand);
                 write_atomic(&f, serde_json::to_string_pretty(&r).unwrap_or_default().as_bytes())?;
                 r
             }
@@ -176,6 +180,65 @@ pub fn bench(
         progress(k + 1, entries.len(), &e.name);
         results.push(r);
     }
+    let summary = summarize_results(set, &results, num, seed, cfg, eval);
+    write_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&summary).unwrap_or_default().as_bytes(),
+    )?;
+    write_atomic(&out.join("per_object.csv"), per_object_csv(&results).as_bytes())?;
+    write_atomic(&out.join("report.md"), report_md(&summary).as_bytes())?;
+    super::plots::write_plots(out, &results, num)?;
+    Ok(summary)
+}
+
+/// Pooled summary (module docs).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Summary {
+    pub set: String,
+    pub objects: usize,
+    pub objects_failed: usize,
+    pub grasps: usize,
+    /// Returned grasps / requested grasps (objects × num).
+    pub delivered: f64,
+    /// Objects for which no grasp passed the validity thresholds.
+    pub objects_without_grasps: usize,
+    pub candidates_tried: usize,
+    pub candidate_yield: f64,
+    pub penetration_mm_median: f64,
+    pub penetration_mm_mean: f64,
+    pub share_3_fingers: f64,
+    pub share_target_80: f64,
+    pub share_3_fingers_and_target_80: f64,
+    pub joints_always_in_limits: bool,
+    /// Hold-test success over grasps with physics (None when none had physics).
+    pub sim_success_rate: Option<f64>,
+    pub sim_displacement_cm_mean: Option<f64>,
+    /// Hand-into-object depth (mm), mean over grasps.
+    pub penetration_depth_mm_mean: f64,
+    pub intersection_volume_cm3_mean: f64,
+    pub contact_ratio: f64,
+    /// Share of contacts on the requested part, mean over grasps of part requests.
+    pub part_accuracy: Option<f64>,
+    pub q1_mean: f64,
+    /// HALO entropy (20 clusters), mean over objects.
+    pub diversity_entropy: f64,
+    pub diversity_mean_cluster_size: f64,
+    pub joint_std_rad: f64,
+    pub grasps_per_second: f64,
+    pub num_per_object: usize,
+    pub seed: u64,
+    pub config: Config,
+    pub eval_params: EvalParams,
+}
+
+fn summarize_results(
+    set: &Path,
+    results: &[ObjectResult],
+    num: usize,
+    seed: u64,
+    cfg: &Config,
+    eval: &EvalParams,
+) -> Summary {
     let mut pen: Vec<f64> = results
         .iter()
         .flat_map(|r| r.max_penetration_mm.iter().copied())
@@ -192,7 +255,17 @@ pub fn bench(
     let tried: usize = results.iter().map(|r| r.tried).sum();
     let valid: usize = results.iter().map(|r| r.valid).sum();
     let time: f64 = results.iter().map(|r| r.time_s).sum();
-    let summary = Summary {
+    let ge: Vec<&GraspEval> = results.iter().flat_map(|r| r.grasp_evals.iter()).collect();
+    let gn = ge.len().max(1) as f64;
+    let sims: Vec<_> = ge.iter().filter_map(|g| g.sim.as_ref()).collect();
+    let part_evals: Vec<f64> = results
+        .iter()
+        .filter(|r| r.part.is_some())
+        .flat_map(|r| r.grasp_evals.iter().map(|g| g.part_accuracy))
+        .collect();
+    let evals: Vec<&EvalSummary> = results.iter().filter_map(|r| r.eval.as_ref()).collect();
+    let en = evals.len().max(1) as f64;
+    Summary {
         set: set.display().to_string(),
         objects: results.len(),
         objects_failed: results.iter().filter(|r| r.error.is_some()).count(),
@@ -207,23 +280,38 @@ pub fn bench(
         share_target_80: share.iter().filter(|s| **s >= 0.8).count() as f64 / nf,
         share_3_fingers_and_target_80: both as f64 / nf,
         joints_always_in_limits: results.iter().all(|r| r.joints_in_limits),
+        sim_success_rate: (!sims.is_empty())
+            .then(|| sims.iter().filter(|s| s.hold_success).count() as f64 / sims.len() as f64),
+        sim_displacement_cm_mean: (!sims.is_empty())
+            .then(|| sims.iter().map(|s| s.displacement_cm).sum::<f64>() / sims.len() as f64),
+        penetration_depth_mm_mean: ge.iter().map(|g| g.penetration_depth_mm).sum::<f64>() / gn,
+        intersection_volume_cm3_mean: ge.iter().map(|g| g.intersection_volume_cm3).sum::<f64>() / gn,
+        contact_ratio: ge.iter().filter(|g| g.in_contact).count() as f64 / gn,
+        part_accuracy: (!part_evals.is_empty()).then(|| part_evals.iter().sum::<f64>() / part_evals.len() as f64),
+        q1_mean: ge.iter().map(|g| g.q1).sum::<f64>() / gn,
+        diversity_entropy: evals.iter().map(|e| e.diversity.entropy).sum::<f64>() / en,
+        diversity_mean_cluster_size: evals.iter().map(|e| e.diversity.mean_cluster_size).sum::<f64>() / en,
+        joint_std_rad: evals.iter().map(|e| e.diversity.joint_std_rad).sum::<f64>() / en,
         grasps_per_second: n as f64 / time.max(1e-9),
         num_per_object: num,
         seed,
         config: cfg.clone(),
-    };
-    write_atomic(
-        &out.join("summary.json"),
-        serde_json::to_string_pretty(&summary).unwrap_or_default().as_bytes(),
-    )?;
+        eval_params: eval.clone(),
+    }
+}
+
+fn per_object_csv(results: &[ObjectResult]) -> String {
     let mut csv = String::from(
-        "object,part,kind,grasps,tried,valid,time_s,penetration_mm_median,share_3_fingers,target_share_mean,error\n",
+        "object,part,kind,grasps,tried,valid,time_s,penetration_mm_median,share_3_fingers,target_share_mean,\
+         hold_success,displacement_cm_mean,intersection_volume_cm3_mean,q1_mean,entropy,error\n",
     );
-    for r in &results {
+    for r in results {
         let mut p = r.max_penetration_mm.clone();
         let g = r.grasps.max(1) as f64;
+        let opt = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_default();
+        let e = r.eval.as_ref();
         csv.push_str(&format!(
-            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{}\n",
+            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{},{},{},{},{},{}\n",
             r.name,
             r.part.clone().unwrap_or_else(|| "-".into()),
             r.kind,
@@ -234,18 +322,34 @@ pub fn bench(
             median(&mut p),
             r.fingers.iter().filter(|f| **f >= 3).count() as f64 / g,
             r.target_share.iter().sum::<f64>() / g,
+            opt(e.and_then(|e| e.sim_success_rate)),
+            opt(e.and_then(|e| e.sim_displacement_cm_mean)),
+            opt(e.map(|e| e.intersection_volume_cm3_mean)),
+            opt(e.map(|e| e.q1_mean)),
+            opt(e.map(|e| e.diversity.entropy)),
             r.error.clone().unwrap_or_default().replace(',', ";")
         ));
     }
-    write_atomic(&out.join("per_object.csv"), csv.as_bytes())?;
-    let s = &summary;
-    let md = format!(
-        "# dexgrasp bench: {}\n\n{} objects ({} failed, {} without any valid grasp), {} grasps ({} per object requested, {:.1}% delivered), seed {}.\n\n\
+    csv
+}
+
+fn report_md(s: &Summary) -> String {
+    let pct = |v: Option<f64>| v.map(|x| format!("{:.1}%", 100.0 * x)).unwrap_or_else(|| "n/a".into());
+    let num = |v: Option<f64>| v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "n/a".into());
+    format!(
+        "# dexgrasp bench: {}\n\n{} objects ({} failed, {} without any valid grasp), {} grasps ({} per object \
+         requested, {:.1}% delivered), seed {}.\n\n\
          | figure | value |\n|---|---|\n\
          | median max penetration (mm) | {:.2} |\n| mean max penetration (mm) | {:.2} |\n\
          | grasps with ≥ 3 digits in contact | {:.1}% |\n| grasps with ≥ 80% contacts on target | {:.1}% |\n\
-         | both | {:.1}% |\n| joints always within limits | {} |\n| candidate yield (valid / tried) | {:.1}% ({} tried) |\n\
-         | grasps per second (grid + optimization) | {:.1} |\n",
+         | both | {:.1}% |\n| joints always within limits | {} |\n\
+         | candidate yield (valid / tried) | {:.1}% ({} tried) |\n\
+         | grasps per second (grid + optimization) | {:.1} |\n\
+         | hold-test success (6 directions, μ = {}) | {} |\n| simulation displacement (cm) | {} |\n\
+         | penetration depth (mm, mean) | {:.2} |\n| intersection volume (cm³, mean) | {:.3} |\n\
+         | contact ratio | {:.1}% |\n| part accuracy | {} |\n| Q1 (μ = {}) | {:.3} |\n\
+         | diversity entropy (20 clusters, max 3.0) | {:.2} |\n| mean cluster size | {:.2} |\n\
+         | joint-angle std (rad) | {:.3} |\n",
         s.set,
         s.objects,
         s.objects_failed,
@@ -262,8 +366,18 @@ pub fn bench(
         s.joints_always_in_limits,
         100.0 * s.candidate_yield,
         s.candidates_tried,
-        s.grasps_per_second
-    );
-    write_atomic(&out.join("report.md"), md.as_bytes())?;
-    Ok(summary)
+        s.grasps_per_second,
+        s.eval_params.sim.friction,
+        pct(s.sim_success_rate),
+        num(s.sim_displacement_cm_mean),
+        s.penetration_depth_mm_mean,
+        s.intersection_volume_cm3_mean,
+        100.0 * s.contact_ratio,
+        pct(s.part_accuracy),
+        s.eval_params.q1_friction,
+        s.q1_mean,
+        s.diversity_entropy,
+        s.diversity_mean_cluster_size,
+        s.joint_std_rad,
+    )
 }

@@ -247,7 +247,12 @@ pub fn kmeans(pts: &[Vec<f64>], k: usize, iters: usize, seed: u64) -> Vec<usize>
             }
         }
         for (c, centre) in centres.iter_mut().enumerate() {
-            let members: Vec<&Vec<f64>> = pts.iter().zip(&assign).filter(|(_, a)| **a == c).map(|(p, _)| p).collect();
+            let members: Vec<&Vec<f64>> = pts
+                .iter()
+                .zip(&assign)
+                .filter(|(_, a)| **a == c)
+                .map(|(p, _)| p)
+                .collect();
             if members.is_empty() {
                 continue;
             }

@@ -2,5 +2,6 @@
 pub mod bench;
 pub mod evaluate;
 pub mod metrics;
+pub mod plots;
 pub mod set;
 pub mod sim;

@@ -89,7 +89,9 @@ impl SimObject {
     /// ground-truth mesh).
     pub fn new(obj: &Object, p: &SimParams) -> Result<SimObject> {
         let Geometry::Mesh { components, .. } = &obj.geometry else {
-            return Err(Error::Config("physics needs a mesh object (point clouds: give a gt mesh)".into()));
+            return Err(Error::Config(
+                "physics needs a mesh object (point clouds: give a gt mesh)".into(),
+            ));
         };
         let params = parry3d_f64::transformation::vhacd::VHACDParameters {
             resolution: p.vhacd_resolution,
@@ -155,29 +157,31 @@ pub fn squeeze_from_contacts(contacts: &[Contact], squeeze: f64) -> Vec<(usize, 
         .iter()
         .map(|c| {
             let gap = (c.distance_mm * 1e-3).max(0.0);
-            (c.link, -V3::new(c.normal[0], c.normal[1], c.normal[2]) * (gap + squeeze))
+            (
+                c.link,
+                -V3::new(c.normal[0], c.normal[1], c.normal[2]) * (gap + squeeze),
+            )
         })
         .collect()
 }
 
 /// Step a world with the object free and `statics` fixed, gravity `g` (m/s², object frame),
 /// for `steps`; returns the centre-of-mass displacement (m).
-pub fn com_displacement(
-    obj: &SimObject,
-    statics: &[(SharedShape, Pose)],
-    g: V3,
-    steps: usize,
-    p: &SimParams,
-) -> f64 {
+pub fn com_displacement(obj: &SimObject, statics: &[(SharedShape, Pose)], g: V3, steps: usize, p: &SimParams) -> f64 {
     let mut world = PhysicsWorld::new();
     world.gravity = pv(&g);
     world.integration_parameters.dt = p.dt;
     for (s, pose) in statics {
-        world.insert_collider(ColliderBuilder::new(s.clone()).position(*pose).friction(p.friction), None);
+        world.insert_collider(
+            ColliderBuilder::new(s.clone()).position(*pose).friction(p.friction),
+            None,
+        );
     }
     let (body, _) = world.insert(
         RigidBodyBuilder::dynamic(),
-        ColliderBuilder::new(obj.shape.clone()).mass(obj.mass).friction(p.friction),
+        ColliderBuilder::new(obj.shape.clone())
+            .mass(obj.mass)
+            .friction(p.friction),
     );
     let start = world.bodies[body].center_of_mass();
     for _ in 0..steps {
@@ -226,8 +230,7 @@ pub fn simulate_grasp(
         let g = V3::new(d[0], d[1], d[2]) * p.gravity;
         hold[k] = com_displacement(obj, &squeezed, g, p.hold_steps, p) * 100.0;
     }
-    let hold_success =
-        max_penetration_mm <= p.max_penetration_mm && hold.iter().all(|h| *h < p.hold_threshold * 100.0);
+    let hold_success = max_penetration_mm <= p.max_penetration_mm && hold.iter().all(|h| *h < p.hold_threshold * 100.0);
     SimResult {
         displacement_cm: sd * 100.0,
         hold_displacement_cm: hold,
