@@ -23,6 +23,9 @@ pub struct BenchArgs {
     /// Skip the physics tests.
     #[arg(long)]
     pub no_physics: bool,
+    /// JSON overriding evaluation settings (voxel pitch, Q1 friction, physics constants).
+    #[arg(long)]
+    pub eval_config: Option<PathBuf>,
 }
 
 pub fn run(a: BenchArgs) -> Result<()> {
@@ -35,7 +38,10 @@ pub fn run(a: BenchArgs) -> Result<()> {
         None => HandModel::default_hand(),
     };
     let tty = std::io::stderr().is_terminal();
-    let mut ev = dexgrasp::eval::evaluate::EvalParams::default();
+    let mut ev: dexgrasp::eval::evaluate::EvalParams = match &a.eval_config {
+        Some(p) => serde_json::from_str(&std::fs::read_to_string(p)?)?,
+        None => Default::default(),
+    };
     if a.no_physics {
         ev.physics = false;
     }

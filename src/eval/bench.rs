@@ -1,6 +1,8 @@
 //! `dexgrasp bench`: synthesis on every object of a set, with per-object results written
 //! as soon as each object finishes (`DIR/objects/<k>.json`), so a killed run resumes
-//! without redoing finished objects. Then `summary.json`, `per_object.csv`, `report.md`.
+//! without redoing finished objects (a result is reused only for the same object, part,
+//! grasp count, seed and settings). Then `summary.json`, `per_object.csv`, `report.md` and
+//! PNG plots. Every returned grasp is evaluated with [`super::evaluate`] (physics included).
 //!
 //! Figures (all from exact distances, see [`crate::metrics`]):
 //! - over returned grasps: median and mean of max penetration (either direction, mm),
@@ -23,6 +25,10 @@ use std::time::Instant;
 /// Per-object result.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ObjectResult {
+    /// Hash of (num, seed, config, evaluation settings): a cached result is reused only
+    /// under the same key.
+    #[serde(default)]
+    pub key: String,
     pub index: usize,
     pub name: String,
     pub part: Option<String>,
@@ -102,6 +108,7 @@ fn run_one(
         let poses: Vec<_> = syn.grasps.iter().map(|g| g.pose.clone()).collect();
         let (grasp_evals, summary) = ev.all(&poses);
         Ok(ObjectResult {
+            key: String::new(),
             index,
             name: e.name.clone(),
             part: e.part.clone(),
@@ -125,6 +132,7 @@ fn run_one(
         })
     })();
     res.unwrap_or_else(|err| ObjectResult {
+        key: String::new(),
         index,
         name: e.name.clone(),
         part: e.part.clone(),
@@ -160,6 +168,16 @@ pub fn bench(
         return Err(Error::Config("--num must be at least 1".into()));
     }
     let entries = read_set(set)?;
+    let key = {
+        // FNV-1a over the settings' JSON
+        let text = serde_json::to_string(&(num, seed, cfg, eval)).unwrap_or_default();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    };
     let dir = out.join("objects");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let mut results = Vec::new();
@@ -168,11 +186,12 @@ pub fn bench(
         let cached = std::fs::read_to_string(&f)
             .ok()
             .and_then(|t| serde_json::from_str::<ObjectResult>(&t).ok())
-            .filter(|r| r.name == e.name && r.part == e.part);
+            .filter(|r| r.name == e.name && r.part == e.part && r.key == key);
         let r = match cached {
             Some(r) => r,
             None => {
-                let r = run_one(e, k, num, seed, cfg, eval, hand);
+                let mut r = run_one(e, k, num, seed, cfg, eval, hand);
+                r.key = key.clone();
                 write_atomic(&f, serde_json::to_string_pretty(&r).unwrap_or_default().as_bytes())?;
                 r
             }
