@@ -44,6 +44,9 @@ pub enum Error {
     /// A configuration value is invalid.
     #[error("invalid configuration: {0}")]
     Config(String),
+    /// Visualization (rerun) failed.
+    #[error("rerun: {0}")]
+    Viz(String),
     /// A hand model file is invalid.
     #[error("invalid hand model: {0}")]
     Hand(String),

@@ -32,5 +32,7 @@ pub mod metrics;
 pub mod object;
 pub mod optim;
 pub mod output;
+#[cfg(feature = "viz")]
+pub mod viz;
 
 pub use error::{Error, Result};

@@ -23,6 +23,9 @@ pub struct BenchArgs {
     /// Skip the physics tests.
     #[arg(long)]
     pub no_physics: bool,
+    /// Log every object and its grasps to this rerun file (.rrd), under bench/<k>/.
+    #[arg(long)]
+    pub rerun: Option<PathBuf>,
     /// JSON overriding evaluation settings (voxel pitch, Q1 friction, physics constants).
     #[arg(long)]
     pub eval_config: Option<PathBuf>,
@@ -53,6 +56,15 @@ pub fn run(a: BenchArgs) -> Result<()> {
             }
         }
     })?;
+    if let Some(mut v) = super::viz::open(a.rerun.as_deref(), false)? {
+        let entries = dexgrasp::eval::set::read_set(&a.set)?;
+        for (k, e) in entries.iter().enumerate() {
+            let f = a.out.join("objects").join(format!("{k:04}.json"));
+            let r: dexgrasp::eval::bench::ObjectResult = serde_json::from_str(&std::fs::read_to_string(&f)?)?;
+            let obj = dexgrasp::object::Object::load(&e.path, 1.0)?;
+            super::viz::log_bench_object(&mut v, k, &hand, &obj, &r.poses)?;
+        }
+    }
     let report = std::fs::read_to_string(a.out.join("report.md"))?;
     print!("{report}");
     if s.objects_failed > 0 {

@@ -41,6 +41,15 @@ pub struct GraspArgs {
     /// Multiply object coordinates by this (e.g. 0.001 for millimetres).
     #[arg(long, default_value_t = 1.0)]
     pub scale: f64,
+    /// Log the object and grasps to this rerun file (.rrd).
+    #[arg(long)]
+    pub rerun: Option<PathBuf>,
+    /// Stream to a rerun viewer (the `rerun` executable must be on PATH).
+    #[arg(long)]
+    pub spawn: bool,
+    /// Also log the optimizer trace of the first N candidates (with --rerun / --spawn).
+    #[arg(long, default_value_t = 0)]
+    pub trace: usize,
     /// Table plane nx,ny,nz,h in the object frame (hand stays where n·x > h).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub table: Option<Vec<f64>>,
@@ -85,7 +94,13 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let model = EnergyModel::new(hand, &obj, &req, config)?;
     let grid_s = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
-    let syn = dexgrasp::optim::synthesize(&model, &obj, &req, a.num, a.seed, 0, &super::progress("grasp"))?;
+    let viz = super::viz::open(a.rerun.as_deref(), a.spawn)?;
+    if let Some(v) = &viz {
+        // logged before the optimization so rerun encodes and writes it in the background
+        super::viz::log_object(v, &obj)?;
+    }
+    let trace = if viz.is_some() { a.trace } else { 0 };
+    let syn = dexgrasp::optim::synthesize(&model, &obj, &req, a.num, a.seed, trace, &super::progress("grasp"))?;
     let optimize_s = t2.elapsed().as_secs_f64();
     if syn.grasps.is_empty() {
         bail!(
@@ -122,6 +137,9 @@ pub fn run(a: GraspArgs) -> Result<()> {
     }
     let json = serde_json::to_string_pretty(&file)?;
     write_atomic(&a.out, json.as_bytes())?;
+    if let Some(v) = &viz {
+        super::viz::log_result(v, &model.hand, &obj, &file.grasps, &syn.traces)?;
+    }
     let n = file.grasps.len() as f64;
     let mean = |f: &dyn Fn(&dexgrasp::output::GraspRecord) -> f64| file.grasps.iter().map(f).sum::<f64>() / n;
     eprintln!(

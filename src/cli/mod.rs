@@ -3,6 +3,8 @@ mod bench;
 mod eval;
 mod grasp;
 mod objects;
+mod view;
+mod viz;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -35,6 +37,8 @@ enum Cmd {
     Bench(bench::BenchArgs),
     /// Add the field's metrics and physics results to a grasps.json.
     Eval(eval::EvalArgs),
+    /// Log a grasps.json (and its object) to rerun.
+    View(view::ViewArgs),
 }
 
 pub fn run() -> Result<()> {
@@ -50,6 +54,7 @@ pub fn run() -> Result<()> {
         Cmd::Objects { cmd } => objects::run(cmd),
         Cmd::Bench(a) => bench::run(a),
         Cmd::Eval(a) => eval::run(a),
+        Cmd::View(a) => view::run(a),
     }
 }
 

@@ -45,6 +45,9 @@ pub struct ObjectResult {
     /// The field's metrics and physics of the returned grasps (module docs).
     pub eval: Option<EvalSummary>,
     pub grasp_evals: Vec<GraspEval>,
+    /// Returned grasp poses (object frame), for viewing.
+    #[serde(default)]
+    pub poses: Vec<crate::hand::HandPose>,
     /// Why physics was not run, if it was not.
     pub sim_note: Option<String>,
     pub error: Option<String>,
@@ -125,8 +128,9 @@ fn run_one(
             fingers: syn.grasps.iter().map(|g| g.metrics.fingers_in_contact).collect(),
             target_share: syn.grasps.iter().map(|g| g.metrics.target_share).collect(),
             joints_in_limits: syn.grasps.iter().all(|g| g.metrics.joints_in_limits),
-            eval: (!poses.is_empty()).then_some(summary),
+            eval: (!poses.is_empty()).then_some(summary.clone()),
             grasp_evals,
+            poses,
             sim_note: ev.sim_note.clone(),
             error: None,
         })
@@ -147,6 +151,7 @@ fn run_one(
         joints_in_limits: true,
         eval: None,
         grasp_evals: vec![],
+        poses: vec![],
         sim_note: None,
         error: Some(err.to_string()),
     })

@@ -22,7 +22,7 @@ use crate::math::{M3, V3, exp_so3, left_jacobian, skew};
 use nalgebra::DMatrix;
 
 /// A hand pose in the object frame.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HandPose {
     /// Wrist joint position, object frame (m).
     pub translation: V3,

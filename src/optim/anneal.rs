@@ -11,13 +11,14 @@ use rand::RngExt;
 use rand::rngs::StdRng;
 
 /// One recorded optimizer step (for traces).
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone)]
 pub struct TraceStep {
     pub iter: usize,
     pub energy: f64,
     pub terms: Terms,
     pub accepted: bool,
-    pub pose: [f64; 6],
+    /// The current (accepted) pose after this step, object frame.
+    pub pose: HandPose,
 }
 
 /// State after annealing.
@@ -118,7 +119,7 @@ pub fn anneal(
                 energy: e,
                 terms,
                 accepted: ok,
-                pose: [q[0], q[1], q[2], q[3], q[4], q[5]],
+                pose: HandPose::from_params(&q, &r_ref),
             });
         }
     }

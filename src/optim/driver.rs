@@ -44,6 +44,8 @@ pub struct Synthesis {
     pub valid: usize,
     /// Why candidates failed (a candidate can fail several checks).
     pub rejections: Rejections,
+    /// Optimizer traces of the first `trace_first` candidates, valid or not.
+    pub traces: Vec<(usize, Vec<TraceStep>)>,
 }
 
 /// Counts of failed validity checks over all candidates.
@@ -144,6 +146,10 @@ pub fn synthesize(
         start = end;
     }
     let tried = all.len();
+    let traces: Vec<(usize, Vec<TraceStep>)> = all
+        .iter_mut()
+        .filter_map(|g| g.trace.take().map(|t| (g.candidate, t)))
+        .collect();
     let v = &m.config.validity;
     let partial = req.is_partial(obj);
     let mut rejections = Rejections::default();
@@ -162,5 +168,6 @@ pub fn synthesize(
         tried,
         valid: nvalid,
         rejections,
+        traces,
     })
 }

@@ -1,0 +1,87 @@
+//! rerun output read back with rerun's own tool (`rerun rrd print`, from the rerun-sdk
+//! Python package at the crate's version; `.ci/run` installs it). Without the tool the test
+//! says so and passes, unless `DEXGRASP_REQUIRE_RERUN=1` (set by CI).
+#![cfg(feature = "viz")]
+use std::process::Command;
+
+fn rerun_tool() -> Option<()> {
+    let ok = Command::new("rerun")
+        .args(["rrd", "print", "--help"])
+        .output()
+        .ok()?
+        .status
+        .success();
+    ok.then_some(())
+}
+
+#[test]
+fn grasp_rrd_has_object_hands_and_contacts() {
+    if rerun_tool().is_none() {
+        assert!(
+            std::env::var("DEXGRASP_REQUIRE_RERUN").is_err(),
+            "the `rerun` tool (pip install rerun-sdk==0.36.3) is required"
+        );
+        eprintln!("skipped: `rerun` tool not found (pip install rerun-sdk==0.36.3)");
+        return;
+    }
+    let d = std::env::temp_dir().join(format!("dexgrasp_viz_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let rrd = d.join("g.rrd");
+    let out = d.join("g.json");
+    let o = Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+        .args(["grasp", "--num", "3", "--seed", "2", "--trace", "1", "--out"])
+        .arg(&out)
+        .arg("--rerun")
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let p = Command::new("rerun")
+        .args(["rrd", "print", "-vv"])
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
+    let text = String::from_utf8_lossy(&p.stdout).to_string() + &String::from_utf8_lossy(&p.stderr);
+    for needle in [
+        "/object/parts/handle",
+        "/object/parts/body",
+        "/grasp/hand",
+        "/grasp/contacts",
+        "/grasp/normals",
+        "/grasp/energy/fc",
+        "Mesh3D",
+        "Points3D",
+        "Arrows3D",
+    ] {
+        assert!(
+            text.contains(needle),
+            "'{needle}' missing from rerun rrd print:\n{}",
+            &text[..text.len().min(3000)]
+        );
+    }
+    // the optimizer trace of candidate 0
+    assert!(
+        text.contains("/trace/0/total") && text.contains("/trace/0/hand"),
+        "trace missing"
+    );
+    let g: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(g["grasps"].as_array().unwrap().len(), 3);
+    // view re-logs a saved file
+    let rrd2 = d.join("v.rrd");
+    let o = Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+        .arg("view")
+        .arg(&out)
+        .arg("--rerun")
+        .arg(&rrd2)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let p = Command::new("rerun")
+        .args(["rrd", "verify"])
+        .arg(&rrd2)
+        .output()
+        .unwrap();
+    assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
+}
