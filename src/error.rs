@@ -44,6 +44,9 @@ pub enum Error {
     /// A configuration value is invalid.
     #[error("invalid configuration: {0}")]
     Config(String),
+    /// A plot could not be drawn or written.
+    #[error("plot: {0}")]
+    Plot(String),
     /// Visualization (rerun) failed.
     #[error("rerun: {0}")]
     Viz(String),

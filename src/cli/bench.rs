@@ -1,7 +1,6 @@
 use anyhow::Result;
 use clap::Args;
 use dexgrasp::config::Config;
-use dexgrasp::hand::HandModel;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -36,10 +35,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         Some(p) => Config::load(p)?,
         None => Config::default(),
     };
-    let hand = match &a.hand {
-        Some(p) => HandModel::load(p)?,
-        None => HandModel::default_hand(),
-    };
+    let hand = super::load_hand(a.hand.as_deref())?;
     let tty = std::io::stderr().is_terminal();
     let mut ev: dexgrasp::eval::evaluate::EvalParams = match &a.eval_config {
         Some(p) => serde_json::from_str(&std::fs::read_to_string(p)?)?,

@@ -1,7 +1,6 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use dexgrasp::eval::evaluate::{EvalParams, Evaluator};
-use dexgrasp::hand::HandModel;
 use dexgrasp::object::{Object, parts, procedural};
 use dexgrasp::output::{GraspFile, write_atomic};
 use std::path::PathBuf;
@@ -33,10 +32,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let text = std::fs::read_to_string(&a.grasps).with_context(|| format!("reading {}", a.grasps.display()))?;
     let file: GraspFile =
         serde_json::from_str(&text).with_context(|| format!("{} is not a dexgrasp grasps file", a.grasps.display()))?;
-    let hand = match &a.hand {
-        Some(p) => HandModel::load(p)?,
-        None => HandModel::default_hand(),
-    };
+    let hand = super::load_hand(a.hand.as_deref())?;
     let obj = match &a.object {
         Some(p) => Object::load(p, a.scale)?,
         None => procedural::demo_object()?,

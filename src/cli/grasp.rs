@@ -2,7 +2,6 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use dexgrasp::config::Config;
 use dexgrasp::energy::EnergyModel;
-use dexgrasp::hand::HandModel;
 use dexgrasp::object::{Object, parts, procedural};
 use dexgrasp::output::{Timing, grasp_file, write_atomic};
 use std::path::PathBuf;
@@ -70,10 +69,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
         }
         config.energy.table = Some([t[0], t[1], t[2], t[3]]);
     }
-    let hand = match &a.hand {
-        Some(p) => HandModel::load(p)?,
-        None => HandModel::default_hand(),
-    };
+    let hand = super::load_hand(a.hand.as_deref())?;
     let obj = match &a.object {
         Some(p) => Object::load(p, a.scale)?,
         None => procedural::demo_object()?,

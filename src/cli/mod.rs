@@ -58,6 +58,14 @@ pub fn run() -> Result<()> {
     }
 }
 
+/// The hand from `--hand FILE`, or the embedded default.
+pub fn load_hand(path: Option<&std::path::Path>) -> Result<dexgrasp::hand::HandModel> {
+    Ok(match path {
+        Some(p) => dexgrasp::hand::HandModel::load(p)?,
+        None => dexgrasp::hand::HandModel::default_hand(),
+    })
+}
+
 /// A progress printer on stderr, silent when stderr is not a terminal.
 pub fn progress(label: &'static str) -> impl Fn(usize, usize) + Sync {
     let tty = std::io::stderr().is_terminal();

@@ -1,6 +1,5 @@
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use dexgrasp::hand::HandModel;
 use dexgrasp::object::{Object, procedural};
 use dexgrasp::output::GraspFile;
 use std::path::PathBuf;
@@ -31,10 +30,7 @@ pub fn run(a: ViewArgs) -> Result<()> {
     let text = std::fs::read_to_string(&a.grasps).with_context(|| format!("reading {}", a.grasps.display()))?;
     let file: GraspFile =
         serde_json::from_str(&text).with_context(|| format!("{} is not a dexgrasp grasps file", a.grasps.display()))?;
-    let hand = match &a.hand {
-        Some(p) => HandModel::load(p)?,
-        None => HandModel::default_hand(),
-    };
+    let hand = super::load_hand(a.hand.as_deref())?;
     let obj = match &a.object {
         Some(p) => Object::load(p, a.scale)?,
         None if file.object.source.starts_with('<') => procedural::demo_object()?,

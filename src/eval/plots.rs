@@ -15,7 +15,7 @@ fn font() {
 }
 
 fn err<E: std::fmt::Display>(e: E) -> Error {
-    Error::Geometry(format!("plot: {e}"))
+    Error::Plot(e.to_string())
 }
 
 /// Write `penetration_hist.png`, `per_object_success.png`, `time_vs_quality.png` into `out`

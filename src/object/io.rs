@@ -517,7 +517,7 @@ pub fn write_cloud_ply(path: &Path, pts: &[V3], normals: &[V3], labels: &[i64]) 
 }
 
 /// Write a labelled point cloud without normals as ASCII PLY (x, y, z, label), atomically.
-pub fn write_cloud_ply_no_normals(path: &Path, pts: &[V3], labels: &[i64], _unused: &[V3]) -> Result<()> {
+pub fn write_cloud_ply_no_normals(path: &Path, pts: &[V3], labels: &[i64]) -> Result<()> {
     let mut s = format!(
         "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\n\
          property int label\nend_header\n",

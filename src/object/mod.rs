@@ -601,12 +601,10 @@ pub fn sample_cloud(
     if pts.is_empty() {
         return Err(Error::Geometry("no surface point is visible from that view".into()));
     }
-    let nrm_out: Vec<V3> = if normals { nrm } else { vec![] };
     if normals {
-        io::write_cloud_ply(out, &pts, &nrm_out, &lab)?;
+        io::write_cloud_ply(out, &pts, &nrm, &lab)?;
     } else {
-        let zeros = vec![V3::zeros(); pts.len()];
-        io::write_cloud_ply_no_normals(out, &pts, &lab, &zeros)?;
+        io::write_cloud_ply_no_normals(out, &pts, &lab)?;
     }
     let stem = out
         .file_stem()
