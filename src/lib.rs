@@ -15,6 +15,21 @@
 //! - Geometry types: our own math is `nalgebra` (`f64`); parry3d-f64 works in
 //!   glam `DVec3`. The conversion lives only in [`object::mesh`], at the boundary.
 //!
+//! ## Use from Rust
+//! ```
+//! use dexgrasp::hand::{HandModel, HandPose};
+//! use dexgrasp::math::{M3, V3};
+//!
+//! let hand = HandModel::default_hand();
+//! let pose = HandPose { translation: V3::new(0.0, 0.0, 0.1), rotation: M3::identity(), joints: hand.open_pose() };
+//! let fk = hand.fk(&pose); // world (object-frame) pose of every joint
+//! assert_eq!(fk.pos.len(), 16); // MANO's 16 joints
+//! let mano = hand.mano_params(&pose);
+//! assert_eq!(mano.hand_pose.len(), 45);
+//! ```
+//! A whole synthesis: [`object::Object::load`], [`object::parts::resolve`],
+//! [`energy::EnergyModel::new`], then [`optim::synthesize`] (see `src/cli/grasp.rs`).
+//!
 //! ## Layout
 //! - [`hand`]: hand model (data file), forward kinematics, Jacobians, MANO export, posed meshes.
 //! - [`object`]: mesh / cloud loading, exact signed distance, sampled distance grids, parts,
