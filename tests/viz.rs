@@ -50,7 +50,7 @@ fn grasp_rrd_has_object_hands_and_contacts() {
         "/grasp/hand",
         "/grasp/contacts",
         "/grasp/normals",
-        "/grasp/energy/fc",
+        "/grasp/energy",
         "Mesh3D",
         "Points3D",
         "Arrows3D",

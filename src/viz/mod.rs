@@ -7,8 +7,8 @@
 //! - on the `grasp` timeline (sequence = rank in `grasps.json`): `grasp/hand` (posed hand
 //!   mesh, every link closed), `grasp/contacts` (contact points, coloured by part),
 //!   `grasp/normals` (object normals at the contacts, 1 cm arrows), `grasp/metrics` (text:
-//!   metrics and energy terms) and `grasp/energy/<term>` (scalars).
-//! - with `--trace N`, on the `iter` timeline: `trace/<candidate>/energy/<term>` and
+//!   metrics and energy terms) and `grasp/energy` (nine scalar series, [`TERM_NAMES`]).
+//! - with `--trace N`, on the `iter` timeline: `trace/<candidate>/energy` (nine series) and
 //!   `trace/<candidate>/total` (scalars every step) and `trace/<candidate>/hand` (the hand
 //!   mesh every 10 steps).
 use crate::energy::Terms;
@@ -28,6 +28,8 @@ pub const PART_COLORS: [[u8; 3]; 6] = [
     [200, 90, 160],
     [160, 160, 160],
 ];
+/// Series order of the energy scalars (`…/energy`).
+pub const TERM_NAMES: [&str; 9] = ["fc", "rank", "dis", "pen", "hpen", "spen", "joints", "part", "table"];
 /// Colour of the hand.
 pub const HAND_COLOR: [u8; 3] = [70, 110, 230];
 
@@ -118,22 +120,13 @@ impl Viz {
             .with_albedo_factor(rerun::Rgba32::from_rgb(HAND_COLOR[0], HAND_COLOR[1], HAND_COLOR[2]))
     }
 
-    fn log_terms(&self, base: &str, t: &Terms) -> Result<()> {
-        for (name, v) in [
-            ("fc", t.fc),
-            ("rank", t.rank),
-            ("dis", t.dis),
-            ("pen", t.pen),
-            ("hpen", t.hpen),
-            ("spen", t.spen),
-            ("joints", t.joints),
-            ("part", t.part),
-            ("table", t.table),
-        ] {
-            self.rec
-                .log(format!("{base}/{name}"), &rerun::Scalars::single(v))
-                .map_err(err)?;
-        }
+    fn log_terms(&self, path: &str, t: &Terms) -> Result<()> {
+        // one entity, nine series (order of TERM_NAMES), so the viewer draws one plot
+        let v = [t.fc, t.rank, t.dis, t.pen, t.hpen, t.spen, t.joints, t.part, t.table];
+        self.rec
+            .log_static(path, &rerun::SeriesLines::new().with_names(TERM_NAMES))
+            .map_err(err)?;
+        self.rec.log(path, &rerun::Scalars::new(v)).map_err(err)?;
         Ok(())
     }
 
