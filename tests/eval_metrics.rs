@@ -107,6 +107,10 @@ fn physics_runs_and_a_free_object_falls() {
     let s = e.sim.unwrap();
     assert!(!s.hold_success);
     assert!(s.displacement_cm > 5.0, "{}", s.displacement_cm);
+    // deterministic: the same pose (touching the cube) simulates identically twice
+    let a = ev.grasp(&pose_at(0.05 + 0.005 - 0.0005)).sim.unwrap();
+    let b = ev.grasp(&pose_at(0.05 + 0.005 - 0.0005)).sim.unwrap();
+    assert_eq!(a, b);
 }
 
 #[test]
