@@ -33,20 +33,38 @@ pub fn read_mesh(path: &Path) -> Result<RawMesh> {
     match ext.as_str() {
         "obj" => read_obj(path),
         "stl" => read_stl(path),
-        "ply" => {
-            let ply = read_ply(path)?;
-            if ply.faces.is_empty() {
-                return Err(Error::malformed("PLY mesh", path, "no faces (is it a point cloud?)"));
-            }
-            Ok(RawMesh {
-                vertices: ply.xyz(path)?,
-                faces: ply.faces,
-            })
-        }
+        "ply" => read_ply(path)?.into_mesh(path),
         _ => Err(Error::Unsupported {
             path: path.into(),
             msg: "mesh must be .obj, .stl or .ply".into(),
         }),
+    }
+}
+
+/// What an object file holds.
+pub enum RawObject {
+    Mesh(RawMesh),
+    Cloud(RawCloud),
+}
+
+/// Read a mesh or a point cloud, parsing the file once: `.npy` and PLY files without faces
+/// are clouds; everything else goes to [`read_mesh`].
+pub fn read_object(path: &Path) -> Result<RawObject> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "npy" => Ok(RawObject::Cloud(read_cloud(path)?)),
+        "ply" => {
+            let ply = read_ply(path)?;
+            if ply.faces.is_empty() {
+                Ok(RawObject::Cloud(ply.into_cloud(path)?))
+            } else {
+                Ok(RawObject::Mesh(ply.into_mesh(path)?))
+            }
+        }
+        _ => Ok(RawObject::Mesh(read_mesh(path)?)),
     }
 }
 
@@ -185,6 +203,32 @@ impl Ply {
     fn col(&self, name: &str) -> Option<&Vec<f64>> {
         self.props.get(name)
     }
+    /// As a mesh (needs faces).
+    pub fn into_mesh(self, path: &Path) -> Result<RawMesh> {
+        if self.faces.is_empty() {
+            return Err(Error::malformed("PLY mesh", path, "no faces (is it a point cloud?)"));
+        }
+        Ok(RawMesh {
+            vertices: self.xyz(path)?,
+            faces: self.faces,
+        })
+    }
+
+    /// As a point cloud: x, y, z, optional nx, ny, nz and integer `label`.
+    pub fn into_cloud(self, path: &Path) -> Result<RawCloud> {
+        let points = self.xyz(path)?;
+        let normals = match (self.col("nx"), self.col("ny"), self.col("nz")) {
+            (Some(x), Some(y), Some(z)) => Some((0..self.nvert).map(|i| V3::new(x[i], y[i], z[i])).collect()),
+            _ => None,
+        };
+        let labels = self.col("label").map(|l| l.iter().map(|&x| x as i64).collect());
+        Ok(RawCloud {
+            points,
+            normals,
+            labels,
+        })
+    }
+
     /// Vertex positions.
     pub fn xyz(&self, path: &Path) -> Result<Vec<V3>> {
         let (x, y, z) = match (self.col("x"), self.col("y"), self.col("z")) {
@@ -383,20 +427,7 @@ pub fn read_cloud(path: &Path) -> Result<RawCloud> {
         .map(|e| e.to_string_lossy().to_lowercase())
         .unwrap_or_default();
     match ext.as_str() {
-        "ply" => {
-            let ply = read_ply(path)?;
-            let points = ply.xyz(path)?;
-            let normals = match (ply.col("nx"), ply.col("ny"), ply.col("nz")) {
-                (Some(x), Some(y), Some(z)) => Some((0..ply.nvert).map(|i| V3::new(x[i], y[i], z[i])).collect()),
-                _ => None,
-            };
-            let labels = ply.col("label").map(|l| l.iter().map(|&x| x as i64).collect());
-            Ok(RawCloud {
-                points,
-                normals,
-                labels,
-            })
-        }
+        "ply" => read_ply(path)?.into_cloud(path),
         "npy" => {
             let (shape, vals) = read_npy(path)?;
             if shape.len() != 2 || !(shape[1] == 3 || shape[1] == 4) {

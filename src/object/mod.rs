@@ -144,19 +144,10 @@ impl Object {
         if meta.is_dir() {
             return Self::load_part_folder(path, scale, name);
         }
-        let ext = path
-            .extension()
-            .map(|e| e.to_string_lossy().to_lowercase())
-            .unwrap_or_default();
-        let is_cloud = ext == "npy"
-            || (ext == "ply" && {
-                let ply = io::read_ply(path)?;
-                ply.faces.is_empty()
-            });
-        if is_cloud {
-            return Self::load_cloud(path, scale, name);
-        }
-        let raw = io::read_mesh(path)?;
+        let raw = match io::read_object(path)? {
+            io::RawObject::Cloud(c) => return Self::load_cloud(path, c, scale, name),
+            io::RawObject::Mesh(m) => m,
+        };
         let verts: Vec<V3> = raw.vertices.iter().map(|v| v * scale).collect();
         check_finite(&verts, path)?;
         let side = sidecar(path)?;
@@ -365,8 +356,7 @@ impl Object {
         })
     }
 
-    fn load_cloud(path: &Path, scale: f64, name: String) -> Result<Object> {
-        let raw = io::read_cloud(path)?;
+    fn load_cloud(path: &Path, raw: io::RawCloud, scale: f64, name: String) -> Result<Object> {
         if raw.points.is_empty() {
             return Err(Error::Geometry(format!("{}: point cloud is empty", path.display())));
         }
