@@ -1,6 +1,5 @@
 use anyhow::Result;
 use clap::Args;
-use dexgrasp::config::Config;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -31,16 +30,10 @@ pub struct BenchArgs {
 }
 
 pub fn run(a: BenchArgs) -> Result<()> {
-    let cfg = match &a.config {
-        Some(p) => Config::load(p)?,
-        None => Config::default(),
-    };
+    let cfg = super::load_config(a.config.as_deref())?;
     let hand = super::load_hand(a.hand.as_deref())?;
     let tty = std::io::stderr().is_terminal();
-    let mut ev: dexgrasp::eval::evaluate::EvalParams = match &a.eval_config {
-        Some(p) => serde_json::from_str(&std::fs::read_to_string(p)?)?,
-        None => Default::default(),
-    };
+    let mut ev = super::load_eval_params(a.eval_config.as_deref())?;
     if a.no_physics {
         ev.physics = false;
     }

@@ -1,8 +1,8 @@
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
-use dexgrasp::eval::evaluate::{EvalParams, Evaluator};
-use dexgrasp::object::{Object, parts, procedural};
-use dexgrasp::output::{GraspFile, write_atomic};
+use dexgrasp::eval::evaluate::Evaluator;
+use dexgrasp::object::parts;
+use dexgrasp::output::write_atomic;
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -29,19 +29,10 @@ pub struct EvalArgs {
 }
 
 pub fn run(a: EvalArgs) -> Result<()> {
-    let text = std::fs::read_to_string(&a.grasps).with_context(|| format!("reading {}", a.grasps.display()))?;
-    let file: GraspFile =
-        serde_json::from_str(&text).with_context(|| format!("{} is not a dexgrasp grasps file", a.grasps.display()))?;
+    let (text, file) = super::read_grasp_file(&a.grasps)?;
     let hand = super::load_hand(a.hand.as_deref())?;
-    let obj = match &a.object {
-        Some(p) => Object::load(p, a.scale)?,
-        None => procedural::demo_object()?,
-    };
-    let mut params = match &a.config {
-        Some(p) => serde_json::from_str::<EvalParams>(&std::fs::read_to_string(p)?)
-            .with_context(|| format!("malformed eval config {}", p.display()))?,
-        None => EvalParams::default(),
-    };
+    let obj = super::load_object(a.object.as_deref(), a.scale)?;
+    let mut params = super::load_eval_params(a.config.as_deref())?;
     if a.no_physics {
         params.physics = false;
     }

@@ -1,8 +1,7 @@
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use dexgrasp::config::Config;
 use dexgrasp::energy::EnergyModel;
-use dexgrasp::object::{Object, parts, procedural};
+use dexgrasp::object::parts;
 use dexgrasp::output::{Timing, grasp_file, write_atomic};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -59,10 +58,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
         bail!("--num must be at least 1");
     }
     let t0 = Instant::now();
-    let mut config = match &a.config {
-        Some(p) => Config::load(p)?,
-        None => Config::default(),
-    };
+    let mut config = super::load_config(a.config.as_deref())?;
     if let Some(t) = &a.table {
         if t.len() != 4 || !t.iter().all(|x| x.is_finite()) {
             bail!("--table needs four numbers nx,ny,nz,h");
@@ -70,10 +66,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
         config.energy.table = Some([t[0], t[1], t[2], t[3]]);
     }
     let hand = super::load_hand(a.hand.as_deref())?;
-    let obj = match &a.object {
-        Some(p) => Object::load(p, a.scale)?,
-        None => procedural::demo_object()?,
-    };
+    let obj = super::load_object(a.object.as_deref(), a.scale)?;
     for w in &obj.warnings {
         eprintln!("warning: {w}");
     }

@@ -66,6 +66,43 @@ pub fn load_hand(path: Option<&std::path::Path>) -> Result<dexgrasp::hand::HandM
     })
 }
 
+/// Configuration from `--config FILE`, or the defaults.
+pub fn load_config(path: Option<&std::path::Path>) -> Result<dexgrasp::config::Config> {
+    Ok(match path {
+        Some(p) => dexgrasp::config::Config::load(p)?,
+        None => dexgrasp::config::Config::default(),
+    })
+}
+
+/// The object from a path (scaled), or the embedded demo mug.
+pub fn load_object(path: Option<&std::path::Path>, scale: f64) -> Result<dexgrasp::object::Object> {
+    Ok(match path {
+        Some(p) => dexgrasp::object::Object::load(p, scale)?,
+        None => dexgrasp::object::procedural::demo_object()?,
+    })
+}
+
+/// A grasps.json: its text and the parsed file.
+pub fn read_grasp_file(path: &std::path::Path) -> Result<(String, dexgrasp::output::GraspFile)> {
+    use anyhow::Context;
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let file =
+        serde_json::from_str(&text).with_context(|| format!("{} is not a dexgrasp grasps file", path.display()))?;
+    Ok((text, file))
+}
+
+/// Evaluation settings from a JSON file, or the defaults.
+pub fn load_eval_params(path: Option<&std::path::Path>) -> Result<dexgrasp::eval::evaluate::EvalParams> {
+    use anyhow::Context;
+    Ok(match path {
+        Some(p) => {
+            serde_json::from_str(&std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?)
+                .with_context(|| format!("malformed eval config {}", p.display()))?
+        }
+        None => Default::default(),
+    })
+}
+
 /// A progress printer on stderr, silent when stderr is not a terminal.
 pub fn progress(label: &'static str) -> impl Fn(usize, usize) + Sync {
     let tty = std::io::stderr().is_terminal();

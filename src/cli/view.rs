@@ -1,7 +1,5 @@
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use dexgrasp::object::{Object, procedural};
-use dexgrasp::output::GraspFile;
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -27,15 +25,15 @@ pub fn run(a: ViewArgs) -> Result<()> {
     if a.rerun.is_none() && !a.spawn {
         bail!("say where to send it: --rerun FILE.rrd or --spawn");
     }
-    let text = std::fs::read_to_string(&a.grasps).with_context(|| format!("reading {}", a.grasps.display()))?;
-    let file: GraspFile =
-        serde_json::from_str(&text).with_context(|| format!("{} is not a dexgrasp grasps file", a.grasps.display()))?;
+    let (_, file) = super::read_grasp_file(&a.grasps)?;
     let hand = super::load_hand(a.hand.as_deref())?;
-    let obj = match &a.object {
-        Some(p) => Object::load(p, a.scale)?,
-        None if file.object.source.starts_with('<') => procedural::demo_object()?,
-        None => Object::load(std::path::Path::new(&file.object.source), a.scale)?,
-    };
+    // without --object: the file's recorded source ("<…>" marks the embedded demo)
+    let recorded = std::path::PathBuf::from(&file.object.source);
+    let path = a
+        .object
+        .as_deref()
+        .or((!file.object.source.starts_with('<')).then_some(recorded.as_path()));
+    let obj = super::load_object(path, a.scale)?;
     let v = super::viz::open(a.rerun.as_deref(), a.spawn)?.context("no recording")?;
     super::viz::log_file(&v, &hand, &obj, &file.grasps)?;
     if let Some(f) = &a.rerun {

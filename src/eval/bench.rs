@@ -90,22 +90,10 @@ fn run_one(
         };
         let eobj = gobj.as_ref().unwrap_or(&obj);
         let ereq = parts::resolve(eobj, &part, &[], None)?;
-        let ev = Evaluator::new(hand, eobj, ereq.clone(), eval.clone());
+        let ev = Evaluator::new(hand, eobj, ereq, eval.clone());
         if gobj.is_some() {
-            let m = cfg.energy.grid_margin;
-            let grid = crate::object::grid::Grid::build(
-                eobj.bbox.0.add_scalar(-m),
-                eobj.bbox.1.add_scalar(m),
-                crate::energy::grid_spacing(eobj, cfg),
-                |p| eobj.sdf(p),
-            );
-            let ctx = crate::metrics::MetricContext::new(hand, eobj);
             for g in &mut syn.grasps {
-                let fk = hand.fk(&g.pose);
-                let (qm, c) =
-                    crate::metrics::quick_metrics(hand, &fk, &g.pose.joints, eobj, &grid, &ereq, &ctx, &cfg.validity);
-                g.metrics = qm;
-                g.contacts = c;
+                (g.metrics, g.contacts) = ev.quick_metrics(&g.pose, &cfg.validity);
             }
         }
         let poses: Vec<_> = syn.grasps.iter().map(|g| g.pose.clone()).collect();

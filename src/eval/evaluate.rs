@@ -5,7 +5,7 @@ use super::sim::{SimObject, SimParams, SimResult, simulate_grasp};
 use crate::config::ValidityParams;
 use crate::energy::grid_spacing;
 use crate::hand::{HandModel, HandPose};
-use crate::metrics::{MetricContext, quick_metrics};
+use crate::metrics::{Contact, MetricContext, QuickMetrics, quick_metrics};
 use crate::object::Object;
 use crate::object::grid::Grid;
 use crate::object::parts::PartRequest;
@@ -116,11 +116,10 @@ impl<'a> Evaluator<'a> {
         }
     }
 
-    /// Evaluate one pose.
-    pub fn grasp(&self, pose: &HandPose) -> GraspEval {
+    /// The quick metrics and contacts of a pose against this evaluator's object.
+    pub fn quick_metrics(&self, pose: &HandPose, v: &ValidityParams) -> (QuickMetrics, Vec<Contact>) {
         let fk = self.hand.fk(pose);
-        let v = ValidityParams::default();
-        let (qm, contacts) = quick_metrics(
+        quick_metrics(
             self.hand,
             &fk,
             &pose.joints,
@@ -128,8 +127,14 @@ impl<'a> Evaluator<'a> {
             &self.grid,
             &self.req,
             &self.mctx,
-            &v,
-        );
+            v,
+        )
+    }
+
+    /// Evaluate one pose.
+    pub fn grasp(&self, pose: &HandPose) -> GraspEval {
+        let fk = self.hand.fk(pose);
+        let (qm, contacts) = self.quick_metrics(pose, &ValidityParams::default());
         let rho = 0.5 * (self.obj.bbox.1 - self.obj.bbox.0).norm();
         let (q1, fc_residual) = q1_and_residual(&contacts, &self.obj.center, rho, self.params.q1_friction);
         let sim = self

@@ -70,6 +70,22 @@ pub fn revolve(profile: &[(f64, f64)], seg: usize) -> RawMesh {
     m
 }
 
+/// Open-topped cup standing on z = 0: outer radius `r`, height `h`, wall thickness `wall`,
+/// inner floor at height `floor` (a closed surface of revolution).
+pub fn hollow_cup(r: f64, h: f64, wall: f64, floor: f64) -> RawMesh {
+    revolve(
+        &[
+            (0.0, 0.0),
+            (r, 0.0),
+            (r, h),
+            (r - wall, h),
+            (r - wall, floor),
+            (0.0, floor),
+        ],
+        SEG,
+    )
+}
+
 /// Closed cylinder (revolve) from `a` to `b` with radius `r`.
 pub fn cylinder(a: V3, b: V3, r: f64) -> RawMesh {
     let len = (b - a).norm();
@@ -227,20 +243,7 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
             let tr = put(&mut p, "handle_tube_radius", u(rng, 0.0055, 0.007));
             let a = put(&mut p, "handle_arc_radius", u(rng, 0.026, 0.032));
             let zc = put(&mut p, "handle_height", h * u(rng, 0.5, 0.58));
-            parts.insert(
-                "body".into(),
-                revolve(
-                    &[
-                        (0.0, 0.0),
-                        (r, 0.0),
-                        (r, h),
-                        (r - wall, h),
-                        (r - wall, 0.007),
-                        (0.0, 0.007),
-                    ],
-                    SEG,
-                ),
-            );
+            parts.insert("body".into(), hollow_cup(r, h, wall, 0.007));
             let cx = r + 0.002;
             let mut path = vec![V3::new(r - 0.004, 0.0, zc - a)];
             for k in 0..=16 {
@@ -346,20 +349,7 @@ pub fn generate(category: &str, rng: &mut StdRng) -> Result<(BTreeMap<String, Ra
             let wall = put(&mut p, "wall", u(rng, 0.004, 0.005));
             let hl = put(&mut p, "handle_length", u(rng, 0.15, 0.19));
             let hr = put(&mut p, "handle_radius", u(rng, 0.01, 0.013));
-            parts.insert(
-                "body".into(),
-                revolve(
-                    &[
-                        (0.0, 0.0),
-                        (r, 0.0),
-                        (r, h),
-                        (r - wall, h),
-                        (r - wall, 0.005),
-                        (0.0, 0.005),
-                    ],
-                    SEG,
-                ),
-            );
+            parts.insert("body".into(), hollow_cup(r, h, wall, 0.005));
             let z = 0.8 * h;
             parts.insert(
                 "handle".into(),
