@@ -4,18 +4,17 @@
 //! object's signed-distance grid). Zero when every sphere is outside the object.
 //! Gradient: `∂E/∂c_s = −∇S(c_s)` for active spheres.
 use super::{EnergyModel, Sink};
-use crate::hand::Fk;
+use crate::math::V3;
 
-pub fn eval(m: &EnergyModel, fk: &Fk, mut sink: Sink) -> f64 {
+pub fn eval(m: &EnergyModel, centres: &[V3], mut sink: Sink) -> f64 {
     let mut e = 0.0;
-    for s in &m.hand.spheres {
-        let c = fk.point(s.joint, &s.center);
-        let (d, g) = m.sdf.eval(&c);
+    for (s, c) in m.hand.spheres.iter().zip(centres) {
+        let (d, g) = m.sdf.eval(c);
         let p = s.radius - d;
         if p > 0.0 {
             e += p;
             if let Some((acc, w)) = sink.as_mut() {
-                acc.add_point(s.joint, &c, &(g * -*w));
+                acc.add_point(s.joint, c, &(g * -*w));
             }
         }
     }

@@ -229,17 +229,19 @@ impl EnergyModel {
         grad: Option<(&mut [f64], &mut GradAcc)>,
     ) -> Terms {
         let w = &self.config.weights;
+        // sphere centres, shared by the hand-into-object, self, part and table terms
+        let c: Vec<V3> = self.hand.spheres.iter().map(|s| fk.point(s.joint, &s.center)).collect();
         match grad {
             None => Terms {
                 fc: force_closure::eval(self, fk, contacts, None),
                 rank: rank::eval(self, fk, contacts, None),
                 dis: contact::eval(self, fk, contacts, None),
                 pen: penetration::eval(self, fk, None),
-                hpen: hand_penetration::eval(self, fk, None),
-                spen: self_penetration::eval(self, fk, None),
+                hpen: hand_penetration::eval(self, &c, None),
+                spen: self_penetration::eval(self, fk, &c, None),
                 joints: joints::eval(self, theta, None),
-                part: part::eval(self, fk, None),
-                table: table::eval(self, fk, None),
+                part: part::eval(self, &c, None),
+                table: table::eval(self, &c, None),
             },
             Some((out, acc)) => {
                 acc.clear();
@@ -248,11 +250,11 @@ impl EnergyModel {
                     rank: rank::eval(self, fk, contacts, Some((acc, w.rank))),
                     dis: contact::eval(self, fk, contacts, Some((acc, w.dis))),
                     pen: penetration::eval(self, fk, Some((acc, w.pen))),
-                    hpen: hand_penetration::eval(self, fk, Some((acc, w.hpen))),
-                    spen: self_penetration::eval(self, fk, Some((acc, w.spen))),
+                    hpen: hand_penetration::eval(self, &c, Some((acc, w.hpen))),
+                    spen: self_penetration::eval(self, fk, &c, Some((acc, w.spen))),
                     joints: joints::eval(self, theta, Some((acc, w.joints))),
-                    part: part::eval(self, fk, Some((acc, w.part))),
-                    table: table::eval(self, fk, Some((acc, w.table))),
+                    part: part::eval(self, &c, Some((acc, w.part))),
+                    table: table::eval(self, &c, Some((acc, w.table))),
                 };
                 acc.finish(&self.hand, fk, out);
                 t

@@ -4,20 +4,19 @@
 //! hand touches only the target part; absent for whole-object requests.
 //! Gradient `∂E/∂c_s = −∇D_O(c_s)`.
 use super::{EnergyModel, Sink};
-use crate::hand::Fk;
+use crate::math::V3;
 
-pub fn eval(m: &EnergyModel, fk: &Fk, mut sink: Sink) -> f64 {
+pub fn eval(m: &EnergyModel, centres: &[V3], mut sink: Sink) -> f64 {
     let Some(off) = &m.off else { return 0.0 };
     let delta = m.config.energy.part_margin;
     let mut e = 0.0;
-    for s in &m.hand.spheres {
-        let c = fk.point(s.joint, &s.center);
-        let (d, g) = off.eval(&c);
+    for (s, c) in m.hand.spheres.iter().zip(centres) {
+        let (d, g) = off.eval(c);
         let p = delta + s.radius - d;
         if p > 0.0 {
             e += p;
             if let Some((acc, w)) = sink.as_mut() {
-                acc.add_point(s.joint, &c, &(g * -*w));
+                acc.add_point(s.joint, c, &(g * -*w));
             }
         }
     }

@@ -9,9 +9,8 @@ use crate::hand::Fk;
 use crate::hand::geometry::link_sdf;
 use crate::math::V3;
 
-pub fn eval(m: &EnergyModel, fk: &Fk, mut sink: Sink) -> f64 {
+pub fn eval(m: &EnergyModel, fk: &Fk, centers: &[V3], mut sink: Sink) -> f64 {
     let h = &m.hand;
-    let centers: Vec<V3> = h.spheres.iter().map(|s| fk.point(s.joint, &s.center)).collect();
     let mut e = 0.0;
     for &(i, j) in &h.self_pairs {
         let (a, b) = (&h.spheres[i], &h.spheres[j]);

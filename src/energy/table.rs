@@ -2,22 +2,20 @@
 //! (`energy.table`, object frame): hand spheres reaching below the table. Zero without a
 //! table or when the hand is above it. Gradient `∂E/∂c_s = −n`.
 use super::{EnergyModel, Sink};
-use crate::hand::Fk;
 use crate::math::V3;
 
-pub fn eval(m: &EnergyModel, fk: &Fk, mut sink: Sink) -> f64 {
+pub fn eval(m: &EnergyModel, centres: &[V3], mut sink: Sink) -> f64 {
     let Some([nx, ny, nz, h]) = m.config.energy.table else {
         return 0.0;
     };
     let n = V3::new(nx, ny, nz).normalize();
     let mut e = 0.0;
-    for s in &m.hand.spheres {
-        let c = fk.point(s.joint, &s.center);
-        let p = s.radius - (n.dot(&c) - h);
+    for (s, c) in m.hand.spheres.iter().zip(centres) {
+        let p = s.radius - (n.dot(c) - h);
         if p > 0.0 {
             e += p;
             if let Some((acc, w)) = sink.as_mut() {
-                acc.add_point(s.joint, &c, &(n * -*w));
+                acc.add_point(s.joint, c, &(n * -*w));
             }
         }
     }
