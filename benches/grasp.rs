@@ -48,5 +48,11 @@ fn benches(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(grasp, benches);
+// No HTML plots: criterion's plotting needs system fonts through plotters' `ttf` feature, which
+// this crate's own plotters dependency (embedded font, `ab_glyph`) leaves off.
+criterion_group! {
+    name = grasp;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
 criterion_main!(grasp);
