@@ -53,6 +53,9 @@ pub enum Error {
     /// A hand model file is invalid.
     #[error("invalid hand model: {0}")]
     Hand(String),
+    /// A scene, its images or a planning request is invalid.
+    #[error("scene: {0}")]
+    Scene(String),
 }
 
 /// Library result type.

@@ -47,6 +47,7 @@ pub mod metrics;
 pub mod object;
 pub mod optim;
 pub mod output;
+pub mod plan;
 #[cfg(feature = "viz")]
 pub mod viz;
 

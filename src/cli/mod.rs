@@ -3,6 +3,8 @@ mod bench;
 mod eval;
 mod grasp;
 mod objects;
+mod plan;
+mod scene;
 mod view;
 mod viz;
 
@@ -39,6 +41,15 @@ enum Cmd {
     Eval(eval::EvalArgs),
     /// Log a grasps.json (and its object) to rerun.
     View(view::ViewArgs),
+    /// Cluttered scenes: generate bins with ground truth.
+    Scene {
+        #[command(subcommand)]
+        cmd: scene::SceneCmd,
+    },
+    /// What to remove first to reach a target in a cluttered bin.
+    Plan(plan::PlanArgs),
+    /// UNOBench metrics, execution and timing over a folder of scenes.
+    PlanBench(plan::PlanBenchArgs),
 }
 
 pub fn run() -> Result<()> {
@@ -55,6 +66,9 @@ pub fn run() -> Result<()> {
         Cmd::Bench(a) => bench::run(a),
         Cmd::Eval(a) => eval::run(a),
         Cmd::View(a) => view::run(a),
+        Cmd::Scene { cmd } => scene::run(cmd),
+        Cmd::Plan(a) => plan::run(a),
+        Cmd::PlanBench(a) => plan::run_bench_cmd(a),
     }
 }
 

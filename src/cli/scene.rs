@@ -1,0 +1,100 @@
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand};
+use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
+use dexgrasp::plan::scene::ObjectCache;
+use rayon::prelude::*;
+use std::path::PathBuf;
+
+#[derive(Subcommand)]
+pub enum SceneCmd {
+    /// Drop objects into a bin, render depth / instances / amodal masks, write ground truth.
+    Generate(GenerateArgs),
+}
+
+#[derive(Args)]
+pub struct GenerateArgs {
+    /// Set file: one object per line (`<path> [part]`, relative to the file; parts ignored).
+    #[arg(long)]
+    pub set: PathBuf,
+    #[arg(long, default_value_t = 10)]
+    pub num_scenes: usize,
+    /// Objects per scene, `MIN-MAX` or one number.
+    #[arg(long, default_value = "8-20")]
+    pub count: String,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Number of the first scene (folder names and UNOBench image ids are start, start+1, …).
+    #[arg(long, default_value_t = 0)]
+    pub start: u64,
+    /// Output folder; scenes go to OUT/<number> (existing complete scenes are kept).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// JSON overriding generation settings (bin, camera, timing, ground-truth thresholds).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+}
+
+fn parse_count(s: &str) -> Result<(usize, usize)> {
+    let (a, b) = match s.split_once('-') {
+        Some((a, b)) => (a.trim().parse()?, b.trim().parse()?),
+        None => {
+            let n = s.trim().parse()?;
+            (n, n)
+        }
+    };
+    if a == 0 || a > b || b > 60 {
+        bail!("--count must be MIN-MAX with 1 ≤ MIN ≤ MAX ≤ 60");
+    }
+    Ok((a, b))
+}
+
+pub fn run(cmd: SceneCmd) -> Result<()> {
+    let SceneCmd::Generate(a) = cmd;
+    let mut p: GenParams = match &a.config {
+        Some(c) => {
+            serde_json::from_str(&std::fs::read_to_string(c).with_context(|| format!("reading {}", c.display()))?)
+                .with_context(|| format!("malformed generation config {}", c.display()))?
+        }
+        None => GenParams::default(),
+    };
+    p.count = parse_count(&a.count).context("--count")?;
+    if a.num_scenes == 0 {
+        bail!("--num-scenes must be at least 1");
+    }
+    let cache = ObjectCache::default();
+    let sources = load_sources(&a.set, &cache)?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let levels = (0..a.num_scenes)
+        .into_par_iter()
+        .map(|k| -> Result<Vec<String>> {
+            let id = a.start + k as u64;
+            let dir = a.out.join(format!("{id:05}"));
+            let gt_path = dir.join("gt.json");
+            let gt = if gt_path.is_file() && dir.join("scene.json").is_file() {
+                dexgrasp::plan::generate::read_gt(&dir)?
+            } else {
+                let seed = dexgrasp::optim::driver::candidate_seed(a.seed, id as usize);
+                let placed = drop_objects(&sources, &p, seed)?;
+                let g = assemble(&sources, &placed, &p, &dir)?;
+                write_scene(&dir, &g)?;
+                g.gt
+            };
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if n % 25 == 0 || n == a.num_scenes {
+                eprintln!("scenes: {n}/{}", a.num_scenes);
+            }
+            Ok(gt.queries.iter().map(|q| q.difficulty.clone()).collect())
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut count = std::collections::BTreeMap::new();
+    for l in levels.iter().flatten() {
+        *count.entry(l.clone()).or_insert(0usize) += 1;
+    }
+    eprintln!(
+        "{} scenes in {}; queries per level: {count:?}",
+        a.num_scenes,
+        a.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,325 @@
+//! `plan-bench`: UNOBench metrics over a folder of generated scenes, in perception and
+//! oracle mode, planning time, and closed-loop execution on a sample of queries.
+//!
+//! Every query of every scene's `gt.json` is one sample; `image_id` is the scene folder's
+//! number (folders are visited in name order; a name that is not a number gets its index).
+use crate::error::{Error, Result};
+use crate::plan::execute::{Execution, execute};
+use crate::plan::generate::read_gt;
+use crate::plan::graph::{Graph, LEVELS};
+use crate::plan::planner::GraspLibrary;
+use crate::plan::scene::Scene;
+use crate::plan::unobench::{GtRecord, PredRecord, Report, evaluate, model_output};
+use crate::plan::world::{Mode, ModelCache, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Timing of one scene (ms).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct SceneTiming {
+    pub image_id: u64,
+    pub objects: usize,
+    /// Perception graph from the images.
+    pub graph_ms: f64,
+    /// A full plan (graph + paths + order, grasp checks excluded) for the scene's first query.
+    pub plan_ms: f64,
+}
+
+/// One execution record.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ExecRecord {
+    pub image_id: u64,
+    pub query_object: u16,
+    pub difficulty: String,
+    pub execution: Execution,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct BenchSummary {
+    pub scenes: usize,
+    pub queries: usize,
+    pub queries_per_level: BTreeMap<String, usize>,
+    pub perception: Report,
+    pub oracle: Report,
+    /// Execution success rate per level (perception mode) and the number of runs.
+    pub execution: BTreeMap<String, (f64, usize)>,
+    /// Median and max planning time (ms) over scenes with ≥ 18 objects, and over all.
+    pub plan_ms_large: (f64, f64),
+    pub plan_ms_all: (f64, f64),
+    pub config: PlannerConfig,
+}
+
+fn image_id(dir: &Path, index: usize) -> u64 {
+    dir.file_name()
+        .and_then(|n| n.to_str())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(index as u64)
+}
+
+/// Scene folders (those holding a `scene.json`) under `dir`, in name order.
+pub fn scene_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| Error::io(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.join("scene.json").is_file())
+        .collect();
+    v.sort();
+    if v.is_empty() {
+        return Err(Error::Scene(format!(
+            "{}: no scene folders (with scene.json)",
+            dir.display()
+        )));
+    }
+    Ok(v)
+}
+
+struct SceneOut {
+    gts: Vec<GtRecord>,
+    perception: Vec<PredRecord>,
+    oracle: Vec<PredRecord>,
+    timing: SceneTiming,
+}
+
+fn preds(graph: &Graph, id: u64, queries: &[u16]) -> Vec<PredRecord> {
+    queries
+        .iter()
+        .map(|&t| {
+            let model_output = if graph.nodes.contains(&t) {
+                let q = graph.query(t);
+                model_output(&q.paths, &q.top_objects)
+            } else {
+                // not seen: no answer
+                "<think></think><answer>[]</answer>".into()
+            };
+            PredRecord {
+                image_id: id,
+                query_object: t,
+                model_output,
+            }
+        })
+        .collect()
+}
+
+fn run_scene(dir: &Path, index: usize, cache: &ModelCache, cfg: &PlannerConfig) -> Result<SceneOut> {
+    let id = image_id(dir, index);
+    let (scene, sdir) = Scene::read(dir)?;
+    let gt = read_gt(dir)?;
+    let (depth, inst) = read_observation(&scene, &sdir)?;
+    let state = SceneState::load(scene, &sdir, cache)?;
+    let t0 = Instant::now();
+    let pg = infer_graph(&state, Some((&depth, &inst)), Mode::Perception, cfg)?;
+    let graph_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let og = infer_graph(&state, None, Mode::Oracle, cfg)?;
+    let queries: Vec<u16> = gt.queries.iter().map(|q| q.target).collect();
+    let gts = gt
+        .queries
+        .iter()
+        .map(|q| GtRecord {
+            image_id: id,
+            query_object: q.target,
+            occlusion_paths: q.paths.clone(),
+            top_objects: q.top_objects.clone(),
+            new_difficulty: q.difficulty.clone(),
+        })
+        .collect();
+    let plan_ms = match queries.first() {
+        Some(&t) => {
+            let t1 = Instant::now();
+            plan_scene(&state, Some((&depth, &inst)), t, Mode::Perception, None, cfg)?;
+            t1.elapsed().as_secs_f64() * 1e3
+        }
+        None => 0.0,
+    };
+    Ok(SceneOut {
+        gts,
+        perception: preds(&pg, id, &queries),
+        oracle: preds(&og, id, &queries),
+        timing: SceneTiming {
+            image_id: id,
+            objects: state.objects.len(),
+            graph_ms,
+            plan_ms,
+        },
+    })
+}
+
+fn median_max(mut v: Vec<f64>) -> (f64, f64) {
+    if v.is_empty() {
+        return (0.0, 0.0);
+    }
+    v.sort_by(f64::total_cmp);
+    (v[v.len() / 2], v[v.len() - 1])
+}
+
+fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<()> {
+    let s = serde_json::to_string_pretty(v).map_err(|e| Error::Scene(format!("json: {e}")))?;
+    crate::output::write_atomic(path, s.as_bytes())
+}
+
+fn jsonl<T: Serialize>(v: &[T]) -> Result<String> {
+    let mut s = String::new();
+    for r in v {
+        s += &serde_json::to_string(r).map_err(|e| Error::Scene(format!("json: {e}")))?;
+        s.push('\n');
+    }
+    Ok(s)
+}
+
+/// Run the benchmark; writes `unobench_gt.json`, `unobench_pred.jsonl` (perception),
+/// `unobench_pred_oracle.jsonl`, `timing.csv`, `executions.jsonl`, `summary.json` and
+/// `report.md` into `out`. `execute_per_level` queries of each level (the first ones in
+/// scene order) are executed in closed loop when `lib` is given.
+pub fn run_bench(
+    scenes: &Path,
+    out: &Path,
+    cfg: &PlannerConfig,
+    lib: Option<&GraspLibrary>,
+    execute_per_level: usize,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Result<BenchSummary> {
+    let dirs = scene_dirs(scenes)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let cache = ModelCache::default();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let results: Vec<SceneOut> = dirs
+        .par_iter()
+        .enumerate()
+        .map(|(i, d)| {
+            let r = run_scene(d, i, &cache, cfg).map_err(|e| Error::Scene(format!("{}: {e}", d.display())));
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if n % 25 == 0 || n == dirs.len() {
+                progress(&format!("metrics: {n}/{} scenes", dirs.len()));
+            }
+            r
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let gts: Vec<GtRecord> = results.iter().flat_map(|r| r.gts.clone()).collect();
+    let pp: Vec<PredRecord> = results.iter().flat_map(|r| r.perception.clone()).collect();
+    let po: Vec<PredRecord> = results.iter().flat_map(|r| r.oracle.clone()).collect();
+    write_json(&out.join("unobench_gt.json"), &gts)?;
+    crate::output::write_atomic(&out.join("unobench_pred.jsonl"), jsonl(&pp)?.as_bytes())?;
+    crate::output::write_atomic(&out.join("unobench_pred_oracle.jsonl"), jsonl(&po)?.as_bytes())?;
+    let mut csv = String::from("image_id,objects,graph_ms,plan_ms\n");
+    for r in &results {
+        let t = &r.timing;
+        csv += &format!("{},{},{:.3},{:.3}\n", t.image_id, t.objects, t.graph_ms, t.plan_ms);
+    }
+    crate::output::write_atomic(&out.join("timing.csv"), csv.as_bytes())?;
+    let perception = evaluate(&gts, &pp);
+    let oracle = evaluate(&gts, &po);
+    let mut per_level: BTreeMap<String, usize> = BTreeMap::new();
+    for g in &gts {
+        *per_level.entry(g.new_difficulty.clone()).or_default() += 1;
+    }
+    // executions
+    let mut execution = BTreeMap::new();
+    let mut records = Vec::new();
+    if let (Some(lib), true) = (lib, execute_per_level > 0) {
+        let mut picked: Vec<(usize, &GtRecord)> = Vec::new();
+        for lvl in LEVELS {
+            let mut k = 0;
+            for (si, r) in results.iter().enumerate() {
+                for g in r.gts.iter().filter(|g| g.new_difficulty == lvl) {
+                    if k < execute_per_level {
+                        picked.push((si, g));
+                        k += 1;
+                    }
+                }
+            }
+        }
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        records = picked
+            .par_iter()
+            .map(|&(si, g)| {
+                let (scene, sdir) = Scene::read(&dirs[si])?;
+                let n = scene.objects.len();
+                let state = SceneState::load(scene, &sdir, &cache)?;
+                let ex = execute(state, g.query_object, Mode::Perception, lib, cfg, n)?;
+                let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                if k % 10 == 0 || k == picked.len() {
+                    progress(&format!("execution: {k}/{}", picked.len()));
+                }
+                Ok(ExecRecord {
+                    image_id: g.image_id,
+                    query_object: g.query_object,
+                    difficulty: g.new_difficulty.clone(),
+                    execution: ex,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        for lvl in LEVELS {
+            let v: Vec<&ExecRecord> = records.iter().filter(|r| r.difficulty == lvl).collect();
+            if !v.is_empty() {
+                let s = v.iter().filter(|r| r.execution.success).count() as f64 / v.len() as f64;
+                execution.insert(lvl.to_string(), (s, v.len()));
+            }
+        }
+    }
+    crate::output::write_atomic(&out.join("executions.jsonl"), jsonl(&records)?.as_bytes())?;
+    let large: Vec<f64> = results
+        .iter()
+        .filter(|r| r.timing.objects >= 18)
+        .map(|r| r.timing.plan_ms)
+        .collect();
+    let all: Vec<f64> = results.iter().map(|r| r.timing.plan_ms).collect();
+    let summary = BenchSummary {
+        scenes: dirs.len(),
+        queries: gts.len(),
+        queries_per_level: per_level,
+        perception,
+        oracle,
+        execution,
+        plan_ms_large: median_max(large),
+        plan_ms_all: median_max(all),
+        config: cfg.clone(),
+    };
+    write_json(&out.join("summary.json"), &summary)?;
+    crate::output::write_atomic(&out.join("report.md"), report(&summary).as_bytes())?;
+    Ok(summary)
+}
+
+/// Markdown table of a summary (metrics × 100, as UNOBench reports them).
+pub fn report(s: &BenchSummary) -> String {
+    let mut t = format!(
+        "# plan-bench: {} scenes, {} queries\n\n| mode | level | n | SR-P | SR-R | SR-F1 | OP | OR | OF1 | MP_NED |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        s.scenes, s.queries
+    );
+    for (mode, rep) in [("perception", &s.perception), ("oracle", &s.oracle)] {
+        for lvl in LEVELS {
+            if let Some(l) = rep.levels.get(lvl) {
+                t += &format!(
+                    "| {mode} | {lvl} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.3} |\n",
+                    l.samples,
+                    l.sr_p * 100.0,
+                    l.sr_r * 100.0,
+                    l.sr_f1 * 100.0,
+                    l.op * 100.0,
+                    l.or * 100.0,
+                    l.of1 * 100.0,
+                    l.mp_ned
+                );
+            }
+        }
+        t += &format!(
+            "| {mode} | **overall** | | | | **{:.1}** | | | | |\n",
+            rep.overall * 100.0
+        );
+    }
+    if !s.execution.is_empty() {
+        t += "\n| execution (perception) | runs | success |\n|---|---|---|\n";
+        for lvl in LEVELS {
+            if let Some((r, n)) = s.execution.get(lvl) {
+                t += &format!("| {lvl} | {n} | {:.1} % |\n", r * 100.0);
+            }
+        }
+    }
+    t += &format!(
+        "\nPlanning (graph from images + paths + order, grasp checks excluded): median {:.2} ms, max {:.2} ms over scenes with ≥ 18 objects; median {:.2} ms over all.\n",
+        s.plan_ms_large.0, s.plan_ms_large.1, s.plan_ms_all.0
+    );
+    t
+}

@@ -1,0 +1,493 @@
+//! Scene generation: objects dropped into a bin with rapier3d until they settle, rendered
+//! by ray casting, with the ground truth written beside the images.
+//!
+//! **Drop**: objects are drawn from a set file (uniformly, with replacement), each gets a
+//! uniformly random orientation and a random x, y over the bin, and enters at
+//! `spawn_height` every `spawn_interval` s; after the last one the world runs until every
+//! body moves slower than 5 mm/s and 0.05 rad/s, or `max_settle` s. Colliders: the object's
+//! V-HACD convex decomposition (as in the physics validation), density 500 kg/m³,
+//! friction 0.5, CCD on. Objects that leave the bin are dropped from the scene.
+//!
+//! **Ground truth** (`gt.json`), from one ray-cast render with every object's hits:
+//! - `occlusion`: for every ordered pair with any overlap, the share of the occluded
+//!   object's amodal mask that the other covers (both hit, the other nearer the camera);
+//! - `supports`: pairs whose convex pieces touch (gap ≤ 2 mm) with a contact normal within
+//!   60° of vertical, upper object first;
+//! - `edges`: a → b when a lies *directly* in front of b (a is the next object along the
+//!   ray, nothing between) over at least `min_ratio` (5 %) and `min_pixels` (20 px) of b's
+//!   amodal mask — the immediate layering that a boundary between two masks shows, as in
+//!   MetaGraspNet's relations; an object three layers up reaches b through the layers
+//!   between. Cycles broken as in [`crate::plan::graph`];
+//! - `queries`: every object with at least `min_visible_px` (30) visible pixels, with its
+//!   `occlusion_paths`, `top_objects`, `k_min` and difficulty.
+use crate::error::{Error, Result};
+use crate::eval::set::read_set;
+use crate::eval::sim::{SimObject, SimParams};
+use crate::math::{M3, V3, exp_so3, log_so3};
+use crate::object::Object;
+use crate::plan::graph::{Edge, Graph, Query};
+use crate::plan::render::{Placed, Render, render, write_mask, write_png16};
+use crate::plan::scene::{
+    Bin, Camera, ObjectCache, SCENE_SCHEMA, Scene, SceneImages, SceneObject, ScenePose, relative_path,
+};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use rapier3d_f64::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Thresholds of the ground truth (see the module docs).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct GtParams {
+    pub min_ratio: f64,
+    pub min_pixels: usize,
+    pub min_visible_px: usize,
+    /// Largest gap (m) of a support contact.
+    pub support_gap: f64,
+    /// Smallest |n_z| of a support contact normal.
+    pub support_normal_z: f64,
+}
+
+impl Default for GtParams {
+    fn default() -> Self {
+        GtParams {
+            min_ratio: 0.05,
+            min_pixels: 20,
+            min_visible_px: 30,
+            support_gap: 0.002,
+            support_normal_z: 0.5,
+        }
+    }
+}
+
+/// Generation settings.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct GenParams {
+    pub bin: Bin,
+    pub camera: Camera,
+    /// Objects per scene, inclusive range.
+    pub count: (usize, usize),
+    /// Height (m) at which objects enter.
+    pub spawn_height: f64,
+    /// Objects enter over the central `spawn_spread` share of the bin (each axis); smaller
+    /// values pile them higher.
+    pub spawn_spread: f64,
+    /// Time (s) between two objects.
+    pub spawn_interval: f64,
+    /// Longest settling time after the last object (s).
+    pub max_settle: f64,
+    pub dt: f64,
+    pub friction: f64,
+    pub gt: GtParams,
+}
+
+impl Default for GenParams {
+    fn default() -> Self {
+        GenParams {
+            bin: Bin::default(),
+            camera: Camera::default(),
+            count: (8, 20),
+            spawn_height: 0.3,
+            spawn_spread: 0.6,
+            spawn_interval: 0.25,
+            max_settle: 4.0,
+            dt: 1.0 / 120.0,
+            friction: 0.5,
+            gt: GtParams::default(),
+        }
+    }
+}
+
+/// A support contact: `upper` rests on `lower` at `point` (world, m).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Support {
+    pub upper: u16,
+    pub lower: u16,
+    pub point: [f64; 3],
+}
+
+/// Occlusion share of one ordered pair.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Occlusion {
+    pub occluder: u16,
+    pub occluded: u16,
+    /// Share of the occluded object's amodal mask the occluder covers (anywhere in front).
+    pub ratio: f64,
+    pub pixels: usize,
+    /// Share where the occluder is the next object in front (nothing between them).
+    pub direct_ratio: f64,
+}
+
+/// Per-object image statistics.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ObjectStats {
+    pub id: u16,
+    pub amodal_px: usize,
+    pub visible_px: usize,
+    /// visible / amodal (0 when not in view at all).
+    pub visible_ratio: f64,
+}
+
+/// `gt.json`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct GroundTruth {
+    pub thresholds: GtParams,
+    pub objects: Vec<ObjectStats>,
+    pub occlusion: Vec<Occlusion>,
+    pub supports: Vec<Support>,
+    pub graph: Graph,
+    pub queries: Vec<Query>,
+}
+
+/// The graph the camera's full 3D render implies (the oracle and the ground truth).
+pub fn graph_from_render(r: &Render, p: &GtParams) -> Graph {
+    let n = r.ids.len();
+    let mut edges = Vec::new();
+    for a in 0..n {
+        for b in 0..n {
+            if a == b || r.direct[a][b] < p.min_pixels.max(1) {
+                continue;
+            }
+            let ratio = r.direct_ratio(a, b);
+            if ratio >= p.min_ratio {
+                let c = r.direct_uv[a][b];
+                let k = r.direct[a][b] as f64;
+                let px = [(c[0] as f64 / k) as u32, (c[1] as f64 / k) as u32];
+                edges.push(Edge::new(r.ids[a], r.ids[b], ratio, Some(px)));
+            }
+        }
+    }
+    let mut g = Graph {
+        nodes: r.ids.clone(),
+        edges,
+    };
+    g.break_cycles();
+    g
+}
+
+/// Ground truth of a rendered scene.
+pub fn ground_truth(r: &Render, supports: Vec<Support>, p: &GtParams) -> GroundTruth {
+    let n = r.ids.len();
+    let objects = (0..n)
+        .map(|i| ObjectStats {
+            id: r.ids[i],
+            amodal_px: r.amodal_px[i],
+            visible_px: r.visible_px[i],
+            visible_ratio: if r.amodal_px[i] > 0 {
+                r.visible_px[i] as f64 / r.amodal_px[i] as f64
+            } else {
+                0.0
+            },
+        })
+        .collect();
+    let mut occlusion = Vec::new();
+    for a in 0..n {
+        for b in 0..n {
+            if a != b && r.cover[a][b] > 0 {
+                occlusion.push(Occlusion {
+                    occluder: r.ids[a],
+                    occluded: r.ids[b],
+                    ratio: r.cover_ratio(a, b),
+                    pixels: r.cover[a][b],
+                    direct_ratio: r.direct_ratio(a, b),
+                });
+            }
+        }
+    }
+    let graph = graph_from_render(r, p);
+    let queries = (0..n)
+        .filter(|&i| r.visible_px[i] >= p.min_visible_px)
+        .map(|i| graph.query(r.ids[i]))
+        .collect();
+    GroundTruth {
+        thresholds: p.clone(),
+        objects,
+        occlusion,
+        supports,
+        graph,
+        queries,
+    }
+}
+
+fn pv(v: &V3) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+/// Pose of a rapier body as a [`ScenePose`].
+pub fn body_pose(b: &RigidBody) -> ScenePose {
+    let p = b.position();
+    let w = p.rotation.to_scaled_axis();
+    let t = p.translation;
+    ScenePose::new(&exp_so3(&V3::new(w.x, w.y, w.z)), &V3::new(t.x, t.y, t.z))
+}
+
+/// A rapier pose from a [`ScenePose`].
+pub fn rapier_pose(p: &ScenePose) -> Pose {
+    Pose::new(pv(&p.t()), pv(&log_so3(&p.r())))
+}
+
+/// Insert the bin's boxes as fixed colliders.
+pub fn insert_bin(world: &mut PhysicsWorld, bin: &Bin, friction: f64) {
+    for (c, h) in bin.boxes() {
+        world.insert_collider(
+            ColliderBuilder::cuboid(h.x, h.y, h.z)
+                .translation(pv(&c))
+                .friction(friction),
+            None,
+        );
+    }
+}
+
+/// Uniformly random rotation (Shoemake's quaternion method).
+pub fn random_rotation(rng: &mut StdRng) -> M3 {
+    let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+    let tau = std::f64::consts::TAU;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        b * (tau * u3).cos(),
+        a * (tau * u2).sin(),
+        a * (tau * u2).cos(),
+        b * (tau * u3).sin(),
+    ));
+    *q.to_rotation_matrix().matrix()
+}
+
+/// Run a world until its dynamic bodies rest (linear < 5 mm/s, angular < 0.05 rad/s) or
+/// `max_s` seconds passed.
+pub fn settle(world: &mut PhysicsWorld, max_s: f64) {
+    let steps = (max_s / world.integration_parameters.dt).ceil() as usize;
+    for k in 0..steps {
+        world.step();
+        if k % 30 == 29 {
+            let moving = world
+                .bodies
+                .iter()
+                .filter(|(_, b)| b.is_dynamic())
+                .any(|(_, b)| b.linvel().length() > 0.005 || b.angvel().length() > 0.05);
+            if !moving {
+                break;
+            }
+        }
+    }
+}
+
+/// Pairs of objects in support contact (upper first), from their convex pieces.
+pub fn supports(shapes: &[(u16, &SharedShape, ScenePose)], p: &GtParams) -> Vec<Support> {
+    let mut out = Vec::new();
+    let pieces = |s: &SharedShape| -> Vec<(Pose, SharedShape)> {
+        match s.as_compound() {
+            Some(c) => c.shapes().to_vec(),
+            None => vec![(Pose::identity(), s.clone())],
+        }
+    };
+    for i in 0..shapes.len() {
+        for j in i + 1..shapes.len() {
+            let (pi, pj) = (rapier_pose(&shapes[i].2), rapier_pose(&shapes[j].2));
+            let (ai, aj) = (shapes[i].1.compute_aabb(&pi), shapes[j].1.compute_aabb(&pj));
+            if !ai.loosened(p.support_gap).intersects(&aj) {
+                continue;
+            }
+            let mut best: Option<(f64, Vector, Vector)> = None;
+            for (li, si) in pieces(shapes[i].1) {
+                for (lj, sj) in pieces(shapes[j].1) {
+                    let (wi, wj) = (pi * li, pj * lj);
+                    if let Ok(Some(c)) = parry3d_f64::query::contact(&wi, si.as_ref(), &wj, sj.as_ref(), p.support_gap)
+                    {
+                        if c.normal1.z.abs() >= p.support_normal_z && best.as_ref().is_none_or(|b| c.dist < b.0) {
+                            best = Some((c.dist, c.normal1, (c.point1 + c.point2) / 2.0));
+                        }
+                    }
+                }
+            }
+            if let Some((_, n, pt)) = best {
+                // normal1 points from i toward j: downward means i sits on j
+                let (upper, lower) = if n.z < 0.0 {
+                    (shapes[i].0, shapes[j].0)
+                } else {
+                    (shapes[j].0, shapes[i].0)
+                };
+                out.push(Support {
+                    upper,
+                    lower,
+                    point: [pt.x, pt.y, pt.z],
+                });
+            }
+        }
+    }
+    out
+}
+
+/// One library object for scenes: the loaded object, its rigid body shape, its set path.
+pub struct SceneSource {
+    pub path: PathBuf,
+    pub object: Arc<Object>,
+    pub body: SimObject,
+}
+
+/// Load the objects of a set file (parts are ignored: scenes use whole objects).
+pub fn load_sources(set: &Path, cache: &ObjectCache) -> Result<Vec<SceneSource>> {
+    let entries = read_set(set)?;
+    let sim = SimParams::default();
+    entries
+        .iter()
+        .map(|e| {
+            let object = cache.get(&e.path)?;
+            let body = SimObject::new(&object, &sim)?;
+            Ok(SceneSource {
+                path: e.path.clone(),
+                object,
+                body,
+            })
+        })
+        .collect()
+}
+
+/// Object name for a scene: the file stem (folders: the folder name).
+pub fn display_name(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "object".into())
+}
+
+/// A generated scene before it is written.
+pub struct Generated {
+    pub scene: Scene,
+    pub render: Render,
+    pub gt: GroundTruth,
+}
+
+/// Drop `count` objects chosen from `sources` (seeded) and settle them. Returns the
+/// objects still in the bin with their poses, in id order.
+pub fn drop_objects(sources: &[SceneSource], p: &GenParams, seed: u64) -> Result<Vec<(usize, ScenePose)>> {
+    if sources.is_empty() {
+        return Err(Error::Scene("no objects to drop".into()));
+    }
+    let mut rng = StdRng::seed_from_u64(seed);
+    let (lo, hi) = p.count;
+    let count = if hi > lo { rng.random_range(lo..=hi) } else { lo };
+    let mut world = PhysicsWorld::new();
+    world.integration_parameters.dt = p.dt;
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    insert_bin(&mut world, &p.bin, p.friction);
+    let mut bodies = Vec::new();
+    let steps_between = (p.spawn_interval / p.dt).round().max(1.0) as usize;
+    for _ in 0..count {
+        let k = rng.random_range(0..sources.len());
+        let s = &sources[k];
+        let r = random_rotation(&mut rng);
+        // object centre over a random point of the bin, shrunk by a margin
+        let c = (s.object.bbox.0 + s.object.bbox.1) / 2.0;
+        let (mx, my) = (
+            (p.bin.inner[0] * p.spawn_spread / 2.0).max(1e-6),
+            (p.bin.inner[1] * p.spawn_spread / 2.0).max(1e-6),
+        );
+        let target = V3::new(rng.random_range(-mx..mx), rng.random_range(-my..my), p.spawn_height);
+        let t = target - r * c;
+        let pose = ScenePose::new(&r, &t);
+        let (h, _) = world.insert(
+            RigidBodyBuilder::dynamic().pose(rapier_pose(&pose)).ccd_enabled(true),
+            ColliderBuilder::new(s.body.shape.clone())
+                .mass(s.body.mass)
+                .friction(p.friction),
+        );
+        bodies.push((k, h));
+        for _ in 0..steps_between {
+            world.step();
+        }
+    }
+    settle(&mut world, p.max_settle);
+    let (hx, hy) = (p.bin.inner[0] / 2.0 + 0.005, p.bin.inner[1] / 2.0 + 0.005);
+    let mut out = Vec::new();
+    for (k, h) in bodies {
+        let pose = body_pose(&world.bodies[h]);
+        let com = world.bodies[h].center_of_mass();
+        let inside = com.x.abs() < hx && com.y.abs() < hy && com.z > -0.01 && com.z < p.bin.height + 0.3;
+        if inside && pose.translation.iter().all(|x| x.is_finite()) {
+            out.push((k, pose));
+        }
+    }
+    Ok(out)
+}
+
+/// Build the scene record, render it, compute the ground truth.
+pub fn assemble(
+    sources: &[SceneSource],
+    placed: &[(usize, ScenePose)],
+    p: &GenParams,
+    out_dir: &Path,
+) -> Result<Generated> {
+    // the folder must exist for the object paths to be written relative to it
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    let objects: Vec<SceneObject> = placed
+        .iter()
+        .enumerate()
+        .map(|(i, (k, pose))| SceneObject {
+            id: i as u16 + 1,
+            name: display_name(&sources[*k].path),
+            path: relative_path(out_dir, &sources[*k].path),
+            pose: *pose,
+        })
+        .collect();
+    let scene = Scene {
+        schema: SCENE_SCHEMA.into(),
+        bin: p.bin.clone(),
+        camera: p.camera.clone(),
+        objects,
+        images: SceneImages::default(),
+    };
+    let pl: Vec<Placed> = placed
+        .iter()
+        .enumerate()
+        .map(|(i, (k, pose))| Placed {
+            id: i as u16 + 1,
+            object: &sources[*k].object,
+            pose: *pose,
+        })
+        .collect();
+    let r = render(&p.camera, &p.bin, &pl);
+    let shapes: Vec<(u16, &SharedShape, ScenePose)> = placed
+        .iter()
+        .enumerate()
+        .map(|(i, (k, pose))| (i as u16 + 1, &sources[*k].body.shape, *pose))
+        .collect();
+    let sup = supports(&shapes, &p.gt);
+    let gt = ground_truth(&r, sup, &p.gt);
+    Ok(Generated { scene, render: r, gt })
+}
+
+/// Write a scene folder: `scene.json`, `depth.png`, `instances.png`, `amodal/<id>.png`,
+/// `gt.json` (each file written atomically).
+pub fn write_scene(dir: &Path, g: &Generated) -> Result<()> {
+    std::fs::create_dir_all(dir.join(&g.scene.images.amodal)).map_err(|e| Error::io(dir, e))?;
+    let (w, h) = (g.render.width, g.render.height);
+    write_png16(&dir.join(&g.scene.images.depth), w, h, &g.render.depth_mm)?;
+    write_png16(&dir.join(&g.scene.images.instances), w, h, &g.render.instances)?;
+    for (i, id) in g.render.ids.iter().enumerate() {
+        write_mask(
+            &dir.join(&g.scene.images.amodal).join(format!("{id}.png")),
+            w,
+            h,
+            &g.render.amodal[i],
+        )?;
+    }
+    let js = |v: std::result::Result<String, serde_json::Error>| v.map_err(|e| Error::Scene(format!("json: {e}")));
+    crate::output::write_atomic(
+        &dir.join("gt.json"),
+        js(serde_json::to_string_pretty(&g.gt))?.as_bytes(),
+    )?;
+    crate::output::write_atomic(
+        &dir.join("scene.json"),
+        js(serde_json::to_string_pretty(&g.scene))?.as_bytes(),
+    )?;
+    Ok(())
+}
+
+/// Read `gt.json` of a scene folder.
+pub fn read_gt(dir: &Path) -> Result<GroundTruth> {
+    let f = dir.join("gt.json");
+    let text = std::fs::read_to_string(&f).map_err(|e| Error::io(&f, e))?;
+    serde_json::from_str(&text).map_err(|e| Error::malformed("ground truth", &f, e.to_string()))
+}

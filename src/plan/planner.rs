@@ -1,0 +1,373 @@
+//! Removal planning: from an obstruction graph to an ordered list of objects to take out,
+//! each with a grasp that fits the scene.
+//!
+//! **Grasp library**: for every object model the planner may pick, grasps are synthesized
+//! once in the object's frame ([`crate::optim::synthesize`], whole object) and each is run
+//! through the hold test ([`crate::eval::sim::simulate_grasp`]); a grasp's quality is
+//! `hold (0/1) + 1/(1 + energy)`. **Scene-aware**: a grasp is usable in a scene when, moved
+//! to the world by the object's pose, none of the hand's collision spheres penetrates the
+//! bin (walls, floor) or another object still in the bin by more than `collision_tol`.
+//!
+//! **Order**: let S be the target's ancestors (everything that must go before it). While S
+//! is not empty, the candidates are the members of S that nothing left in S obstructs; each
+//! scores `w_severity · s + w_grasp · q`, s the largest occlusion ratio it imposes on an
+//! object still in S ∪ {target}, q the quality of its best usable grasp; candidates without
+//! a usable grasp are passed over (the plan is "blocked" when all are). The best is removed
+//! (also from the collision check of later steps) and the loop repeats; the last step is the
+//! target itself.
+use crate::config::Config;
+use crate::energy::EnergyModel;
+use crate::error::{Error, Result};
+use crate::eval::sim::{SimObject, SimParams, simulate_grasp};
+use crate::hand::{HandModel, HandPose};
+use crate::math::V3;
+use crate::object::Object;
+use crate::object::parts;
+use crate::plan::graph::{Edge, Graph, severity};
+use crate::plan::scene::{Bin, ScenePose};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+/// Planner weights and tolerances.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlanParams {
+    pub w_severity: f64,
+    pub w_grasp: f64,
+    /// Largest accepted penetration of a hand sphere into the bin or a neighbour (m).
+    pub collision_tol: f64,
+    /// Grasps synthesized per object model for the library.
+    pub library_grasps: usize,
+    pub seed: u64,
+}
+
+impl Default for PlanParams {
+    fn default() -> Self {
+        PlanParams {
+            w_severity: 1.0,
+            w_grasp: 0.5,
+            collision_tol: 0.003,
+            library_grasps: 32,
+            seed: 1,
+        }
+    }
+}
+
+/// A library grasp (object frame).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct LibGrasp {
+    pub pose: HandPose,
+    pub energy: f64,
+    pub hold: bool,
+    pub quality: f64,
+}
+
+/// Grasps per object model, built on first use and shared.
+pub struct GraspLibrary {
+    hand: HandModel,
+    config: Config,
+    params: PlanParams,
+    map: Mutex<HashMap<PathBuf, Arc<Vec<LibGrasp>>>>,
+}
+
+impl GraspLibrary {
+    pub fn new(hand: HandModel, config: Config, params: PlanParams) -> GraspLibrary {
+        GraspLibrary {
+            hand,
+            config,
+            params,
+            map: Mutex::new(HashMap::new()),
+        }
+    }
+
+    pub fn hand(&self) -> &HandModel {
+        &self.hand
+    }
+
+    /// The grasps of an object (built once per path; best quality first).
+    pub fn get(&self, path: &Path, obj: &Object, body: &SimObject) -> Result<Arc<Vec<LibGrasp>>> {
+        let key = path.to_path_buf();
+        if let Some(g) = self
+            .map
+            .lock()
+            .map_err(|_| Error::Scene("library poisoned".into()))?
+            .get(&key)
+        {
+            return Ok(g.clone());
+        }
+        let req = parts::resolve(obj, &[], &[], None)?;
+        let model = EnergyModel::new(self.hand.clone(), obj, &req, self.config.clone())?;
+        let syn = crate::optim::synthesize(
+            &model,
+            obj,
+            &req,
+            self.params.library_grasps,
+            self.params.seed,
+            0,
+            &|_, _| {},
+        )?;
+        let sim = SimParams::default();
+        let mut out: Vec<LibGrasp> = syn
+            .grasps
+            .par_iter()
+            .map(|g| {
+                let fk = self.hand.fk(&g.pose);
+                let r = simulate_grasp(body, &self.hand, &fk, &g.contacts, g.metrics.max_penetration_mm, &sim);
+                LibGrasp {
+                    pose: g.pose.clone(),
+                    energy: g.energy,
+                    hold: r.hold_success,
+                    quality: f64::from(u8::from(r.hold_success)) + 1.0 / (1.0 + g.energy.max(0.0)),
+                }
+            })
+            .collect();
+        out.sort_by(|a, b| b.quality.total_cmp(&a.quality));
+        let out = Arc::new(out);
+        self.map
+            .lock()
+            .map_err(|_| Error::Scene("library poisoned".into()))?
+            .insert(key, out.clone());
+        Ok(out)
+    }
+}
+
+/// An object in the planner's world: id, model, pose.
+pub struct WorldObject<'a> {
+    pub id: u16,
+    pub name: String,
+    pub path: PathBuf,
+    pub object: &'a Object,
+    pub body: &'a SimObject,
+    pub pose: ScenePose,
+}
+
+/// A grasp in the world frame.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct WorldGrasp {
+    /// Index in the object's library.
+    pub library_index: usize,
+    /// Wrist translation (m) and rotation (row-major), world frame.
+    pub wrist: ScenePose,
+    /// Joint angles (rad), the hand model's DoF order.
+    pub joints: Vec<f64>,
+    pub quality: f64,
+    /// Passed the hold test in the library.
+    pub hold: bool,
+    /// Deepest penetration of a hand sphere into the bin or a neighbour (mm, ≥ 0).
+    pub clearance_violation_mm: f64,
+}
+
+/// Hand pose of a library grasp moved to the world by the object's pose.
+pub fn to_world(g: &HandPose, pose: &ScenePose) -> HandPose {
+    HandPose {
+        translation: pose.apply(&g.translation),
+        rotation: pose.r() * g.rotation,
+        joints: g.joints.clone(),
+    }
+}
+
+/// Deepest penetration (m, ≥ 0) of the hand's spheres into the bin or any object of
+/// `others` (world frame).
+pub fn scene_penetration(hand: &HandModel, pose_w: &HandPose, bin: &Bin, others: &[&WorldObject]) -> f64 {
+    let fk = hand.fk(pose_w);
+    let bounds: Vec<(V3, f64)> = others
+        .iter()
+        .map(|o| {
+            let (lo, hi) = o.object.bbox;
+            (o.pose.apply(&((lo + hi) / 2.0)), (hi - lo).norm() / 2.0)
+        })
+        .collect();
+    let mut worst = 0.0f64;
+    for s in &hand.spheres {
+        let c = fk.point(s.joint, &s.center);
+        worst = worst.max(s.radius - bin.sdf(&c));
+        for (o, (bc, br)) in others.iter().zip(&bounds) {
+            if (c - bc).norm() > br + s.radius {
+                continue;
+            }
+            let d = o.object.sdf(&o.pose.inverse_apply(&c));
+            worst = worst.max(s.radius - d);
+        }
+    }
+    worst.max(0.0)
+}
+
+/// Best usable grasp of `target` among `others` (those still in the bin), if any.
+pub fn best_grasp(
+    hand: &HandModel,
+    lib: &[LibGrasp],
+    target: &WorldObject,
+    others: &[&WorldObject],
+    bin: &Bin,
+    tol: f64,
+) -> Option<WorldGrasp> {
+    lib.iter().enumerate().find_map(|(k, g)| {
+        let pw = to_world(&g.pose, &target.pose);
+        let pen = scene_penetration(hand, &pw, bin, others);
+        (pen <= tol).then(|| WorldGrasp {
+            library_index: k,
+            wrist: ScenePose::new(&pw.rotation, &pw.translation),
+            joints: pw.joints.clone(),
+            quality: g.quality,
+            hold: g.hold,
+            clearance_violation_mm: pen * 1000.0,
+        })
+    })
+}
+
+/// One step of a plan.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Step {
+    pub object: u16,
+    pub name: String,
+    /// "obstructor" or "target".
+    pub role: String,
+    /// Largest occlusion ratio it imposes on what is left (0 for the target).
+    pub ratio: f64,
+    pub severity: String,
+    pub score: f64,
+    /// `None` when no grasp of the library fits the scene.
+    pub grasp: Option<WorldGrasp>,
+}
+
+/// `plan.json` (schema `dexgrasp.plan/1`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Plan {
+    pub schema: String,
+    /// "perception" or "oracle".
+    pub mode: String,
+    pub target: u16,
+    pub target_name: String,
+    /// False when the target is not in view (perception mode): nothing else is planned.
+    pub target_visible: bool,
+    pub edges: Vec<Edge>,
+    pub paths: Vec<Vec<u16>>,
+    pub top_objects: Vec<u16>,
+    pub k_min: usize,
+    pub difficulty: String,
+    pub steps: Vec<Step>,
+    /// "ok", "blocked" (no usable grasp for any accessible obstructor, or for the target)
+    /// or "target not visible".
+    pub status: String,
+    /// Graph inference and ordering (ms), and the scene-aware grasp checks (ms).
+    pub timing_ms: BTreeMap<String, f64>,
+}
+
+/// Ordered removal for `target` in `graph` (acyclic). `grasps(id, removed)` returns the
+/// best usable grasp of object `id` once the objects in `removed` are gone.
+pub fn order_removals(
+    graph: &Graph,
+    target: u16,
+    names: &dyn Fn(u16) -> String,
+    grasps: &mut dyn FnMut(u16, &BTreeSet<u16>) -> Option<WorldGrasp>,
+    p: &PlanParams,
+) -> (Vec<Step>, bool) {
+    let mut g = graph.clone();
+    let mut removed = BTreeSet::new();
+    let mut steps = Vec::new();
+    let mut blocked = false;
+    loop {
+        let anc = g.ancestors(target);
+        if anc.is_empty() {
+            break;
+        }
+        let set: BTreeSet<u16> = anc.iter().copied().chain([target]).collect();
+        let mut best: Option<(f64, u16, f64, WorldGrasp)> = None;
+        for &c in &anc {
+            if g.occluders(c).iter().any(|o| set.contains(o)) {
+                continue;
+            }
+            let sev = g
+                .edges
+                .iter()
+                .filter(|e| e.occluder == c && set.contains(&e.occluded))
+                .map(|e| e.ratio)
+                .fold(0.0, f64::max);
+            let Some(gr) = grasps(c, &removed) else { continue };
+            let score = p.w_severity * sev + p.w_grasp * gr.quality / 2.0;
+            if best.as_ref().is_none_or(|b| score > b.0) {
+                best = Some((score, c, sev, gr));
+            }
+        }
+        let Some((score, c, sev, gr)) = best else {
+            blocked = true;
+            break;
+        };
+        steps.push(Step {
+            object: c,
+            name: names(c),
+            role: "obstructor".into(),
+            ratio: sev,
+            severity: severity(sev).into(),
+            score,
+            grasp: Some(gr),
+        });
+        g.remove(c);
+        removed.insert(c);
+    }
+    if !blocked {
+        let gr = grasps(target, &removed);
+        blocked = gr.is_none();
+        steps.push(Step {
+            object: target,
+            name: names(target),
+            role: "target".into(),
+            ratio: 0.0,
+            severity: severity(0.0).into(),
+            score: gr.as_ref().map_or(0.0, |g| p.w_grasp * g.quality / 2.0),
+            grasp: gr,
+        });
+    }
+    (steps, blocked)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wg(q: f64) -> WorldGrasp {
+        WorldGrasp {
+            library_index: 0,
+            wrist: ScenePose::new(&crate::math::M3::identity(), &V3::zeros()),
+            joints: vec![],
+            quality: q,
+            hold: true,
+            clearance_violation_mm: 0.0,
+        }
+    }
+
+    #[test]
+    fn order_takes_accessible_obstructors_by_severity_and_skips_ungraspable_ones() {
+        // 3 → 2 → 1 (target), 4 → 1 heavily, 5 → 1 slightly but 5 has no grasp at first
+        let g = Graph {
+            nodes: vec![1, 2, 3, 4, 5],
+            edges: vec![
+                Edge::new(3, 2, 0.3, None),
+                Edge::new(2, 1, 0.2, None),
+                Edge::new(4, 1, 0.8, None),
+                Edge::new(5, 1, 0.05, None),
+            ],
+        };
+        let mut grasps = |id: u16, removed: &BTreeSet<u16>| -> Option<WorldGrasp> {
+            // 5 becomes graspable once 4 is gone
+            if id == 5 && !removed.contains(&4) {
+                None
+            } else {
+                Some(wg(1.0))
+            }
+        };
+        let (steps, blocked) = order_removals(&g, 1, &|i| format!("o{i}"), &mut grasps, &PlanParams::default());
+        let order: Vec<u16> = steps.iter().map(|s| s.object).collect();
+        assert!(!blocked);
+        assert_eq!(order, vec![4, 3, 2, 5, 1]);
+        assert_eq!(steps[0].severity, "heavily");
+        assert_eq!(steps.last().map(|s| s.role.as_str()), Some("target"));
+        // nothing graspable: blocked, no target step
+        let mut none = |_: u16, _: &BTreeSet<u16>| -> Option<WorldGrasp> { None };
+        let (steps, blocked) = order_removals(&g, 1, &|i| format!("o{i}"), &mut none, &PlanParams::default());
+        assert!(blocked && steps.is_empty());
+    }
+}

@@ -1,0 +1,236 @@
+//! Ray-cast rendering of a scene (parry3d BVH ray casts, one ray per pixel centre): depth,
+//! instance ids, every object's amodal mask (all pixels whose ray hits it, whatever is in
+//! front) and, per ordered pair, how many pixels of one object's amodal mask the other
+//! covers from the camera (both hit, the other nearer).
+use crate::error::{Error, Result};
+use crate::math::V3;
+use crate::object::{Geometry, Object};
+use crate::plan::scene::{Bin, Camera, ScenePose};
+use parry3d_f64::math::Vector as PV;
+use parry3d_f64::query::{Ray, RayCast};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// An object placed in the world.
+pub struct Placed<'a> {
+    pub id: u16,
+    pub object: &'a Object,
+    pub pose: ScenePose,
+}
+
+/// What the camera sees. Pixel index = `v * width + u`.
+#[derive(Debug, Clone)]
+pub struct Render {
+    pub width: u32,
+    pub height: u32,
+    /// Camera-frame depth (mm) of the first hit; 0 = no return.
+    pub depth_mm: Vec<u16>,
+    /// Id of the object seen at each pixel; 0 = bin or nothing.
+    pub instances: Vec<u16>,
+    /// Object ids in the order of the per-object vectors below.
+    pub ids: Vec<u16>,
+    /// Amodal mask per object.
+    pub amodal: Vec<Vec<bool>>,
+    pub amodal_px: Vec<usize>,
+    pub visible_px: Vec<usize>,
+    /// `cover[a][b]`: pixels of b's amodal mask where a is hit nearer than b.
+    pub cover: Vec<Vec<usize>>,
+    /// `direct[a][b]`: pixels of b's amodal mask where a is the next object in front of b
+    /// (nothing between them on the ray).
+    pub direct: Vec<Vec<usize>>,
+    /// Sums of (u, v) over the pixels counted in `direct` (their mean is where they meet).
+    pub direct_uv: Vec<Vec<[u64; 2]>>,
+}
+
+impl Render {
+    /// Share of b's amodal mask covered by a (object indices, not ids).
+    pub fn cover_ratio(&self, a: usize, b: usize) -> f64 {
+        if self.amodal_px[b] == 0 {
+            0.0
+        } else {
+            self.cover[a][b] as f64 / self.amodal_px[b] as f64
+        }
+    }
+
+    /// Share of b's amodal mask where a lies directly on top of b (object indices).
+    pub fn direct_ratio(&self, a: usize, b: usize) -> f64 {
+        if self.amodal_px[b] == 0 {
+            0.0
+        } else {
+            self.direct[a][b] as f64 / self.amodal_px[b] as f64
+        }
+    }
+}
+
+fn ray_box(o: &V3, d: &V3, c: &V3, h: &V3) -> Option<f64> {
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for k in 0..3 {
+        let (lo, hi) = (c[k] - h[k], c[k] + h[k]);
+        if d[k].abs() < 1e-15 {
+            if o[k] < lo || o[k] > hi {
+                return None;
+            }
+        } else {
+            let (a, b) = ((lo - o[k]) / d[k], (hi - o[k]) / d[k]);
+            t0 = t0.max(a.min(b));
+            t1 = t1.min(a.max(b));
+        }
+    }
+    (t0 <= t1).then_some(t0)
+}
+
+/// First hit (distance along the unit world ray) on an object, or `None`.
+fn cast(obj: &Object, pose: &ScenePose, o: &V3, d: &V3) -> Option<f64> {
+    let lo = pose.inverse_apply(o);
+    let ld = pose.r().transpose() * d;
+    let (bl, bh) = obj.bbox;
+    let c = (bl + bh) / 2.0;
+    let h = (bh - bl) / 2.0 + V3::repeat(1e-6);
+    ray_box(&lo, &ld, &c, &h)?;
+    let Geometry::Mesh { components, .. } = &obj.geometry else {
+        return None;
+    };
+    let ray = Ray::new(PV::new(lo.x, lo.y, lo.z), PV::new(ld.x, ld.y, ld.z));
+    components
+        .iter()
+        .filter_map(|c| c.mesh.cast_local_ray(&ray, 100.0, true))
+        .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.min(t))))
+}
+
+/// Render the scene. Deterministic (rows are computed in parallel, merged in order).
+pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
+    let (w, h) = (camera.width, camera.height);
+    let o = camera.origin();
+    let boxes = bin.boxes();
+    let n = objects.len();
+    // per row: depth, instance, and the sorted object hits of each pixel
+    type Row = (Vec<u16>, Vec<u16>, Vec<Vec<(usize, f64)>>);
+    let rows: Vec<Row> = (0..h)
+        .into_par_iter()
+        .map(|v| {
+            let mut depth = vec![0u16; w as usize];
+            let mut inst = vec![0u16; w as usize];
+            let mut hits = vec![Vec::new(); w as usize];
+            for u in 0..w {
+                let (d, kz) = camera.ray(u, v);
+                let mut hs: Vec<(usize, f64)> = objects
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, p)| cast(p.object, &p.pose, &o, &d).map(|t| (i, t)))
+                    .collect();
+                hs.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+                let tb = boxes
+                    .iter()
+                    .filter_map(|(c, hh)| ray_box(&o, &d, c, hh))
+                    .fold(f64::INFINITY, f64::min);
+                let (t, id) = match hs.first() {
+                    Some(&(i, t)) if t <= tb => (t, objects[i].id),
+                    _ => (tb, 0),
+                };
+                if t.is_finite() {
+                    depth[u as usize] = (t * kz * 1000.0).round().clamp(1.0, 65535.0) as u16;
+                    inst[u as usize] = id;
+                }
+                hits[u as usize] = hs;
+            }
+            (depth, inst, hits)
+        })
+        .collect();
+    let mut r = Render {
+        width: w,
+        height: h,
+        depth_mm: Vec::with_capacity((w * h) as usize),
+        instances: Vec::with_capacity((w * h) as usize),
+        ids: objects.iter().map(|p| p.id).collect(),
+        amodal: vec![vec![false; (w * h) as usize]; n],
+        amodal_px: vec![0; n],
+        visible_px: vec![0; n],
+        cover: vec![vec![0; n]; n],
+        direct: vec![vec![0; n]; n],
+        direct_uv: vec![vec![[0; 2]; n]; n],
+    };
+    for (depth, inst, hits) in rows {
+        for (k, hs) in hits.iter().enumerate() {
+            let px = r.depth_mm.len() + k;
+            for (j, &(b, _)) in hs.iter().enumerate() {
+                r.amodal[b][px] = true;
+                r.amodal_px[b] += 1;
+                for &(a, _) in &hs[..j] {
+                    r.cover[a][b] += 1;
+                }
+                if j > 0 {
+                    let a = hs[j - 1].0;
+                    r.direct[a][b] += 1;
+                    r.direct_uv[a][b][0] += (px % w as usize) as u64;
+                    r.direct_uv[a][b][1] += (px / w as usize) as u64;
+                }
+            }
+            if inst[k] != 0 {
+                if let Some(i) = r.ids.iter().position(|&x| x == inst[k]) {
+                    r.visible_px[i] += 1;
+                }
+            }
+        }
+        r.depth_mm.extend(depth);
+        r.instances.extend(inst);
+    }
+    r
+}
+
+/// Encode a 16-bit (`Some(data16)`) or 8-bit grey PNG.
+fn encode(w: u32, h: u32, d16: Option<&[u16]>, d8: Option<&[u8]>) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Grayscale);
+        let bytes: Vec<u8> = match (d16, d8) {
+            (Some(d), _) => {
+                enc.set_depth(png::BitDepth::Sixteen);
+                d.iter().flat_map(|x| x.to_be_bytes()).collect()
+            }
+            (None, Some(d)) => {
+                enc.set_depth(png::BitDepth::Eight);
+                d.to_vec()
+            }
+            _ => unreachable!("encode needs data"),
+        };
+        let mut wr = enc.write_header().map_err(|e| Error::Scene(format!("png: {e}")))?;
+        wr.write_image_data(&bytes)
+            .map_err(|e| Error::Scene(format!("png: {e}")))?;
+    }
+    Ok(out)
+}
+
+/// Write a 16-bit grey PNG atomically.
+pub fn write_png16(path: &Path, w: u32, h: u32, data: &[u16]) -> Result<()> {
+    crate::output::write_atomic(path, &encode(w, h, Some(data), None)?)
+}
+
+/// Write an 8-bit mask PNG (255 = set) atomically.
+pub fn write_mask(path: &Path, w: u32, h: u32, mask: &[bool]) -> Result<()> {
+    let d: Vec<u8> = mask.iter().map(|&m| if m { 255 } else { 0 }).collect();
+    crate::output::write_atomic(path, &encode(w, h, None, Some(&d))?)
+}
+
+/// Read a 16-bit grey PNG: (width, height, values).
+pub fn read_png16(path: &Path) -> Result<(u32, u32, Vec<u16>)> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let bad = |m: String| Error::malformed("16-bit PNG", path, m);
+    let mut dec = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .map_err(|e| bad(e.to_string()))?;
+    let info = dec.info().clone();
+    if info.color_type != png::ColorType::Grayscale || info.bit_depth != png::BitDepth::Sixteen {
+        return Err(bad(format!(
+            "expected 16-bit greyscale, found {:?} {:?}",
+            info.color_type, info.bit_depth
+        )));
+    }
+    let mut buf = vec![0u8; dec.output_buffer_size().ok_or_else(|| bad("image too large".into()))?];
+    let frame = dec.next_frame(&mut buf).map_err(|e| bad(e.to_string()))?;
+    let data = buf[..frame.buffer_size()]
+        .chunks_exact(2)
+        .map(|c| u16::from_be_bytes([c[0], c[1]]))
+        .collect();
+    Ok((info.width, info.height, data))
+}

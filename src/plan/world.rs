@@ -1,0 +1,358 @@
+//! A scene in memory: its objects loaded (model, rigid body, hull area) at their poses,
+//! planning on it ([`plan_scene`]) and changing it (remove an object, let the rest settle).
+use crate::error::{Error, Result};
+use crate::eval::sim::{SimObject, SimParams};
+use crate::object::{Geometry, Object};
+use crate::plan::generate::{GtParams, body_pose, graph_from_render, insert_bin, rapier_pose, settle};
+use crate::plan::graph::Graph;
+use crate::plan::perceive::{Observation, PerceiveParams, perceive};
+use crate::plan::planner::{GraspLibrary, Plan, PlanParams, WorldObject, best_grasp, order_removals};
+use crate::plan::render::{Placed, Render, read_png16, render};
+use crate::plan::scene::{ObjectCache, Scene, ScenePose};
+use parry3d_f64::math::Vector as PV;
+use rapier3d_f64::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// Schema tag of `plan.json`.
+pub const PLAN_SCHEMA: &str = "dexgrasp.plan/1";
+
+/// A model with what the planner derives from it once.
+pub struct Model {
+    pub path: PathBuf,
+    pub object: Arc<Object>,
+    pub body: SimObject,
+    /// Surface area of the convex hull of the model (m²).
+    pub hull_area: f64,
+}
+
+/// Models loaded once per path.
+#[derive(Default)]
+pub struct ModelCache {
+    objects: ObjectCache,
+    map: Mutex<HashMap<PathBuf, Arc<Model>>>,
+}
+
+/// Surface area (m²) of the convex hull of a mesh object's vertices.
+pub fn hull_area(obj: &Object) -> f64 {
+    let Geometry::Mesh { components, .. } = &obj.geometry else {
+        return 0.0;
+    };
+    let pts: Vec<PV> = components
+        .iter()
+        .flat_map(|c| c.mesh.vertices().iter().copied())
+        .collect();
+    let (v, f) = parry3d_f64::transformation::convex_hull(&pts);
+    f.iter()
+        .map(|t| {
+            let (a, b, c) = (v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]);
+            (b - a).cross(c - a).length() / 2.0
+        })
+        .sum()
+}
+
+impl ModelCache {
+    pub fn get(&self, path: &Path) -> Result<Arc<Model>> {
+        let key = path.canonicalize().map_err(|e| Error::io(path, e))?;
+        if let Some(m) = self
+            .map
+            .lock()
+            .map_err(|_| Error::Scene("cache poisoned".into()))?
+            .get(&key)
+        {
+            return Ok(m.clone());
+        }
+        let object = self.objects.get(&key)?;
+        let body = SimObject::new(&object, &SimParams::default())?;
+        let m = Arc::new(Model {
+            path: key.clone(),
+            hull_area: hull_area(&object),
+            object,
+            body,
+        });
+        let mut map = self.map.lock().map_err(|_| Error::Scene("cache poisoned".into()))?;
+        Ok(map.entry(key).or_insert(m).clone())
+    }
+}
+
+/// One object of a [`SceneState`].
+#[derive(Clone)]
+pub struct StateObject {
+    pub id: u16,
+    pub name: String,
+    pub model: Arc<Model>,
+    pub pose: ScenePose,
+}
+
+/// A scene with loaded objects; poses change as objects are removed and the rest settle.
+#[derive(Clone)]
+pub struct SceneState {
+    pub scene: Scene,
+    pub objects: Vec<StateObject>,
+}
+
+/// Planning mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// Depth, instance masks and camera only.
+    Perception,
+    /// The full 3D scene (the ground-truth graph).
+    Oracle,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Perception => "perception",
+            Mode::Oracle => "oracle",
+        }
+    }
+}
+
+/// Everything the planner is configured with.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlannerConfig {
+    pub perceive: PerceiveParams,
+    pub gt: GtParams,
+    pub plan: PlanParams,
+}
+
+impl SceneState {
+    /// Load the objects of a scene read from `dir`.
+    pub fn load(scene: Scene, dir: &Path, cache: &ModelCache) -> Result<SceneState> {
+        if scene.objects.is_empty() {
+            return Err(Error::Scene(
+                "the scene lists no objects (empty bin): nothing to plan".into(),
+            ));
+        }
+        let objects = scene
+            .objects
+            .iter()
+            .map(|o| {
+                Ok(StateObject {
+                    id: o.id,
+                    name: o.name.clone(),
+                    model: cache.get(&scene.object_path(dir, o))?,
+                    pose: o.pose,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(SceneState { scene, objects })
+    }
+
+    pub fn get(&self, id: u16) -> Option<&StateObject> {
+        self.objects.iter().find(|o| o.id == id)
+    }
+
+    /// Render what the camera sees now.
+    pub fn render(&self) -> Render {
+        let placed: Vec<Placed> = self
+            .objects
+            .iter()
+            .map(|o| Placed {
+                id: o.id,
+                object: &o.model.object,
+                pose: o.pose,
+            })
+            .collect();
+        render(&self.scene.camera, &self.scene.bin, &placed)
+    }
+
+    fn world_objects(&self) -> Vec<WorldObject<'_>> {
+        self.objects
+            .iter()
+            .map(|o| WorldObject {
+                id: o.id,
+                name: o.name.clone(),
+                path: o.model.path.clone(),
+                object: &o.model.object,
+                body: &o.model.body,
+                pose: o.pose,
+            })
+            .collect()
+    }
+
+    /// Take an object out and let the others settle (rapier, at most `settle_s` seconds);
+    /// objects that leave the bin are dropped. Returns the ids that moved more than 1 cm.
+    pub fn remove_and_settle(&mut self, id: u16, settle_s: f64) -> Vec<u16> {
+        self.objects.retain(|o| o.id != id);
+        let mut world = PhysicsWorld::new();
+        world.integration_parameters.dt = 1.0 / 120.0;
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        insert_bin(&mut world, &self.scene.bin, 0.5);
+        let handles: Vec<RigidBodyHandle> = self
+            .objects
+            .iter()
+            .map(|o| {
+                world
+                    .insert(
+                        RigidBodyBuilder::dynamic().pose(rapier_pose(&o.pose)).ccd_enabled(true),
+                        ColliderBuilder::new(o.model.body.shape.clone())
+                            .mass(o.model.body.mass)
+                            .friction(0.5),
+                    )
+                    .0
+            })
+            .collect();
+        settle(&mut world, settle_s);
+        let mut moved = Vec::new();
+        let (hx, hy) = (
+            self.scene.bin.inner[0] / 2.0 + 0.005,
+            self.scene.bin.inner[1] / 2.0 + 0.005,
+        );
+        let mut keep = Vec::new();
+        for (o, h) in self.objects.iter().zip(handles) {
+            let mut o = o.clone();
+            let np = body_pose(&world.bodies[h]);
+            if (np.t() - o.pose.t()).norm() > 0.01 {
+                moved.push(o.id);
+            }
+            o.pose = np;
+            let c = world.bodies[h].center_of_mass();
+            if c.x.abs() < hx && c.y.abs() < hy && c.z > -0.01 && np.translation.iter().all(|x| x.is_finite()) {
+                keep.push(o);
+            }
+        }
+        self.objects = keep;
+        moved
+    }
+}
+
+/// Read a scene's depth and instance images and check them against the scene.
+pub fn read_observation(scene: &Scene, dir: &Path) -> Result<(Vec<u16>, Vec<u16>)> {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let (dw, dh, depth) = read_png16(&dir.join(&scene.images.depth))?;
+    let (iw, ih, inst) = read_png16(&dir.join(&scene.images.instances))?;
+    if (dw, dh) != (w, h) || (iw, ih) != (w, h) {
+        return Err(Error::Scene(format!(
+            "images are {dw}×{dh} (depth) and {iw}×{ih} (instances); the camera says {w}×{h}"
+        )));
+    }
+    Ok((depth, inst))
+}
+
+/// The graph of a scene: perception from `obs` (depth, instances), or the oracle's from the
+/// 3D state.
+pub fn infer_graph(
+    state: &SceneState,
+    obs: Option<(&[u16], &[u16])>,
+    mode: Mode,
+    cfg: &PlannerConfig,
+) -> Result<Graph> {
+    match (mode, obs) {
+        (Mode::Oracle, _) => Ok(graph_from_render(&state.render(), &cfg.gt)),
+        (Mode::Perception, Some((depth, inst))) => {
+            let areas: BTreeMap<u16, f64> = state.objects.iter().map(|o| (o.id, o.model.hull_area)).collect();
+            let obs = Observation {
+                camera: &state.scene.camera,
+                depth_mm: depth,
+                instances: inst,
+            };
+            Ok(perceive(&obs, &|id| areas.get(&id).copied(), &cfg.perceive)?.graph)
+        }
+        (Mode::Perception, None) => Err(Error::Scene("perception mode needs depth and instance images".into())),
+    }
+}
+
+/// Plan for `target`. With `lib` = `None` no grasps are checked (every object counts as
+/// graspable; steps carry no grasp) — used to time the graph part alone.
+pub fn plan_scene(
+    state: &SceneState,
+    obs: Option<(&[u16], &[u16])>,
+    target: u16,
+    mode: Mode,
+    lib: Option<&GraspLibrary>,
+    cfg: &PlannerConfig,
+) -> Result<Plan> {
+    let t0 = Instant::now();
+    let tobj = state
+        .get(target)
+        .ok_or_else(|| Error::Scene(format!("target {target} is not in the scene")))?;
+    let graph = infer_graph(state, obs, mode, cfg)?;
+    let graph_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let visible = graph.nodes.contains(&target);
+    let mut timing = BTreeMap::from([("graph".to_string(), graph_ms)]);
+    let names = |id: u16| state.get(id).map_or_else(|| format!("object {id}"), |o| o.name.clone());
+    if !visible {
+        return Ok(Plan {
+            schema: PLAN_SCHEMA.into(),
+            mode: mode.name().into(),
+            target,
+            target_name: tobj.name.clone(),
+            target_visible: false,
+            edges: vec![],
+            paths: vec![],
+            top_objects: vec![],
+            k_min: 0,
+            difficulty: "unknown".into(),
+            steps: vec![],
+            status: "target not visible".into(),
+            timing_ms: timing,
+        });
+    }
+    let q = graph.query(target);
+    // edges of the target's subgraph
+    let anc = graph.ancestors(target);
+    let edges: Vec<_> = graph
+        .edges
+        .iter()
+        .filter(|e| anc.contains(&e.occluder) && (anc.contains(&e.occluded) || e.occluded == target))
+        .cloned()
+        .collect();
+    let wobjs = state.world_objects();
+    let mut grasp_ms = 0.0;
+    let mut grasps = |id: u16, removed: &std::collections::BTreeSet<u16>| {
+        let Some(lib) = lib else {
+            // graph-only planning: every object counts as graspable
+            return Some(crate::plan::planner::WorldGrasp {
+                library_index: usize::MAX,
+                wrist: ScenePose::new(&crate::math::M3::identity(), &crate::math::V3::zeros()),
+                joints: vec![],
+                quality: 0.0,
+                hold: false,
+                clearance_violation_mm: 0.0,
+            });
+        };
+        let t = Instant::now();
+        let me = wobjs.iter().find(|o| o.id == id)?;
+        let others: Vec<&WorldObject> = wobjs
+            .iter()
+            .filter(|o| o.id != id && !removed.contains(&o.id))
+            .collect();
+        let r = lib
+            .get(&me.path, me.object, me.body)
+            .ok()
+            .and_then(|l| best_grasp(lib.hand(), &l, me, &others, &state.scene.bin, cfg.plan.collision_tol));
+        grasp_ms += t.elapsed().as_secs_f64() * 1e3;
+        r
+    };
+    let t1 = Instant::now();
+    let (mut steps, blocked) = order_removals(&graph, target, &names, &mut grasps, &cfg.plan);
+    let order_ms = t1.elapsed().as_secs_f64() * 1e3 - grasp_ms;
+    if lib.is_none() {
+        for s in &mut steps {
+            s.grasp = None;
+        }
+    }
+    timing.insert("order".into(), order_ms);
+    timing.insert("grasps".into(), grasp_ms);
+    Ok(Plan {
+        schema: PLAN_SCHEMA.into(),
+        mode: mode.name().into(),
+        target,
+        target_name: tobj.name.clone(),
+        target_visible: true,
+        edges,
+        paths: q.paths,
+        top_objects: q.top_objects,
+        k_min: q.k_min,
+        difficulty: q.difficulty,
+        steps,
+        status: if blocked { "blocked".into() } else { "ok".into() },
+        timing_ms: timing,
+    })
+}
