@@ -13,11 +13,13 @@
 //!   object's amodal mask that the other covers (both hit, the other nearer the camera);
 //! - `supports`: pairs whose convex pieces touch (gap ≤ 2 mm) with a contact normal within
 //!   60° of vertical, upper object first;
-//! - `edges`: a → b when a lies *directly* in front of b (a is the next object along the
-//!   ray, nothing between) over at least `min_ratio` (5 %) and `min_pixels` (20 px) of b's
-//!   amodal mask — the immediate layering that a boundary between two masks shows, as in
-//!   MetaGraspNet's relations; an object three layers up reaches b through the layers
-//!   between. Cycles broken as in [`crate::plan::graph`];
+//! - `edges`: a → b when the camera sees a lying over b — a is the visible surface and b
+//!   the next object behind it — over at least `min_ratio` (5 %) and `min_pixels` (20 px)
+//!   of b's amodal mask. This is the relation one view can show (MetaGraspNet derives its
+//!   relations per view from the masks too): an object three layers up reaches b through
+//!   the layers between, and an overlap hidden under a third object appears once that
+//!   object is gone (execution re-plans after every removal). Cycles broken as in
+//!   [`crate::plan::graph`];
 //! - `queries`: every object with at least `min_visible_px` (30) visible pixels, with its
 //!   `occlusion_paths`, `top_objects`, `k_min` and difficulty.
 use crate::error::{Error, Result};
@@ -117,8 +119,9 @@ pub struct Occlusion {
     /// Share of the occluded object's amodal mask the occluder covers (anywhere in front).
     pub ratio: f64,
     pub pixels: usize,
-    /// Share where the occluder is the next object in front (nothing between them).
-    pub direct_ratio: f64,
+    /// Share where the camera sees the occluder lying over the occluded object (the occluder
+    /// is the visible surface and the occluded object the next one behind it).
+    pub front_ratio: f64,
 }
 
 /// Per-object image statistics.
@@ -148,13 +151,13 @@ pub fn graph_from_render(r: &Render, p: &GtParams) -> Graph {
     let mut edges = Vec::new();
     for a in 0..n {
         for b in 0..n {
-            if a == b || r.direct[a][b] < p.min_pixels.max(1) {
+            if a == b || r.front[a][b] < p.min_pixels.max(1) {
                 continue;
             }
-            let ratio = r.direct_ratio(a, b);
+            let ratio = r.front_ratio(a, b);
             if ratio >= p.min_ratio {
-                let c = r.direct_uv[a][b];
-                let k = r.direct[a][b] as f64;
+                let c = r.front_uv[a][b];
+                let k = r.front[a][b] as f64;
                 let px = [(c[0] as f64 / k) as u32, (c[1] as f64 / k) as u32];
                 edges.push(Edge::new(r.ids[a], r.ids[b], ratio, Some(px)));
             }
@@ -192,7 +195,7 @@ pub fn ground_truth(r: &Render, supports: Vec<Support>, p: &GtParams) -> GroundT
                     occluded: r.ids[b],
                     ratio: r.cover_ratio(a, b),
                     pixels: r.cover[a][b],
-                    direct_ratio: r.direct_ratio(a, b),
+                    front_ratio: r.front_ratio(a, b),
                 });
             }
         }

@@ -78,6 +78,8 @@ pub struct PairEvidence {
     pub front: u16,
     pub back: u16,
     pub votes: usize,
+    /// Median depth step across the boundary (mm).
+    pub step_mm: f64,
     pub hull_hidden_px: usize,
     pub ratio: f64,
     pub contact_px: [u32; 2],
@@ -201,6 +203,7 @@ pub fn perceive(
     let known = |id: u16| px.contains_key(&id);
     // boundary votes
     let mut votes: BTreeMap<(u16, u16), (usize, u64, u64)> = BTreeMap::new();
+    let mut steps: BTreeMap<(u16, u16), Vec<f64>> = BTreeMap::new();
     let mut tally = |a: usize, b: usize| {
         let (ia, ib) = (obs.instances[a], obs.instances[b]);
         if ia == ib || ia == 0 || ib == 0 || !known(ia) || !known(ib) {
@@ -219,6 +222,7 @@ pub fn perceive(
             return;
         };
         let e = votes.entry((front, back)).or_default();
+        steps.entry((front, back)).or_default().push(step.abs());
         e.0 += 1;
         e.1 += (at % w) as u64;
         e.2 += (at / w) as u64;
@@ -263,10 +267,13 @@ pub fn perceive(
         let amodal = ib.expected_px.max(ib.visible_px as f64 + hull_total as f64);
         let ratio = (hh.max(deficit) / amodal.max(1.0)).min(1.0);
         let contact = [(su / n as u64) as u32, (sv / n as u64) as u32];
+        let mut st = steps.remove(&(front, back)).unwrap_or_default();
+        st.sort_by(f64::total_cmp);
         pairs.push(PairEvidence {
             front,
             back,
             votes: n,
+            step_mm: st.get(st.len() / 2).copied().unwrap_or(0.0),
             hull_hidden_px: hh as usize,
             ratio,
             contact_px: contact,

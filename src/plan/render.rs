@@ -35,11 +35,11 @@ pub struct Render {
     pub visible_px: Vec<usize>,
     /// `cover[a][b]`: pixels of b's amodal mask where a is hit nearer than b.
     pub cover: Vec<Vec<usize>>,
-    /// `direct[a][b]`: pixels of b's amodal mask where a is the next object in front of b
-    /// (nothing between them on the ray).
-    pub direct: Vec<Vec<usize>>,
-    /// Sums of (u, v) over the pixels counted in `direct` (their mean is where they meet).
-    pub direct_uv: Vec<Vec<[u64; 2]>>,
+    /// `front[a][b]`: pixels of b's amodal mask where a is what the camera sees and b is
+    /// the next object behind it (a visibly lies over b there).
+    pub front: Vec<Vec<usize>>,
+    /// Sums of (u, v) over the pixels counted in `front` (their mean is where they meet).
+    pub front_uv: Vec<Vec<[u64; 2]>>,
 }
 
 impl Render {
@@ -52,12 +52,12 @@ impl Render {
         }
     }
 
-    /// Share of b's amodal mask where a lies directly on top of b (object indices).
-    pub fn direct_ratio(&self, a: usize, b: usize) -> f64 {
+    /// Share of b's amodal mask where a is seen lying over b (object indices).
+    pub fn front_ratio(&self, a: usize, b: usize) -> f64 {
         if self.amodal_px[b] == 0 {
             0.0
         } else {
-            self.direct[a][b] as f64 / self.amodal_px[b] as f64
+            self.front[a][b] as f64 / self.amodal_px[b] as f64
         }
     }
 }
@@ -146,8 +146,8 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
         amodal_px: vec![0; n],
         visible_px: vec![0; n],
         cover: vec![vec![0; n]; n],
-        direct: vec![vec![0; n]; n],
-        direct_uv: vec![vec![[0; 2]; n]; n],
+        front: vec![vec![0; n]; n],
+        front_uv: vec![vec![[0; 2]; n]; n],
     };
     for (depth, inst, hits) in rows {
         for (k, hs) in hits.iter().enumerate() {
@@ -158,11 +158,11 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
                 for &(a, _) in &hs[..j] {
                     r.cover[a][b] += 1;
                 }
-                if j > 0 {
-                    let a = hs[j - 1].0;
-                    r.direct[a][b] += 1;
-                    r.direct_uv[a][b][0] += (px % w as usize) as u64;
-                    r.direct_uv[a][b][1] += (px / w as usize) as u64;
+                if j == 1 && inst[k] == objects[hs[0].0].id {
+                    let a = hs[0].0;
+                    r.front[a][b] += 1;
+                    r.front_uv[a][b][0] += (px % w as usize) as u64;
+                    r.front_uv[a][b][1] += (px / w as usize) as u64;
                 }
             }
             if inst[k] != 0 {
