@@ -87,6 +87,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
         mode,
         Some(&lib),
         &cfg,
+        false,
     )?;
     write_atomic(&a.out, serde_json::to_string_pretty(&plan)?.as_bytes())?;
     let order: Vec<String> = plan

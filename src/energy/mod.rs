@@ -150,6 +150,17 @@ pub fn grid_spacing(obj: &Object, cfg: &Config) -> f64 {
 }
 
 impl EnergyModel {
+    /// Add scene obstacle points (object frame, m) to the object-into-hand penetration term:
+    /// neighbours and bin walls near the object then push the hand away like the object's own
+    /// surface does (scene collision). The points take part in no other term.
+    pub fn add_obstacle_points(&mut self, pts: &[V3]) {
+        if pts.is_empty() {
+            return;
+        }
+        self.points.extend_from_slice(pts);
+        self.buckets = Buckets::new(&self.points, 0.01);
+    }
+
     /// Precompute grids and point sets for `obj` under `req`.
     pub fn new(hand: HandModel, obj: &Object, req: &PartRequest, config: Config) -> Result<EnergyModel> {
         config.validate()?;

@@ -129,7 +129,7 @@ fn run_scene(dir: &Path, index: usize, cache: &ModelCache, cfg: &PlannerConfig) 
     let plan_ms = match queries.first() {
         Some(&t) => {
             let t1 = Instant::now();
-            plan_scene(&state, Some((&depth, &inst)), t, Mode::Perception, None, cfg)?;
+            plan_scene(&state, Some((&depth, &inst)), t, Mode::Perception, None, cfg, false)?;
             t1.elapsed().as_secs_f64() * 1e3
         }
         None => 0.0,

@@ -60,7 +60,15 @@ pub fn execute(
             return end(false, "the target fell out of the bin".into(), steps);
         }
         let r = state.render();
-        let plan = plan_scene(&state, Some((&r.depth_mm, &r.instances)), target, mode, Some(lib), cfg)?;
+        let plan = plan_scene(
+            &state,
+            Some((&r.depth_mm, &r.instances)),
+            target,
+            mode,
+            Some(lib),
+            cfg,
+            true,
+        )?;
         if !plan.target_visible {
             return end(false, "target not visible".into(), steps);
         }

@@ -1,12 +1,14 @@
 //! Removal planning: from an obstruction graph to an ordered list of objects to take out,
 //! each with a grasp that fits the scene.
 //!
-//! **Grasp library**: for every object model the planner may pick, grasps are synthesized
-//! once in the object's frame ([`crate::optim::synthesize`], whole object) and each is run
-//! through the hold test ([`crate::eval::sim::simulate_grasp`]); a grasp's quality is
-//! `hold (0/1) + 1/(1 + energy)`. **Scene-aware**: a grasp is usable in a scene when, moved
-//! to the world by the object's pose, none of the hand's collision spheres penetrates the
-//! bin (walls, floor) or another object still in the bin by more than `collision_tol`.
+//! **Scene-aware grasps** ([`GraspLibrary::scene_grasps`]): for an object the planner may
+//! pick, grasps are synthesized in the object's frame ([`crate::optim::synthesize`], whole
+//! object) with the bin floor as the table plane and the surfaces of the bin walls and of
+//! the neighbours within reach as obstacles of the penetration term; each is run through
+//! the hold test ([`crate::eval::sim::simulate_grasp`]); a grasp's quality is
+//! `hold (0/1) + 1/(1 + energy)`. A grasp is usable when, moved to the world by the object's
+//! pose, none of the hand's collision spheres penetrates the bin or an object still in the
+//! bin by more than `collision_tol` (exact signed distance).
 //!
 //! **Order**: let S be the target's ancestors (everything that must go before it). While S
 //! is not empty, the candidates are the members of S that nothing left in S obstructs; each
@@ -17,7 +19,7 @@
 //! target itself.
 use crate::config::Config;
 use crate::energy::EnergyModel;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::eval::sim::{SimObject, SimParams, simulate_grasp};
 use crate::hand::{HandModel, HandPose};
 use crate::math::V3;
@@ -27,9 +29,8 @@ use crate::plan::graph::{Edge, Graph, severity};
 use crate::plan::scene::{Bin, ScenePose};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::collections::{BTreeMap, BTreeSet, HashMap};
-use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::PathBuf;
 
 /// Planner weights and tolerances.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -39,7 +40,7 @@ pub struct PlanParams {
     pub w_grasp: f64,
     /// Largest accepted penetration of a hand sphere into the bin or a neighbour (m).
     pub collision_tol: f64,
-    /// Grasps synthesized per object model for the library.
+    /// Grasps synthesized per object and scene state.
     pub library_grasps: usize,
     pub seed: u64,
 }
@@ -50,13 +51,13 @@ impl Default for PlanParams {
             w_severity: 1.0,
             w_grasp: 0.5,
             collision_tol: 0.003,
-            library_grasps: 32,
+            library_grasps: 16,
             seed: 1,
         }
     }
 }
 
-/// A library grasp (object frame).
+/// A synthesized grasp (object frame).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct LibGrasp {
     pub pose: HandPose,
@@ -65,41 +66,74 @@ pub struct LibGrasp {
     pub quality: f64,
 }
 
-/// Grasps per object model, built on first use and shared.
+/// Scene-aware grasp synthesis for the planner (hand, optimizer settings, planner settings).
 pub struct GraspLibrary {
     hand: HandModel,
     config: Config,
     params: PlanParams,
-    map: Mutex<HashMap<PathBuf, Arc<Vec<LibGrasp>>>>,
 }
 
 impl GraspLibrary {
     pub fn new(hand: HandModel, config: Config, params: PlanParams) -> GraspLibrary {
-        GraspLibrary {
-            hand,
-            config,
-            params,
-            map: Mutex::new(HashMap::new()),
-        }
+        GraspLibrary { hand, config, params }
     }
 
     pub fn hand(&self) -> &HandModel {
         &self.hand
     }
+}
 
-    /// The grasps of an object (built once per path; best quality first).
-    pub fn get(&self, path: &Path, obj: &Object, body: &SimObject) -> Result<Arc<Vec<LibGrasp>>> {
-        let key = path.to_path_buf();
-        if let Some(g) = self
-            .map
-            .lock()
-            .map_err(|_| Error::Scene("library poisoned".into()))?
-            .get(&key)
-        {
-            return Ok(g.clone());
+impl GraspLibrary {
+    /// Scene-aware grasps of `me`: synthesized in its frame with the bin floor as the table
+    /// plane and the surface points of the bin walls and of `others` within reach added to
+    /// the object-into-hand penetration term ([`EnergyModel::add_obstacle_points`]); each is
+    /// hold-tested; best quality first. Not cached (the scene changes).
+    pub fn scene_grasps(&self, me: &WorldObject, others: &[&WorldObject], bin: &Bin) -> Result<Vec<LibGrasp>> {
+        let obj = me.object;
+        let (lo, hi) = obj.bbox;
+        let reach = 0.12;
+        let (blo, bhi) = (lo.add_scalar(-reach), hi.add_scalar(reach));
+        let near = |p: &V3| (0..3).all(|k| p[k] >= blo[k] && p[k] <= bhi[k]);
+        let mut pts = Vec::new();
+        for o in others {
+            let step = (o.object.samples.len() / 600).max(1);
+            for s in o.object.samples.iter().step_by(step) {
+                let q = me.pose.inverse_apply(&o.pose.apply(&s.0));
+                if near(&q) {
+                    pts.push(q);
+                }
+            }
         }
+        // bin: floor and inner wall faces on a 1 cm grid (world frame)
+        let (hx, hy, h) = (bin.inner[0] / 2.0, bin.inner[1] / 2.0, bin.height);
+        let grid = |a: f64, b: f64| {
+            let n = ((b - a) / 0.01).ceil().max(1.0) as usize;
+            (0..=n).map(move |i| a + (b - a) * i as f64 / n as f64)
+        };
+        let mut bin_w = Vec::new();
+        for x in grid(-hx, hx) {
+            for y in grid(-hy, hy) {
+                bin_w.push(V3::new(x, y, 0.0));
+            }
+            for z in grid(0.0, h) {
+                bin_w.push(V3::new(x, hy, z));
+                bin_w.push(V3::new(x, -hy, z));
+            }
+        }
+        for y in grid(-hy, hy) {
+            for z in grid(0.0, h) {
+                bin_w.push(V3::new(hx, y, z));
+                bin_w.push(V3::new(-hx, y, z));
+            }
+        }
+        pts.extend(bin_w.iter().map(|p| me.pose.inverse_apply(p)).filter(|q| near(q)));
+        // the bin floor as the table plane: world z > 0  ⇔  (Rᵀ e_z)·x > −t_z
+        let n = me.pose.r().transpose() * V3::z();
+        let mut config = self.config.clone();
+        config.energy.table = Some([n.x, n.y, n.z, -me.pose.t().z]);
         let req = parts::resolve(obj, &[], &[], None)?;
-        let model = EnergyModel::new(self.hand.clone(), obj, &req, self.config.clone())?;
+        let mut model = EnergyModel::new(self.hand.clone(), obj, &req, config)?;
+        model.add_obstacle_points(&pts);
         let syn = crate::optim::synthesize(
             &model,
             obj,
@@ -109,6 +143,10 @@ impl GraspLibrary {
             0,
             &|_, _| {},
         )?;
+        Ok(self.hold_test(&syn, me.body))
+    }
+
+    fn hold_test(&self, syn: &crate::optim::Synthesis, body: &SimObject) -> Vec<LibGrasp> {
         let sim = SimParams::default();
         let mut out: Vec<LibGrasp> = syn
             .grasps
@@ -125,12 +163,7 @@ impl GraspLibrary {
             })
             .collect();
         out.sort_by(|a, b| b.quality.total_cmp(&a.quality));
-        let out = Arc::new(out);
-        self.map
-            .lock()
-            .map_err(|_| Error::Scene("library poisoned".into()))?
-            .insert(key, out.clone());
-        Ok(out)
+        out
     }
 }
 
@@ -257,13 +290,15 @@ pub struct Plan {
 }
 
 /// Ordered removal for `target` in `graph` (acyclic). `grasps(id, removed)` returns the
-/// best usable grasp of object `id` once the objects in `removed` are gone.
+/// best usable grasp of object `id` once the objects in `removed` are gone. At most
+/// `limit` steps are planned (closed-loop execution needs only the first).
 pub fn order_removals(
     graph: &Graph,
     target: u16,
     names: &dyn Fn(u16) -> String,
     grasps: &mut dyn FnMut(u16, &BTreeSet<u16>) -> Option<WorldGrasp>,
     p: &PlanParams,
+    limit: usize,
 ) -> (Vec<Step>, bool) {
     let mut g = graph.clone();
     let mut removed = BTreeSet::new();
@@ -271,7 +306,7 @@ pub fn order_removals(
     let mut blocked = false;
     loop {
         let anc = g.ancestors(target);
-        if anc.is_empty() {
+        if anc.is_empty() || steps.len() >= limit {
             break;
         }
         let set: BTreeSet<u16> = anc.iter().copied().chain([target]).collect();
@@ -308,7 +343,7 @@ pub fn order_removals(
         g.remove(c);
         removed.insert(c);
     }
-    if !blocked {
+    if !blocked && steps.len() < limit {
         let gr = grasps(target, &removed);
         blocked = gr.is_none();
         steps.push(Step {
@@ -359,7 +394,14 @@ mod tests {
                 Some(wg(1.0))
             }
         };
-        let (steps, blocked) = order_removals(&g, 1, &|i| format!("o{i}"), &mut grasps, &PlanParams::default());
+        let (steps, blocked) = order_removals(
+            &g,
+            1,
+            &|i| format!("o{i}"),
+            &mut grasps,
+            &PlanParams::default(),
+            usize::MAX,
+        );
         let order: Vec<u16> = steps.iter().map(|s| s.object).collect();
         assert!(!blocked);
         assert_eq!(order, vec![4, 3, 2, 5, 1]);
@@ -367,7 +409,14 @@ mod tests {
         assert_eq!(steps.last().map(|s| s.role.as_str()), Some("target"));
         // nothing graspable: blocked, no target step
         let mut none = |_: u16, _: &BTreeSet<u16>| -> Option<WorldGrasp> { None };
-        let (steps, blocked) = order_removals(&g, 1, &|i| format!("o{i}"), &mut none, &PlanParams::default());
+        let (steps, blocked) = order_removals(
+            &g,
+            1,
+            &|i| format!("o{i}"),
+            &mut none,
+            &PlanParams::default(),
+            usize::MAX,
+        );
         assert!(blocked && steps.is_empty());
     }
 }

@@ -259,7 +259,8 @@ pub fn infer_graph(
 }
 
 /// Plan for `target`. With `lib` = `None` no grasps are checked (every object counts as
-/// graspable; steps carry no grasp) — used to time the graph part alone.
+/// graspable; steps carry no grasp) — used to time the graph part alone. `first_only`
+/// plans just the next step (closed-loop execution re-plans after it).
 pub fn plan_scene(
     state: &SceneState,
     obs: Option<(&[u16], &[u16])>,
@@ -267,6 +268,7 @@ pub fn plan_scene(
     mode: Mode,
     lib: Option<&GraspLibrary>,
     cfg: &PlannerConfig,
+    first_only: bool,
 ) -> Result<Plan> {
     let t0 = Instant::now();
     let tobj = state
@@ -305,6 +307,7 @@ pub fn plan_scene(
         .collect();
     let wobjs = state.world_objects();
     let mut grasp_ms = 0.0;
+    let mut cached: std::collections::HashMap<u16, Vec<crate::plan::planner::LibGrasp>> = Default::default();
     let mut grasps = |id: u16, removed: &std::collections::BTreeSet<u16>| {
         let Some(lib) = lib else {
             // graph-only planning: every object counts as graspable
@@ -319,19 +322,36 @@ pub fn plan_scene(
         };
         let t = Instant::now();
         let me = wobjs.iter().find(|o| o.id == id)?;
+        // synthesized once per object and plan, among everything now in the bin; the
+        // clearance check then skips what earlier steps removed
+        let lib_grasps = cached.entry(id).or_insert_with(|| {
+            let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
+            lib.scene_grasps(me, &all, &state.scene.bin).unwrap_or_default()
+        });
         let others: Vec<&WorldObject> = wobjs
             .iter()
             .filter(|o| o.id != id && !removed.contains(&o.id))
             .collect();
-        let r = lib
-            .get(&me.path, me.object, me.body)
-            .ok()
-            .and_then(|l| best_grasp(lib.hand(), &l, me, &others, &state.scene.bin, cfg.plan.collision_tol));
+        let r = best_grasp(
+            lib.hand(),
+            lib_grasps,
+            me,
+            &others,
+            &state.scene.bin,
+            cfg.plan.collision_tol,
+        );
         grasp_ms += t.elapsed().as_secs_f64() * 1e3;
         r
     };
     let t1 = Instant::now();
-    let (mut steps, blocked) = order_removals(&graph, target, &names, &mut grasps, &cfg.plan);
+    let (mut steps, blocked) = order_removals(
+        &graph,
+        target,
+        &names,
+        &mut grasps,
+        &cfg.plan,
+        if first_only { 1 } else { usize::MAX },
+    );
     let order_ms = t1.elapsed().as_secs_f64() * 1e3 - grasp_ms;
     if lib.is_none() {
         for s in &mut steps {
