@@ -18,13 +18,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         step_mm: std::env::var("STEP").ok().and_then(|s| s.parse().ok()).unwrap_or(4.0),
         ..PerceiveParams::default()
     };
-    println!("scene,front,back,votes,step,reverse,hull_px,ratio,visible_b,expected_b,gt_direct,gt_edge");
+    println!(
+        "scene,front,back,votes,step,reverse,hull_px,ratio,visible_b,expected_b,gt_direct,gt_edge,a_min,a_mid,b_min,b_mid,z_a,z_b"
+    );
     for d in scene_dirs(std::path::Path::new(&dir))? {
         let (scene, sdir) = Scene::read(&d)?;
         let gt = read_gt(&d)?;
         let (depth, inst) = read_observation(&scene, &sdir)?;
         let state = SceneState::load(scene, &sdir, &cache)?;
-        let areas: BTreeMap<u16, f64> = state.objects.iter().map(|o| (o.id, o.model.hull_area)).collect();
+        let areas: BTreeMap<u16, f64> = state.objects.iter().map(|o| (o.id, o.model.prior_area())).collect();
         let obs = Observation {
             camera: &state.scene.camera,
             depth_mm: &depth,
@@ -35,7 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let direct: BTreeMap<(u16, u16), f64> = gt
             .occlusion
             .iter()
-            .map(|o| ((o.occluder, o.occluded), o.front_ratio))
+            .map(|o| ((o.occluder, o.occluded), o.direct_ratio))
             .collect();
         let mut seen = std::collections::BTreeSet::new();
         for e in &per.pairs {
@@ -47,8 +49,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let ib = per.instances.iter().find(|i| i.id == e.back).unwrap();
             let is = gt.graph.edge(e.front, e.back).is_some();
             seen.insert((e.front, e.back));
+            let dims = |id: u16| {
+                let o = state.get(id).unwrap();
+                let mut e: Vec<f64> = (o.model.object.bbox.1 - o.model.object.bbox.0)
+                    .iter()
+                    .copied()
+                    .collect();
+                e.sort_by(f64::total_cmp);
+                e
+            };
+            let (da, db) = (dims(e.front), dims(e.back));
+            let za = per.instances.iter().find(|i| i.id == e.front).unwrap().depth_m;
             println!(
-                "{name},{},{},{},{:.1},{rev},{},{:.4},{},{:.1},{:.4},{}",
+                "{name},{},{},{},{:.1},{rev},{},{:.4},{},{:.1},{:.4},{},{:.4},{:.4},{:.4},{:.4},{za:.4},{:.4}",
                 e.front,
                 e.back,
                 e.votes,
@@ -58,12 +71,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ib.visible_px,
                 ib.expected_px,
                 direct.get(&(e.front, e.back)).copied().unwrap_or(0.0),
-                u8::from(is)
+                u8::from(is),
+                da[0],
+                da[1],
+                db[0],
+                db[1],
+                ib.depth_m
             );
         }
         for e in &gt.graph.edges {
             if !seen.contains(&(e.occluder, e.occluded)) {
-                println!("{name},{},{},0,0,0,0,0,0,0,{:.4},1", e.occluder, e.occluded, e.ratio);
+                println!(
+                    "{name},{},{},0,0,0,0,0,0,0,{:.4},1,0,0,0,0,0,0",
+                    e.occluder, e.occluded, e.ratio
+                );
             }
         }
     }

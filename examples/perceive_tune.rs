@@ -18,13 +18,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let gt = read_gt(d)?;
         let (depth, inst) = read_observation(&scene, &sdir)?;
         let state = SceneState::load(scene, &sdir, &cache)?;
-        let areas: BTreeMap<u16, f64> = state.objects.iter().map(|o| (o.id, o.model.hull_area)).collect();
+        let areas: BTreeMap<u16, f64> = state.objects.iter().map(|o| (o.id, o.model.prior_area())).collect();
         let obs = Observation {
             camera: &state.scene.camera,
             depth_mm: &depth,
             instances: &inst,
         };
-        let scale: f64 = std::env::var("AREA").ok().and_then(|s| s.parse().ok()).unwrap_or(1.2);
+        let scale: f64 = std::env::var("AREA").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
         let p = PerceiveParams {
             min_votes: 1,
             dominance: 0.0,

@@ -12,8 +12,11 @@
 //!   mesh is in the object frame unless a doc comment says otherwise.
 //! - The **hand canonical frame** is MANO's right-hand rest frame: wrist joint at
 //!   the origin, fingers along −x, palm facing −y, thumb toward +z.
-//! - Geometry types: our own math is `nalgebra` (`f64`); parry3d-f64 works in
-//!   glam `DVec3`. The conversion lives only in [`object::mesh`], at the boundary.
+//! - Geometry types: our own math is `nalgebra` (`f64`); parry3d-f64 and rapier3d-f64 work
+//!   in glam `DVec3`. Conversions sit at the boundaries: [`object::mesh`], [`eval::sim`] and
+//!   the scene code in [`plan`] (rendering, dropping, settling).
+//! - The **world frame** of scenes ([`plan::scene`]): z up, bin floor at z = 0; object poses
+//!   map object frame → world; cameras follow OpenCV (x right, y down, z forward).
 //!
 //! ## Use from Rust
 //! ```
@@ -37,6 +40,8 @@
 //! - [`energy`]: one file per energy term, each with value and exact gradient.
 //! - [`optim`]: initialization, annealing, quasi-Newton polish, the batch driver.
 //! - [`output`]: the versioned `grasps.json` schema.
+//! - [`plan`]: cluttered scenes, obstruction graphs from images, removal planning,
+//!   closed-loop execution, UNOBench metrics.
 pub mod config;
 pub mod energy;
 pub mod error;

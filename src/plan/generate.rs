@@ -13,13 +13,14 @@
 //!   object's amodal mask that the other covers (both hit, the other nearer the camera);
 //! - `supports`: pairs whose convex pieces touch (gap ≤ 2 mm) with a contact normal within
 //!   60° of vertical, upper object first;
-//! - `edges`: a → b when the camera sees a lying over b — a is the visible surface and b
-//!   the next object behind it — over at least `min_ratio` (5 %) and `min_pixels` (20 px)
-//!   of b's amodal mask. This is the relation one view can show (MetaGraspNet derives its
-//!   relations per view from the masks too): an object three layers up reaches b through
-//!   the layers between, and an overlap hidden under a third object appears once that
-//!   object is gone (execution re-plans after every removal). Cycles broken as in
-//!   [`crate::plan::graph`];
+//! - `edges`: a → b when a lies *directly* over b — a is the next object in front of b on
+//!   the ray, nothing between — over at least `min_ratio` (5 %) and `min_pixels` (20 px)
+//!   of b's amodal mask, and the two visible masks meet (at least `min_adjacent` = 3
+//!   neighbouring pixel pairs). This is the per-view relation of MetaGraspNet (masks that
+//!   share a boundary, the parent nearer the camera) with the occlusion measured in 3D:
+//!   layering this view shows. An object three layers up reaches b through the layers
+//!   between; an overlap hidden under a third object shows once that object is gone (the
+//!   execution re-plans after every removal). Cycles broken as in [`crate::plan::graph`];
 //! - `queries`: every object with at least `min_visible_px` (30) visible pixels, with its
 //!   `occlusion_paths`, `top_objects`, `k_min` and difficulty.
 use crate::error::{Error, Result};
@@ -44,6 +45,8 @@ use std::sync::Arc;
 #[serde(default)]
 pub struct GtParams {
     pub min_ratio: f64,
+    /// Smallest number of 4-neighbour pixel pairs where the two visible masks meet.
+    pub min_adjacent: usize,
     pub min_pixels: usize,
     pub min_visible_px: usize,
     /// Largest gap (m) of a support contact.
@@ -56,6 +59,7 @@ impl Default for GtParams {
     fn default() -> Self {
         GtParams {
             min_ratio: 0.05,
+            min_adjacent: 3,
             min_pixels: 20,
             min_visible_px: 30,
             support_gap: 0.002,
@@ -119,6 +123,9 @@ pub struct Occlusion {
     /// Share of the occluded object's amodal mask the occluder covers (anywhere in front).
     pub ratio: f64,
     pub pixels: usize,
+    /// Share where the occluder lies directly over the occluded object (the next object in
+    /// front of it on the ray: the edge relation).
+    pub direct_ratio: f64,
     /// Share where the camera sees the occluder lying over the occluded object (the occluder
     /// is the visible surface and the occluded object the next one behind it).
     pub front_ratio: f64,
@@ -145,19 +152,51 @@ pub struct GroundTruth {
     pub queries: Vec<Query>,
 }
 
+/// Pixel pairs (4-neighbours) where the visible masks of two objects meet, per unordered
+/// pair of object indices (smaller first).
+pub fn adjacency(r: &Render) -> std::collections::BTreeMap<(usize, usize), usize> {
+    let (w, h) = (r.width as usize, r.height as usize);
+    let index: std::collections::BTreeMap<u16, usize> = r.ids.iter().enumerate().map(|(i, &id)| (id, i)).collect();
+    let mut out = std::collections::BTreeMap::new();
+    let mut add = |x: usize, y: usize| {
+        let (a, b) = (r.instances[x], r.instances[y]);
+        if a != b && a != 0 && b != 0 {
+            if let (Some(&i), Some(&j)) = (index.get(&a), index.get(&b)) {
+                *out.entry((i.min(j), i.max(j))).or_insert(0) += 1;
+            }
+        }
+    };
+    for v in 0..h {
+        for u in 0..w {
+            let i = v * w + u;
+            if u + 1 < w {
+                add(i, i + 1);
+            }
+            if v + 1 < h {
+                add(i, i + w);
+            }
+        }
+    }
+    out
+}
+
 /// The graph the camera's full 3D render implies (the oracle and the ground truth).
 pub fn graph_from_render(r: &Render, p: &GtParams) -> Graph {
     let n = r.ids.len();
+    let adj = adjacency(r);
     let mut edges = Vec::new();
     for a in 0..n {
         for b in 0..n {
-            if a == b || r.front[a][b] < p.min_pixels.max(1) {
+            if a == b || r.direct[a][b] < p.min_pixels.max(1) {
                 continue;
             }
-            let ratio = r.front_ratio(a, b);
+            if adj.get(&(a.min(b), a.max(b))).copied().unwrap_or(0) < p.min_adjacent {
+                continue;
+            }
+            let ratio = r.direct_ratio(a, b);
             if ratio >= p.min_ratio {
-                let c = r.front_uv[a][b];
-                let k = r.front[a][b] as f64;
+                let c = r.direct_uv[a][b];
+                let k = r.direct[a][b] as f64;
                 let px = [(c[0] as f64 / k) as u32, (c[1] as f64 / k) as u32];
                 edges.push(Edge::new(r.ids[a], r.ids[b], ratio, Some(px)));
             }
@@ -195,6 +234,7 @@ pub fn ground_truth(r: &Render, supports: Vec<Support>, p: &GtParams) -> GroundT
                     occluded: r.ids[b],
                     ratio: r.cover_ratio(a, b),
                     pixels: r.cover[a][b],
+                    direct_ratio: r.direct_ratio(a, b),
                     front_ratio: r.front_ratio(a, b),
                 });
             }

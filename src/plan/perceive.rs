@@ -6,10 +6,11 @@
 //! depth exceeds a's by more than `step_mm`. Where a is in front, b may continue under a;
 //! how much of b it hides is estimated two ways and the larger is kept:
 //! - **convex completion**: pixels of a inside the convex hull of b's visible mask;
-//! - **area deficit**: b's expected silhouette area, `area_scale · S/4 · fx fy / z²` (Cauchy:
-//!   a convex body's mean projected area is a quarter of its surface area; S is the surface
-//!   area of the convex hull of b's model, z b's median depth), minus its visible area,
-//!   shared among b's front neighbours in proportion to their boundary votes.
+//! - **area deficit**: b's expected silhouette area, `area_scale · A · fx fy / z²` (A from
+//!   the caller; the planner uses Cauchy's mean projected area of a convex body, a quarter
+//!   of the surface area S of the convex hull of b's model; z is b's median depth), minus
+//!   its visible area, shared among b's front neighbours in proportion to their boundary
+//!   votes.
 //!
 //! The estimated ratio is the hidden estimate over the estimated amodal area (the larger of
 //! expected area and visible + hull-hidden area). An edge a → b needs `min_votes` boundary
@@ -22,7 +23,8 @@ use crate::plan::scene::Camera;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// Perception thresholds (tuned on development scenes only).
+/// Perception thresholds, tuned on development scenes only (a grid search with
+/// `examples/perceive_tune.rs` on 48 development scenes, see `experiments/scenes/README.md`).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct PerceiveParams {
@@ -44,10 +46,10 @@ impl Default for PerceiveParams {
     fn default() -> Self {
         PerceiveParams {
             step_mm: 4.0,
-            min_votes: 3,
-            dominance: 2.0,
-            min_ratio: 0.05,
-            area_scale: 1.2,
+            min_votes: 6,
+            dominance: 4.0,
+            min_ratio: 0.08,
+            area_scale: 1.0,
             min_pixels: 10,
         }
     }
@@ -131,13 +133,10 @@ fn inside(h: &[(i64, i64)], p: (i64, i64)) -> bool {
     })
 }
 
-/// Infer the obstruction graph. `surface_area(id)` gives the convex-hull surface area (m²)
-/// of the object model behind an instance id; ids it does not know are an error.
-pub fn perceive(
-    obs: &Observation,
-    surface_area: &dyn Fn(u16) -> Option<f64>,
-    p: &PerceiveParams,
-) -> Result<Perception> {
+/// Infer the obstruction graph. `prior_area(id)` gives the expected silhouette area (m²,
+/// before `area_scale`) of the object model behind an instance id; ids it does not know are
+/// an error.
+pub fn perceive(obs: &Observation, prior_area: &dyn Fn(u16) -> Option<f64>, p: &PerceiveParams) -> Result<Perception> {
     let (w, h) = (obs.camera.width as usize, obs.camera.height as usize);
     if obs.depth_mm.len() != w * h || obs.instances.len() != w * h {
         return Err(Error::Scene(format!(
@@ -153,7 +152,7 @@ pub fn perceive(
             px.entry(id).or_default().push(i);
         }
     }
-    let mut unknown: Vec<u16> = px.keys().copied().filter(|&id| surface_area(id).is_none()).collect();
+    let mut unknown: Vec<u16> = px.keys().copied().filter(|&id| prior_area(id).is_none()).collect();
     unknown.dedup();
     if !unknown.is_empty() {
         return Err(Error::Scene(format!(
@@ -178,9 +177,9 @@ pub fn perceive(
         let mut ds: Vec<u16> = v.iter().map(|&i| obs.depth_mm[i]).filter(|&d| d > 0).collect();
         ds.sort_unstable();
         let z = ds.get(ds.len() / 2).map_or(0.0, |&d| d as f64 / 1000.0);
-        let s = surface_area(id).unwrap_or(0.0);
+        let s = prior_area(id).unwrap_or(0.0);
         let expected = if z > 0.0 {
-            p.area_scale * s / 4.0 * obs.camera.fx * obs.camera.fy / (z * z)
+            p.area_scale * s * obs.camera.fx * obs.camera.fy / (z * z)
         } else {
             0.0
         };
@@ -340,7 +339,7 @@ mod tests {
             instances: &inst,
         };
         // tiny models: no area deficit, only the convex completion counts
-        let per = perceive(&obs, &|_| Some(1e-6), &PerceiveParams::default()).unwrap();
+        let per = perceive(&obs, &|_| Some(1e-7), &PerceiveParams::default()).unwrap();
         assert!(per.graph.edge(2, 1).is_some(), "{:?}", per.pairs);
         assert!(per.graph.edge(1, 3).is_none() && per.graph.edge(3, 1).is_none());
         let e = per.graph.edge(2, 1).unwrap();

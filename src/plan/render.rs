@@ -38,8 +38,11 @@ pub struct Render {
     /// `front[a][b]`: pixels of b's amodal mask where a is what the camera sees and b is
     /// the next object behind it (a visibly lies over b there).
     pub front: Vec<Vec<usize>>,
-    /// Sums of (u, v) over the pixels counted in `front` (their mean is where they meet).
-    pub front_uv: Vec<Vec<[u64; 2]>>,
+    /// `direct[a][b]`: pixels of b's amodal mask where a is the next object in front of b
+    /// (nothing between them on the ray).
+    pub direct: Vec<Vec<usize>>,
+    /// Sums of (u, v) over the pixels counted in `direct` (their mean is where they meet).
+    pub direct_uv: Vec<Vec<[u64; 2]>>,
 }
 
 impl Render {
@@ -49,6 +52,15 @@ impl Render {
             0.0
         } else {
             self.cover[a][b] as f64 / self.amodal_px[b] as f64
+        }
+    }
+
+    /// Share of b's amodal mask where a lies directly over b (object indices).
+    pub fn direct_ratio(&self, a: usize, b: usize) -> f64 {
+        if self.amodal_px[b] == 0 {
+            0.0
+        } else {
+            self.direct[a][b] as f64 / self.amodal_px[b] as f64
         }
     }
 
@@ -147,7 +159,8 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
         visible_px: vec![0; n],
         cover: vec![vec![0; n]; n],
         front: vec![vec![0; n]; n],
-        front_uv: vec![vec![[0; 2]; n]; n],
+        direct: vec![vec![0; n]; n],
+        direct_uv: vec![vec![[0; 2]; n]; n],
     };
     for (depth, inst, hits) in rows {
         for (k, hs) in hits.iter().enumerate() {
@@ -158,11 +171,14 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
                 for &(a, _) in &hs[..j] {
                     r.cover[a][b] += 1;
                 }
-                if j == 1 && inst[k] == objects[hs[0].0].id {
-                    let a = hs[0].0;
-                    r.front[a][b] += 1;
-                    r.front_uv[a][b][0] += (px % w as usize) as u64;
-                    r.front_uv[a][b][1] += (px / w as usize) as u64;
+                if j > 0 {
+                    let a = hs[j - 1].0;
+                    r.direct[a][b] += 1;
+                    r.direct_uv[a][b][0] += (px % w as usize) as u64;
+                    r.direct_uv[a][b][1] += (px / w as usize) as u64;
+                    if j == 1 && inst[k] == objects[a].id {
+                        r.front[a][b] += 1;
+                    }
                 }
             }
             if inst[k] != 0 {
@@ -233,4 +249,80 @@ pub fn read_png16(path: &Path) -> Result<(u32, u32, Vec<u16>)> {
         .map(|c| u16::from_be_bytes([c[0], c[1]]))
         .collect();
     Ok((info.width, info.height, data))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::M3;
+    use crate::object::procedural::cuboid;
+    use std::path::Path;
+
+    fn cube_object(half: f64) -> Object {
+        let m = cuboid(V3::zeros(), V3::repeat(half));
+        let (v, f) = crate::object::mesh::weld(&m.vertices, &m.faces);
+        let n = f.len();
+        Object::from_components(
+            "box".into(),
+            Path::new("<box>"),
+            vec!["body".into()],
+            vec![(v, f, vec![0; n])],
+            vec![],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn stacked_boxes_render_with_exact_depth_and_cover() {
+        // a 10 cm box on the floor, a 4 cm box on its top centre
+        let big = cube_object(0.05);
+        let small = cube_object(0.02);
+        let cam = Camera::default();
+        let placed = [
+            Placed {
+                id: 1,
+                object: &big,
+                pose: ScenePose::new(&M3::identity(), &V3::new(0.0, 0.0, 0.05)),
+            },
+            Placed {
+                id: 2,
+                object: &small,
+                pose: ScenePose::new(&M3::identity(), &V3::new(0.0, 0.0, 0.12)),
+            },
+        ];
+        let r = render(&cam, &Bin::default(), &placed);
+        let px = |u: u32, v: u32| (v * cam.width + u) as usize;
+        // centre pixel sees the small box's top at 0.8 − 0.14 m
+        assert_eq!(r.instances[px(160, 120)], 2);
+        assert!((r.depth_mm[px(160, 120)] as i32 - 660).abs() <= 1);
+        // the big box top at 0.7 m a little off centre, the floor at 0.8 m in a corner
+        assert_eq!(r.instances[px(160 + 20, 120)], 1);
+        assert!((r.depth_mm[px(180, 120)] as i32 - 700).abs() <= 1);
+        assert_eq!(r.instances[px(5, 5)], 0);
+        // silhouette areas: top faces seen at 600 px focal length (side faces seen too in
+        // perspective make them slightly larger)
+        let small_top = (0.04 * 600.0 / 0.66f64).powi(2);
+        let big_top = (0.1 * 600.0 / 0.7f64).powi(2);
+        assert!(
+            (r.visible_px[1] as f64 - small_top).abs() < 0.1 * small_top,
+            "{}",
+            r.visible_px[1]
+        );
+        assert!((r.amodal_px[0] as f64) > big_top * 0.95);
+        // the small box lies directly over the big one on exactly its visible pixels
+        assert_eq!(r.cover[1][0], r.amodal_px[1]);
+        assert_eq!(r.direct[1][0], r.amodal_px[1]);
+        assert_eq!(r.front[1][0], r.visible_px[1]);
+        assert_eq!(r.cover[0][1], 0);
+        assert!((r.cover_ratio(1, 0) - r.amodal_px[1] as f64 / r.amodal_px[0] as f64).abs() < 1e-12);
+        // PNG round trip of the depth image
+        let dir = std::env::temp_dir().join(format!("dexgrasp_render_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("depth.png");
+        write_png16(&f, r.width, r.height, &r.depth_mm).unwrap();
+        let (w, h, d) = read_png16(&f).unwrap();
+        assert_eq!((w, h), (cam.width, cam.height));
+        assert_eq!(d, r.depth_mm);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -29,6 +29,14 @@ pub struct Model {
     pub hull_area: f64,
 }
 
+impl Model {
+    /// Expected silhouette area (m²) for perception: Cauchy's mean projected area of the
+    /// convex hull, S/4.
+    pub fn prior_area(&self) -> f64 {
+        self.hull_area / 4.0
+    }
+}
+
 /// Models loaded once per path.
 #[derive(Default)]
 pub struct ModelCache {
@@ -246,7 +254,7 @@ pub fn infer_graph(
     match (mode, obs) {
         (Mode::Oracle, _) => Ok(graph_from_render(&state.render(), &cfg.gt)),
         (Mode::Perception, Some((depth, inst))) => {
-            let areas: BTreeMap<u16, f64> = state.objects.iter().map(|o| (o.id, o.model.hull_area)).collect();
+            let areas: BTreeMap<u16, f64> = state.objects.iter().map(|o| (o.id, o.model.prior_area())).collect();
             let obs = Observation {
                 camera: &state.scene.camera,
                 depth_mm: depth,

@@ -1,0 +1,299 @@
+//! Scenes, planning and the plan benchmark end to end through the binary, and bad scene
+//! input.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("dexgrasp_plan_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let o = bin().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(o.status.success(), "args {args:?} failed: {err}");
+    err
+}
+
+fn run_err(args: &[&str], needle: &str) {
+    let o = bin().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "args {args:?} should fail");
+    assert!(err.contains(needle), "args {args:?}: expected '{needle}' in: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+}
+
+fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+/// A set of six small procedural objects.
+fn small_set(dir: &Path) -> PathBuf {
+    let set = dir.join("set.txt");
+    let objs = [
+        "bottle_00",
+        "bottle_01",
+        "flashlight_00",
+        "screwdriver_00",
+        "mug_00",
+        "knife_00",
+    ];
+    let text: String = objs
+        .iter()
+        .map(|o| format!("{}\n", repo(&format!("objects/procedural/{o}")).display()))
+        .collect();
+    std::fs::write(&set, text).unwrap();
+    set
+}
+
+#[test]
+fn generate_plan_and_bench_on_small_scenes() {
+    let d = tmp("e2e");
+    let set = small_set(&d);
+    let scenes = d.join("scenes");
+    let s = set.to_str().unwrap();
+    let sc = scenes.to_str().unwrap();
+    run_ok(&[
+        "scene",
+        "generate",
+        "--set",
+        s,
+        "--num-scenes",
+        "2",
+        "--count",
+        "8",
+        "--seed",
+        "3",
+        "--out",
+        sc,
+    ]);
+    let s0 = scenes.join("00000");
+    for f in ["scene.json", "depth.png", "instances.png", "gt.json"] {
+        assert!(s0.join(f).is_file(), "{f} missing");
+    }
+    let scene = json(&s0.join("scene.json"));
+    let ids: Vec<u64> = scene["objects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| o["id"].as_u64().unwrap())
+        .collect();
+    assert!(!ids.is_empty() && ids.len() <= 8);
+    for id in &ids {
+        assert!(s0.join(format!("amodal/{id}.png")).is_file());
+    }
+    // ground truth: every query's paths end at the target and start at a top-level object
+    let gt = json(&s0.join("gt.json"));
+    let queries = gt["queries"].as_array().unwrap();
+    assert!(!queries.is_empty());
+    for q in queries {
+        let t = q["target"].as_u64().unwrap();
+        let tops: Vec<u64> = q["top_objects"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap())
+            .collect();
+        for p in q["paths"].as_array().unwrap() {
+            let p: Vec<u64> = p.as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+            assert_eq!(p.last(), Some(&t));
+            assert!(tops.contains(&p[0]), "path {p:?} does not start at a top {tops:?}");
+        }
+        let k = q["k_min"].as_u64().unwrap();
+        let want = ["No-Occ", "Easy", "Medium", "Hard"][k.min(3) as usize];
+        assert_eq!(q["difficulty"], want);
+    }
+    // same seed, same scene
+    let again = d.join("again");
+    run_ok(&[
+        "scene",
+        "generate",
+        "--set",
+        s,
+        "--num-scenes",
+        "1",
+        "--count",
+        "8",
+        "--seed",
+        "3",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        std::fs::read(s0.join("gt.json")).unwrap(),
+        std::fs::read(again.join("00000/gt.json")).unwrap()
+    );
+    // plan for the most obstructed query, perception and oracle
+    let q = queries.iter().max_by_key(|q| q["k_min"].as_u64().unwrap()).unwrap();
+    let target = q["target"].as_u64().unwrap().to_string();
+    let out = d.join("plan.json");
+    let o = out.to_str().unwrap();
+    run_ok(&[
+        "plan",
+        "--scene",
+        s0.to_str().unwrap(),
+        "--target",
+        &target,
+        "--oracle",
+        "--out",
+        o,
+    ]);
+    let plan = json(&out);
+    assert_eq!(plan["schema"], "dexgrasp.plan/1");
+    assert_eq!(
+        plan["top_objects"], q["top_objects"],
+        "oracle top-level set must equal the ground truth"
+    );
+    let steps = plan["steps"].as_array().unwrap();
+    if plan["status"] == "ok" {
+        assert_eq!(steps.last().unwrap()["object"].as_u64().unwrap().to_string(), target);
+        for st in steps {
+            assert!(st["grasp"]["clearance_violation_mm"].as_f64().unwrap() <= 3.0 + 1e-9);
+        }
+    }
+    run_ok(&["plan", "--scene", s0.to_str().unwrap(), "--target", &target, "--out", o]);
+    assert_eq!(json(&out)["mode"], "perception");
+    // bench: files UNOBench reads, oracle perfect on every level it has
+    let bench = d.join("bench");
+    let stdout = bin()
+        .args(["plan-bench", "--scenes", sc, "--out", bench.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(stdout.status.success(), "{}", String::from_utf8_lossy(&stdout.stderr));
+    let gtf = json(&bench.join("unobench_gt.json"));
+    let n = gtf.as_array().unwrap().len();
+    assert!(n >= queries.len());
+    for k in [
+        "image_id",
+        "query_object",
+        "occlusion_paths",
+        "top_objects",
+        "new_difficulty",
+    ] {
+        assert!(gtf[0].get(k).is_some(), "{k} missing from unobench_gt.json");
+    }
+    let pred = std::fs::read_to_string(bench.join("unobench_pred.jsonl")).unwrap();
+    assert_eq!(pred.lines().count(), n);
+    let first: serde_json::Value = serde_json::from_str(pred.lines().next().unwrap()).unwrap();
+    let mo = first["model_output"].as_str().unwrap();
+    assert!(
+        mo.starts_with("<think>Path1:") && mo.contains("</think><answer>["),
+        "{mo}"
+    );
+    let summary = json(&bench.join("summary.json"));
+    for (lvl, v) in summary["oracle"]["levels"].as_object().unwrap() {
+        assert!(v["sr_f1"].as_f64().unwrap() > 0.9999, "oracle {lvl}: {v}");
+        assert!(v["mp_ned"].as_f64().unwrap() < 1e-9, "oracle {lvl}: {v}");
+    }
+    assert!(String::from_utf8_lossy(&stdout.stdout).contains("| perception |"));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn bad_scene_input_fails_cleanly() {
+    let d = tmp("bad");
+    let set = small_set(&d);
+    let scenes = d.join("scenes");
+    run_ok(&[
+        "scene",
+        "generate",
+        "--set",
+        set.to_str().unwrap(),
+        "--num-scenes",
+        "1",
+        "--count",
+        "6",
+        "--seed",
+        "5",
+        "--out",
+        scenes.to_str().unwrap(),
+    ]);
+    let s0 = scenes.join("00000");
+    let s = s0.to_str().unwrap();
+    let out = d.join("plan.json");
+    let o = out.to_str().unwrap();
+    // missing scene, missing images, unknown target, ambiguous name
+    run_err(
+        &[
+            "plan",
+            "--scene",
+            d.join("nope").to_str().unwrap(),
+            "--target",
+            "1",
+            "--out",
+            o,
+        ],
+        "cannot access",
+    );
+    run_err(
+        &["plan", "--scene", s, "--target", "99", "--out", o],
+        "no object with id 99",
+    );
+    run_err(
+        &["plan", "--scene", s, "--target", "the banana", "--out", o],
+        "no object matches",
+    );
+    let mut scene = json(&s0.join("scene.json"));
+    let n = scene["objects"].as_array().unwrap().len();
+    for (i, ob) in scene["objects"].as_array_mut().unwrap().iter_mut().enumerate() {
+        ob["name"] = serde_json::Value::from(format!("red mug {i}"));
+    }
+    std::fs::write(s0.join("scene.json"), scene.to_string()).unwrap();
+    run_err(
+        &["plan", "--scene", s, "--target", "the red mug", "--out", o],
+        "ambiguous",
+    );
+    // ids in the mask that the scene does not list
+    let mut fewer = scene.clone();
+    fewer["objects"].as_array_mut().unwrap().truncate(n - 1);
+    std::fs::write(s0.join("scene.json"), fewer.to_string()).unwrap();
+    run_err(&["plan", "--scene", s, "--target", "1", "--out", o], "does not list");
+    // empty bin
+    let mut empty = scene.clone();
+    empty["objects"] = serde_json::json!([]);
+    std::fs::write(s0.join("scene.json"), empty.to_string()).unwrap();
+    run_err(
+        &["plan", "--scene", s, "--target", "1", "--out", o],
+        "no object with id 1",
+    );
+    // NaN pose, broken JSON, missing depth image
+    let mut nan = scene.clone();
+    nan["objects"][0]["translation"] = serde_json::json!([0.0, "NaN", 0.0]);
+    std::fs::write(s0.join("scene.json"), nan.to_string()).unwrap();
+    run_err(
+        &["plan", "--scene", s, "--target", "1", "--out", o],
+        "malformed scene file",
+    );
+    std::fs::write(s0.join("scene.json"), scene.to_string()).unwrap();
+    // a target the camera does not see is reported as such
+    let (w, h, mut inst) = dexgrasp::plan::render::read_png16(&s0.join("instances.png")).unwrap();
+    let keep = inst.clone();
+    for v in inst.iter_mut() {
+        if *v == 1 {
+            *v = 0;
+        }
+    }
+    dexgrasp::plan::render::write_png16(&s0.join("instances.png"), w, h, &inst).unwrap();
+    run_ok(&["plan", "--scene", s, "--target", "1", "--out", o]);
+    let p = json(&out);
+    assert_eq!(
+        (p["target_visible"].as_bool(), p["status"].as_str()),
+        (Some(false), Some("target not visible"))
+    );
+    std::fs::remove_file(&out).unwrap();
+    dexgrasp::plan::render::write_png16(&s0.join("instances.png"), w, h, &keep).unwrap();
+    std::fs::remove_file(s0.join("depth.png")).unwrap();
+    run_err(&["plan", "--scene", s, "--target", "1", "--out", o], "depth.png");
+    assert!(!out.exists(), "no plan may be written on bad input");
+    let _ = std::fs::remove_dir_all(&d);
+}
