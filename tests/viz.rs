@@ -85,3 +85,86 @@ fn grasp_rrd_has_object_hands_and_contacts() {
         .unwrap();
     assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
 }
+
+#[test]
+fn plan_rrd_has_scene_images_and_grasps() {
+    if rerun_tool().is_none() {
+        assert!(
+            std::env::var("DEXGRASP_REQUIRE_RERUN").is_err(),
+            "the `rerun` tool (pip install rerun-sdk==0.36.3) is required"
+        );
+        eprintln!("skipped: `rerun` tool not found (pip install rerun-sdk==0.36.3)");
+        return;
+    }
+    let d = std::env::temp_dir().join(format!("dexgrasp_vizplan_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let set = d.join("set.txt");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::write(
+        &set,
+        ["bottle_00", "flashlight_00", "mug_00"]
+            .iter()
+            .map(|o| format!("{}\n", root.join("objects/procedural").join(o).display()))
+            .collect::<String>(),
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    };
+    let scenes = d.join("scenes");
+    run(&[
+        "scene",
+        "generate",
+        "--set",
+        set.to_str().unwrap(),
+        "--num-scenes",
+        "1",
+        "--count",
+        "4",
+        "--out",
+        scenes.to_str().unwrap(),
+    ]);
+    let rrd = d.join("p.rrd");
+    run(&[
+        "plan",
+        "--scene",
+        scenes.join("00000").to_str().unwrap(),
+        "--target",
+        "1",
+        "--out",
+        d.join("plan.json").to_str().unwrap(),
+        "--rerun",
+        rrd.to_str().unwrap(),
+    ]);
+    let p = Command::new("rerun")
+        .args(["rrd", "print", "-vv"])
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
+    let text = String::from_utf8_lossy(&p.stdout).to_string() + &String::from_utf8_lossy(&p.stderr);
+    for needle in [
+        "/scene/bin",
+        "/scene/objects/1",
+        "/scene/camera/depth",
+        "/scene/camera/instances",
+        "/plan/summary",
+        "DepthImage",
+        "SegmentationImage",
+        "Pinhole",
+    ] {
+        assert!(text.contains(needle), "'{needle}' missing from rerun rrd print");
+    }
+    let v = Command::new("rerun")
+        .args(["rrd", "verify"])
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(v.status.success(), "{}", String::from_utf8_lossy(&v.stderr));
+    let _ = std::fs::remove_dir_all(&d);
+}

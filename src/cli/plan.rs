@@ -31,6 +31,12 @@ pub struct PlanArgs {
     /// Hand model JSON (default: the embedded open hand).
     #[arg(long)]
     pub hand: Option<PathBuf>,
+    /// Log the scene, images, graph and grasps to this rerun file (.rrd).
+    #[arg(long)]
+    pub rerun: Option<PathBuf>,
+    /// Stream to a rerun viewer (the `rerun` executable must be on PATH).
+    #[arg(long)]
+    pub spawn: bool,
 }
 
 #[derive(Args)]
@@ -90,6 +96,16 @@ pub fn run(a: PlanArgs) -> Result<()> {
         false,
     )?;
     write_atomic(&a.out, serde_json::to_string_pretty(&plan)?.as_bytes())?;
+    if let Some(v) = super::viz::open(a.rerun.as_deref(), a.spawn)? {
+        let (depth, inst) = match &obs {
+            Some((d, i)) => (d.clone(), i.clone()),
+            None => {
+                let r = state.render();
+                (r.depth_mm, r.instances)
+            }
+        };
+        super::viz::log_plan(&v, lib.hand(), &state, &depth, &inst, &plan)?;
+    }
     let order: Vec<String> = plan
         .steps
         .iter()

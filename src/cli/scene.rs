@@ -81,7 +81,7 @@ pub fn run(cmd: SceneCmd) -> Result<()> {
                 g.gt
             };
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if n % 25 == 0 || n == a.num_scenes {
+            if n.is_multiple_of(25) || n == a.num_scenes {
                 eprintln!("scenes: {n}/{}", a.num_scenes);
             }
             Ok(gt.queries.iter().map(|q| q.difficulty.clone()).collect())

@@ -77,3 +77,21 @@ pub fn log_bench_object(v: &mut Viz, k: usize, hand: &HandModel, obj: &Object, p
     let _ = (v, k, hand, obj, poses);
     Ok(())
 }
+
+/// A plan on its scene.
+pub fn log_plan(
+    v: &Viz,
+    hand: &HandModel,
+    state: &dexgrasp::plan::world::SceneState,
+    depth: &[u16],
+    instances: &[u16],
+    plan: &dexgrasp::plan::planner::Plan,
+) -> Result<()> {
+    #[cfg(feature = "viz")]
+    {
+        v.log_plan(hand, state, depth, instances, plan)?;
+        v.flush()?;
+    }
+    let _ = (v, hand, state, depth, instances, plan);
+    Ok(())
+}

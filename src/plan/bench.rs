@@ -191,7 +191,7 @@ pub fn run_bench(
         .map(|(i, d)| {
             let r = run_scene(d, i, &cache, cfg).map_err(|e| Error::Scene(format!("{}: {e}", d.display())));
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if n % 25 == 0 || n == dirs.len() {
+            if n.is_multiple_of(25) || n == dirs.len() {
                 progress(&format!("metrics: {n}/{} scenes", dirs.len()));
             }
             r
@@ -240,7 +240,7 @@ pub fn run_bench(
                 let state = SceneState::load(scene, &sdir, &cache)?;
                 let ex = execute(state, g.query_object, Mode::Perception, lib, cfg, n)?;
                 let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                if k % 10 == 0 || k == picked.len() {
+                if k.is_multiple_of(10) || k == picked.len() {
                     progress(&format!("execution: {k}/{}", picked.len()));
                 }
                 Ok(ExecRecord {

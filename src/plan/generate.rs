@@ -160,10 +160,12 @@ pub fn adjacency(r: &Render) -> std::collections::BTreeMap<(usize, usize), usize
     let mut out = std::collections::BTreeMap::new();
     let mut add = |x: usize, y: usize| {
         let (a, b) = (r.instances[x], r.instances[y]);
-        if a != b && a != 0 && b != 0 {
-            if let (Some(&i), Some(&j)) = (index.get(&a), index.get(&b)) {
-                *out.entry((i.min(j), i.max(j))).or_insert(0) += 1;
-            }
+        if a != b
+            && a != 0
+            && b != 0
+            && let (Some(&i), Some(&j)) = (index.get(&a), index.get(&b))
+        {
+            *out.entry((i.min(j), i.max(j))).or_insert(0) += 1;
         }
     };
     for v in 0..h {
@@ -338,10 +340,10 @@ pub fn supports(shapes: &[(u16, &SharedShape, ScenePose)], p: &GtParams) -> Vec<
                 for (lj, sj) in pieces(shapes[j].1) {
                     let (wi, wj) = (pi * li, pj * lj);
                     if let Ok(Some(c)) = parry3d_f64::query::contact(&wi, si.as_ref(), &wj, sj.as_ref(), p.support_gap)
+                        && c.normal1.z.abs() >= p.support_normal_z
+                        && best.as_ref().is_none_or(|b| c.dist < b.0)
                     {
-                        if c.normal1.z.abs() >= p.support_normal_z && best.as_ref().is_none_or(|b| c.dist < b.0) {
-                            best = Some((c.dist, c.normal1, (c.point1 + c.point2) / 2.0));
-                        }
+                        best = Some((c.dist, c.normal1, (c.point1 + c.point2) / 2.0));
                     }
                 }
             }

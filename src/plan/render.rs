@@ -181,10 +181,10 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
                     }
                 }
             }
-            if inst[k] != 0 {
-                if let Some(i) = r.ids.iter().position(|&x| x == inst[k]) {
-                    r.visible_px[i] += 1;
-                }
+            if inst[k] != 0
+                && let Some(i) = r.ids.iter().position(|&x| x == inst[k])
+            {
+                r.visible_px[i] += 1;
             }
         }
         r.depth_mm.extend(depth);

@@ -188,10 +188,11 @@ fn numbers_after(s: &str, word: &str) -> Vec<(usize, u16)> {
         let rest = &s[start..];
         let trimmed = rest.trim_start();
         let digits: String = trimmed.chars().take_while(|c| c.is_ascii_digit()).collect();
-        if !digits.is_empty() && trimmed.len() < rest.len() {
-            if let Ok(n) = digits.parse() {
-                out.push((i + k, n));
-            }
+        if !digits.is_empty()
+            && trimmed.len() < rest.len()
+            && let Ok(n) = digits.parse()
+        {
+            out.push((i + k, n));
         }
         i = start;
     }

@@ -11,6 +11,12 @@
 //! - with `--trace N`, on the `iter` timeline: `trace/<candidate>/energy` (nine series) and
 //!   `trace/<candidate>/total` (scalars every step) and `trace/<candidate>/hand` (the hand
 //!   mesh every 10 steps).
+//! - `plan` (world frame, z up): `scene/bin` (boxes), `scene/objects/<id>` (meshes: the
+//!   target green, top-level obstructors red, other obstructors orange, the rest grey),
+//!   `scene/camera` (pinhole at its pose) with `scene/camera/depth` (depth image, mm) and
+//!   `scene/camera/instances` (segmentation by id), `scene/camera/edges` (2D arrows from each
+//!   occluder's contact pixel label), `plan/step/<k>/hand` (the grasp of step k, world frame)
+//!   and `plan/summary` (text: status, paths, order).
 use crate::energy::Terms;
 use crate::error::{Error, Result};
 use crate::hand::{HandModel, HandPose};
@@ -104,6 +110,161 @@ impl Viz {
                     .map_err(err)?;
             }
         }
+        Ok(())
+    }
+
+    /// A plan on its scene (see the module docs for the entity paths).
+    pub fn log_plan(
+        &self,
+        hand: &HandModel,
+        state: &crate::plan::world::SceneState,
+        depth: &[u16],
+        instances: &[u16],
+        plan: &crate::plan::planner::Plan,
+    ) -> Result<()> {
+        let r = &self.rec;
+        let p = &self.prefix;
+        let (centres, halves): (Vec<[f32; 3]>, Vec<[f32; 3]>) = state
+            .scene
+            .bin
+            .boxes()
+            .iter()
+            .map(|(c, h)| {
+                (
+                    [c.x as f32, c.y as f32, c.z as f32],
+                    [h.x as f32, h.y as f32, h.z as f32],
+                )
+            })
+            .unzip();
+        r.log_static(
+            format!("{p}scene/bin"),
+            &rerun::Boxes3D::from_centers_and_half_sizes(centres, halves)
+                .with_colors([rerun::Color::from(rerun::Rgba32::from_rgb(120, 120, 120))]),
+        )
+        .map_err(err)?;
+        let anc: Vec<u16> = plan
+            .steps
+            .iter()
+            .filter(|s| s.role == "obstructor")
+            .map(|s| s.object)
+            .collect();
+        for o in &state.objects {
+            let c = if o.id == plan.target {
+                [60, 200, 90]
+            } else if plan.top_objects.contains(&o.id) && !plan.top_objects.contains(&plan.target) {
+                [220, 60, 60]
+            } else if anc.contains(&o.id) {
+                [240, 150, 40]
+            } else {
+                [170, 170, 170]
+            };
+            let Geometry::Mesh { components, .. } = &o.model.object.geometry else {
+                continue;
+            };
+            for (k, m) in components.iter().enumerate() {
+                let v: Vec<[f32; 3]> = m
+                    .mesh
+                    .vertices()
+                    .iter()
+                    .map(|q| {
+                        let w = o.pose.apply(&crate::math::V3::new(q.x, q.y, q.z));
+                        [w.x as f32, w.y as f32, w.z as f32]
+                    })
+                    .collect();
+                r.log_static(
+                    format!("{p}scene/objects/{}/{k}", o.id),
+                    &rerun::Mesh3D::new(v)
+                        .with_triangle_indices(m.mesh.indices().to_vec())
+                        .with_albedo_factor(rerun::Rgba32::from_rgb(c[0], c[1], c[2])),
+                )
+                .map_err(err)?;
+            }
+        }
+        let cam = &state.scene.camera;
+        let rc = cam.r_wc();
+        // rerun's Mat3x3 is built from columns
+        let cols = [0, 1, 2].map(|j| [rc[(0, j)] as f32, rc[(1, j)] as f32, rc[(2, j)] as f32]);
+        let pos = [cam.position[0] as f32, cam.position[1] as f32, cam.position[2] as f32];
+        r.log_static(
+            format!("{p}scene/camera"),
+            &rerun::Transform3D::from_translation_mat3x3(pos, cols),
+        )
+        .map_err(err)?;
+        r.log_static(
+            format!("{p}scene/camera"),
+            &rerun::Pinhole::from_focal_length_and_resolution(
+                [cam.fx as f32, cam.fy as f32],
+                [cam.width as f32, cam.height as f32],
+            )
+            .with_principal_point([cam.cx as f32, cam.cy as f32]),
+        )
+        .map_err(err)?;
+        let wh = [cam.width, cam.height];
+        let d: Vec<u8> = depth.iter().flat_map(|x| x.to_le_bytes()).collect();
+        r.log_static(
+            format!("{p}scene/camera/depth"),
+            &rerun::DepthImage::from_gray16(d, wh).with_meter(1000.0),
+        )
+        .map_err(err)?;
+        let i: Vec<u8> = instances.iter().flat_map(|x| x.to_le_bytes()).collect();
+        r.log_static(
+            format!("{p}scene/camera/instances"),
+            &rerun::SegmentationImage::new(
+                i,
+                rerun::datatypes::ImageFormat::segmentation(wh, rerun::datatypes::ChannelDatatype::U16),
+            ),
+        )
+        .map_err(err)?;
+        let marks: Vec<(f32, f32, String)> = plan
+            .edges
+            .iter()
+            .filter_map(|e| {
+                e.contact_px.map(|c| {
+                    (
+                        c[0] as f32,
+                        c[1] as f32,
+                        format!("{}→{} {}", e.occluder, e.occluded, e.severity),
+                    )
+                })
+            })
+            .collect();
+        if !marks.is_empty() {
+            r.log_static(
+                format!("{p}scene/camera/edges"),
+                &rerun::Points2D::new(marks.iter().map(|m| [m.0, m.1]))
+                    .with_labels(marks.iter().map(|m| m.2.clone()))
+                    .with_radii([3.0f32]),
+            )
+            .map_err(err)?;
+        }
+        for (k, st) in plan.steps.iter().enumerate() {
+            if let Some(g) = &st.grasp {
+                let pose = HandPose {
+                    translation: g.wrist.t(),
+                    rotation: g.wrist.r(),
+                    joints: g.joints.clone(),
+                };
+                r.log_static(format!("{p}plan/step/{k}/hand"), &Self::hand_mesh(hand, &pose))
+                    .map_err(err)?;
+            }
+        }
+        let order: Vec<String> = plan
+            .steps
+            .iter()
+            .map(|s| format!("{} ({}, {})", s.object, s.name, s.role))
+            .collect();
+        let text = format!(
+            "target {} ({}): {} · {} · top-level {:?}\npaths: {:?}\norder: {}",
+            plan.target,
+            plan.target_name,
+            plan.status,
+            plan.difficulty,
+            plan.top_objects,
+            plan.paths,
+            order.join(" → ")
+        );
+        r.log_static(format!("{p}plan/summary"), &rerun::TextDocument::new(text))
+            .map_err(err)?;
         Ok(())
     }
 
