@@ -1,5 +1,7 @@
 //! Development aid: grid search of perception thresholds on development scenes, scored with
 //! the UNOBench metrics. `cargo run --release --example perceive_tune -- SCENES_DIR`
+//! (`AREA=x` sets `area_scale`; `ORACLE_PAIRS=1` keeps exactly the boundary pairs that are
+//! true edges: the ceiling of boundary-based perception).
 use dexgrasp::plan::bench::scene_dirs;
 use dexgrasp::plan::generate::read_gt;
 use dexgrasp::plan::graph::{Edge, Graph};

@@ -241,10 +241,17 @@ pub fn perceive(obs: &Observation, prior_area: &dyn Fn(u16) -> Option<f64>, p: &
     let mut hull_hidden: BTreeMap<(u16, u16), usize> = BTreeMap::new();
     for &(front, back) in votes.keys() {
         let hb = &hulls[&back];
+        // bounding box of the hull first: most pixels of the front object are far from it
+        let (lo, hi) = hb
+            .iter()
+            .fold(((i64::MAX, i64::MAX), (i64::MIN, i64::MIN)), |(l, h), p| {
+                ((l.0.min(p.0), l.1.min(p.1)), (h.0.max(p.0), h.1.max(p.1)))
+            });
         let n = px[&front]
             .iter()
             .filter(|&&i| {
-                inside(hb, ((i % w) as i64, (i / w) as i64)) && inside(hb, ((i % w) as i64 + 1, (i / w) as i64 + 1))
+                let (u, v) = ((i % w) as i64, (i / w) as i64);
+                u >= lo.0 && v >= lo.1 && u < hi.0 && v < hi.1 && inside(hb, (u, v)) && inside(hb, (u + 1, v + 1))
             })
             .count();
         hull_hidden.insert((front, back), n);

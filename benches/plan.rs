@@ -1,0 +1,67 @@
+//! Criterion benchmarks of planning on one 20-object development scene (generated in the
+//! setup from `experiments/sets/scenes_dev.txt` with the recipe's settings): the graph from
+//! the images, a whole plan without grasp synthesis (graph, paths, order), and the oracle's
+//! graph (a ray-cast render of the 3D scene).
+use criterion::{Criterion, criterion_group, criterion_main};
+use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
+use dexgrasp::plan::scene::{ObjectCache, Scene};
+use dexgrasp::plan::world::{Mode, ModelCache, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
+use std::hint::black_box;
+use std::path::Path;
+
+fn benches(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cache = ObjectCache::default();
+    let sources = load_sources(&root.join("experiments/sets/scenes_dev.txt"), &cache).unwrap();
+    let p = GenParams {
+        count: (20, 20),
+        spawn_spread: 0.05,
+        spawn_interval: 0.5,
+        ..GenParams::default()
+    };
+    let dir = std::env::temp_dir().join(format!("dexgrasp_bench_plan_{}", std::process::id()));
+    let placed = drop_objects(&sources, &p, 7).unwrap();
+    let g = assemble(&sources, &placed, &p, &dir).unwrap();
+    write_scene(&dir, &g).unwrap();
+    let target = g.gt.queries.iter().max_by_key(|q| q.k_min).map(|q| q.target).unwrap();
+    let (scene, sdir) = Scene::read(&dir).unwrap();
+    let (depth, inst) = read_observation(&scene, &sdir).unwrap();
+    let models = ModelCache::default();
+    let state = SceneState::load(scene, &sdir, &models).unwrap();
+    let cfg = PlannerConfig::default();
+    eprintln!("scene: {} objects in the bin, target {target}", state.objects.len());
+    let mut group = c.benchmark_group("plan_20_objects");
+    group.sample_size(30);
+    group.bench_function("perception_graph", |b| {
+        b.iter(|| black_box(infer_graph(&state, Some((&depth, &inst)), Mode::Perception, &cfg).unwrap()))
+    });
+    group.bench_function("plan_without_grasps", |b| {
+        b.iter(|| {
+            black_box(
+                plan_scene(
+                    &state,
+                    Some((&depth, &inst)),
+                    target,
+                    Mode::Perception,
+                    None,
+                    &cfg,
+                    false,
+                )
+                .unwrap(),
+            )
+        })
+    });
+    group.sample_size(10);
+    group.bench_function("oracle_graph_render", |b| {
+        b.iter(|| black_box(infer_graph(&state, None, Mode::Oracle, &cfg).unwrap()))
+    });
+    group.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group! {
+    name = plan;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
+criterion_main!(plan);
