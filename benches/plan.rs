@@ -1,6 +1,7 @@
 //! Criterion benchmarks of planning on one 20-object development scene (generated in the
-//! setup from `experiments/sets/scenes_dev.txt` with the recipe's settings): the graph from
-//! the images, a whole plan without grasp synthesis (graph, paths, order), and the oracle's
+//! setup from `experiments/sets/scenes_dev.txt` with the recipe's settings, but 25 cm bin
+//! walls so that all 20 stay in the bin; the first seed that keeps 20): the graph from the
+//! images, a whole plan without grasp synthesis (graph, paths, order), and the oracle's
 //! graph (a ray-cast render of the 3D scene).
 use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
@@ -13,14 +14,18 @@ fn benches(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let cache = ObjectCache::default();
     let sources = load_sources(&root.join("experiments/sets/scenes_dev.txt"), &cache).unwrap();
-    let p = GenParams {
+    let mut p = GenParams {
         count: (20, 20),
         spawn_spread: 0.05,
         spawn_interval: 0.5,
         ..GenParams::default()
     };
+    p.bin.height = 0.25;
     let dir = std::env::temp_dir().join(format!("dexgrasp_bench_plan_{}", std::process::id()));
-    let placed = drop_objects(&sources, &p, 7).unwrap();
+    let placed = (1..=10)
+        .map(|seed| drop_objects(&sources, &p, seed).unwrap())
+        .find(|v| v.len() == 20)
+        .expect("no seed in 1..=10 keeps 20 objects in the bin");
     let g = assemble(&sources, &placed, &p, &dir).unwrap();
     write_scene(&dir, &g).unwrap();
     let target = g.gt.queries.iter().max_by_key(|q| q.k_min).map(|q| q.target).unwrap();
