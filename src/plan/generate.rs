@@ -2,7 +2,8 @@
 //! by ray casting, with the ground truth written beside the images.
 //!
 //! **Drop**: objects are drawn from a set file (uniformly, with replacement), each gets a
-//! uniformly random orientation and a random x, y over the bin, and enters at
+//! uniformly random orientation and a random x, y over the central `spawn_spread` share of
+//! the bin, and enters at
 //! `spawn_height` every `spawn_interval` s; after the last one the world runs until every
 //! body moves slower than 5 mm/s and 0.05 rad/s, or `max_settle` s. Colliders: the object's
 //! V-HACD convex decomposition (as in the physics validation), density 500 kg/m³,

@@ -193,22 +193,27 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
     r
 }
 
-/// Encode a 16-bit (`Some(data16)`) or 8-bit grey PNG.
-fn encode(w: u32, h: u32, d16: Option<&[u16]>, d8: Option<&[u8]>) -> Result<Vec<u8>> {
+/// Pixels of a grey image.
+enum Grey<'a> {
+    Sixteen(&'a [u16]),
+    Eight(&'a [u8]),
+}
+
+/// Encode a grey PNG.
+fn encode(w: u32, h: u32, data: Grey) -> Result<Vec<u8>> {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Grayscale);
-        let bytes: Vec<u8> = match (d16, d8) {
-            (Some(d), _) => {
+        let bytes: Vec<u8> = match data {
+            Grey::Sixteen(d) => {
                 enc.set_depth(png::BitDepth::Sixteen);
                 d.iter().flat_map(|x| x.to_be_bytes()).collect()
             }
-            (None, Some(d)) => {
+            Grey::Eight(d) => {
                 enc.set_depth(png::BitDepth::Eight);
                 d.to_vec()
             }
-            _ => unreachable!("encode needs data"),
         };
         let mut wr = enc.write_header().map_err(|e| Error::Scene(format!("png: {e}")))?;
         wr.write_image_data(&bytes)
@@ -219,13 +224,13 @@ fn encode(w: u32, h: u32, d16: Option<&[u16]>, d8: Option<&[u8]>) -> Result<Vec<
 
 /// Write a 16-bit grey PNG atomically.
 pub fn write_png16(path: &Path, w: u32, h: u32, data: &[u16]) -> Result<()> {
-    crate::output::write_atomic(path, &encode(w, h, Some(data), None)?)
+    crate::output::write_atomic(path, &encode(w, h, Grey::Sixteen(data))?)
 }
 
 /// Write an 8-bit mask PNG (255 = set) atomically.
 pub fn write_mask(path: &Path, w: u32, h: u32, mask: &[bool]) -> Result<()> {
     let d: Vec<u8> = mask.iter().map(|&m| if m { 255 } else { 0 }).collect();
-    crate::output::write_atomic(path, &encode(w, h, None, Some(&d))?)
+    crate::output::write_atomic(path, &encode(w, h, Grey::Eight(&d))?)
 }
 
 /// Read a 16-bit grey PNG: (width, height, values).
