@@ -122,6 +122,9 @@ pub fn run(a: PlanArgs) -> Result<()> {
         order.join(", "),
         a.out.display()
     );
+    if a.execute && !plan.target_visible {
+        eprintln!("execution skipped: the target is not in view");
+    }
     if a.execute && plan.target_visible {
         let n = state.objects.len();
         let ex = execute(state, target, mode, &lib, &cfg, n)?;

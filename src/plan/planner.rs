@@ -13,10 +13,10 @@
 //! **Order**: let S be the target's ancestors (everything that must go before it). While S
 //! is not empty, the candidates are the members of S that nothing left in S obstructs; each
 //! scores `w_severity · s + w_grasp · q`, s the largest occlusion ratio it imposes on an
-//! object still in S ∪ {target}, q the quality of its best usable grasp; candidates without
-//! a usable grasp are passed over (the plan is "blocked" when all are). The best is removed
-//! (also from the collision check of later steps) and the loop repeats; the last step is the
-//! target itself.
+//! object still in S ∪ {target}, q ∈ [0, 1] half the quality of its best usable grasp;
+//! candidates without a usable grasp are passed over (the plan is "blocked" when all are).
+//! The best is removed (also from the collision check of later steps) and the loop repeats;
+//! the last step is the target itself.
 use crate::config::Config;
 use crate::energy::EnergyModel;
 use crate::error::Result;
