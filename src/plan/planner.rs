@@ -2,9 +2,10 @@
 //! each with a grasp that fits the scene.
 //!
 //! **Scene-aware grasps** ([`GraspLibrary::scene_grasps`]): for an object the planner may
-//! pick, grasps are synthesized in the object's frame ([`crate::optim::synthesize`], whole
-//! object) with the bin floor as the table plane and the surfaces of the bin walls and of
-//! the neighbours within reach as obstacles of the penetration term; each is run through
+//! pick, `library_grasps` (the target: `target_grasps`) grasps are synthesized in its
+//! frame ([`crate::optim::synthesize`], whole object) with the bin floor as the table plane
+//! and the surfaces of the bin walls and of the neighbours within reach as obstacles of the
+//! penetration term; each is run through
 //! the hold test ([`crate::eval::sim::simulate_grasp`]); a grasp's quality is
 //! `hold (0/1) + 1/(1 + energy)`. A grasp is usable when, moved to the world by the object's
 //! pose, none of the hand's collision spheres penetrates the bin or an object still in the
@@ -40,8 +41,10 @@ pub struct PlanParams {
     pub w_grasp: f64,
     /// Largest accepted penetration of a hand sphere into the bin or a neighbour (m).
     pub collision_tol: f64,
-    /// Grasps synthesized per object and scene state.
+    /// Grasps synthesized per obstructor and scene state.
     pub library_grasps: usize,
+    /// Grasps synthesized for the target (it must also pass the hold test, so more are tried).
+    pub target_grasps: usize,
     pub seed: u64,
 }
 
@@ -52,6 +55,7 @@ impl Default for PlanParams {
             w_grasp: 0.5,
             collision_tol: 0.003,
             library_grasps: 16,
+            target_grasps: 32,
             seed: 1,
         }
     }
@@ -88,7 +92,13 @@ impl GraspLibrary {
     /// plane and the surface points of the bin walls and of `others` within reach added to
     /// the object-into-hand penetration term ([`EnergyModel::add_obstacle_points`]); each is
     /// hold-tested; best quality first. Not cached (the scene changes).
-    pub fn scene_grasps(&self, me: &WorldObject, others: &[&WorldObject], bin: &Bin) -> Result<Vec<LibGrasp>> {
+    pub fn scene_grasps(
+        &self,
+        me: &WorldObject,
+        others: &[&WorldObject],
+        bin: &Bin,
+        num: usize,
+    ) -> Result<Vec<LibGrasp>> {
         let obj = me.object;
         let (lo, hi) = obj.bbox;
         let reach = 0.12;
@@ -134,15 +144,7 @@ impl GraspLibrary {
         let req = parts::resolve(obj, &[], &[], None)?;
         let mut model = EnergyModel::new(self.hand.clone(), obj, &req, config)?;
         model.add_obstacle_points(&pts);
-        let syn = crate::optim::synthesize(
-            &model,
-            obj,
-            &req,
-            self.params.library_grasps,
-            self.params.seed,
-            0,
-            &|_, _| {},
-        )?;
+        let syn = crate::optim::synthesize(&model, obj, &req, num, self.params.seed, 0, &|_, _| {})?;
         Ok(self.hold_test(&syn, me.body))
     }
 

@@ -334,7 +334,12 @@ pub fn plan_scene(
         // clearance check then skips what earlier steps removed
         let lib_grasps = cached.entry(id).or_insert_with(|| {
             let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
-            lib.scene_grasps(me, &all, &state.scene.bin).unwrap_or_default()
+            let num = if id == target {
+                cfg.plan.target_grasps
+            } else {
+                cfg.plan.library_grasps
+            };
+            lib.scene_grasps(me, &all, &state.scene.bin, num).unwrap_or_default()
         });
         let others: Vec<&WorldObject> = wobjs
             .iter()
