@@ -5,14 +5,14 @@
 //! graph (a ray-cast render of the 3D scene).
 use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
-use dexgrasp::plan::scene::{ObjectCache, Scene};
+use dexgrasp::plan::scene::Scene;
 use dexgrasp::plan::world::{Mode, ModelCache, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
 use std::hint::black_box;
 use std::path::Path;
 
 fn benches(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let cache = ObjectCache::default();
+    let cache = ModelCache::default();
     let sources = load_sources(&root.join("experiments/sets/scenes_dev.txt"), &cache).unwrap();
     let mut p = GenParams {
         count: (20, 20),

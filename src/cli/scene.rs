@@ -1,7 +1,7 @@
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
-use dexgrasp::plan::scene::ObjectCache;
+use dexgrasp::plan::world::ModelCache;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -61,7 +61,7 @@ pub fn run(cmd: SceneCmd) -> Result<()> {
     if a.num_scenes == 0 {
         bail!("--num-scenes must be at least 1");
     }
-    let cache = ObjectCache::default();
+    let cache = ModelCache::default();
     let sources = load_sources(&a.set, &cache)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let done = std::sync::atomic::AtomicUsize::new(0);

@@ -26,19 +26,16 @@
 //!   `occlusion_paths`, `top_objects`, `k_min` and difficulty.
 use crate::error::{Error, Result};
 use crate::eval::set::read_set;
-use crate::eval::sim::{SimObject, SimParams};
 use crate::math::{M3, V3, exp_so3, log_so3};
-use crate::object::Object;
 use crate::plan::graph::{Edge, Graph, Query};
 use crate::plan::render::{Placed, Render, render, write_mask, write_png16};
-use crate::plan::scene::{
-    Bin, Camera, ObjectCache, SCENE_SCHEMA, Scene, SceneImages, SceneObject, ScenePose, relative_path,
-};
+use crate::plan::scene::{Bin, Camera, SCENE_SCHEMA, Scene, SceneImages, SceneObject, ScenePose, relative_path};
+use crate::plan::world::{Model, ModelCache};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rapier3d_f64::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 /// Thresholds of the ground truth (see the module docs).
@@ -366,29 +363,12 @@ pub fn supports(shapes: &[(u16, &SharedShape, ScenePose)], p: &GtParams) -> Vec<
     out
 }
 
-/// One library object for scenes: the loaded object, its rigid body shape, its set path.
-pub struct SceneSource {
-    pub path: PathBuf,
-    pub object: Arc<Object>,
-    pub body: SimObject,
-}
+/// One object a scene may hold: the loaded model with its rigid body ([`Model`]).
+pub type SceneSource = Arc<Model>;
 
 /// Load the objects of a set file (parts are ignored: scenes use whole objects).
-pub fn load_sources(set: &Path, cache: &ObjectCache) -> Result<Vec<SceneSource>> {
-    let entries = read_set(set)?;
-    let sim = SimParams::default();
-    entries
-        .iter()
-        .map(|e| {
-            let object = cache.get(&e.path)?;
-            let body = SimObject::new(&object, &sim)?;
-            Ok(SceneSource {
-                path: e.path.clone(),
-                object,
-                body,
-            })
-        })
-        .collect()
+pub fn load_sources(set: &Path, cache: &ModelCache) -> Result<Vec<SceneSource>> {
+    read_set(set)?.iter().map(|e| cache.get(&e.path)).collect()
 }
 
 /// Object name for a scene: the file stem (folders: the folder name).

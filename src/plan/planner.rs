@@ -31,7 +31,6 @@ use crate::plan::scene::{Bin, ScenePose};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::PathBuf;
 
 /// Planner weights and tolerances.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -172,8 +171,6 @@ impl GraspLibrary {
 /// An object in the planner's world: id, model, pose.
 pub struct WorldObject<'a> {
     pub id: u16,
-    pub name: String,
-    pub path: PathBuf,
     pub object: &'a Object,
     pub body: &'a SimObject,
     pub pose: ScenePose,

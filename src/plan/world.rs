@@ -175,8 +175,6 @@ impl SceneState {
             .iter()
             .map(|o| WorldObject {
                 id: o.id,
-                name: o.name.clone(),
-                path: o.model.path.clone(),
                 object: &o.model.object,
                 body: &o.model.body,
                 pose: o.pose,
