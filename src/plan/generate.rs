@@ -156,7 +156,7 @@ pub fn adjacency(r: &Render) -> std::collections::BTreeMap<(usize, usize), usize
     let (w, h) = (r.width as usize, r.height as usize);
     let index: std::collections::BTreeMap<u16, usize> = r.ids.iter().enumerate().map(|(i, &id)| (id, i)).collect();
     let mut out = std::collections::BTreeMap::new();
-    let mut add = |x: usize, y: usize| {
+    let add = |x: usize, y: usize| {
         let (a, b) = (r.instances[x], r.instances[y]);
         if a != b
             && a != 0
@@ -166,17 +166,7 @@ pub fn adjacency(r: &Render) -> std::collections::BTreeMap<(usize, usize), usize
             *out.entry((i.min(j), i.max(j))).or_insert(0) += 1;
         }
     };
-    for v in 0..h {
-        for u in 0..w {
-            let i = v * w + u;
-            if u + 1 < w {
-                add(i, i + 1);
-            }
-            if v + 1 < h {
-                add(i, i + w);
-            }
-        }
-    }
+    crate::plan::render::for_each_neighbour_pair(w, h, add);
     out
 }
 

@@ -203,7 +203,7 @@ pub fn perceive(obs: &Observation, prior_area: &dyn Fn(u16) -> Option<f64>, p: &
     // boundary votes
     let mut votes: BTreeMap<(u16, u16), (usize, u64, u64)> = BTreeMap::new();
     let mut steps: BTreeMap<(u16, u16), Vec<f64>> = BTreeMap::new();
-    let mut tally = |a: usize, b: usize| {
+    let tally = |a: usize, b: usize| {
         let (ia, ib) = (obs.instances[a], obs.instances[b]);
         if ia == ib || ia == 0 || ib == 0 || !known(ia) || !known(ib) {
             return;
@@ -226,17 +226,7 @@ pub fn perceive(obs: &Observation, prior_area: &dyn Fn(u16) -> Option<f64>, p: &
         e.1 += (at % w) as u64;
         e.2 += (at / w) as u64;
     };
-    for v in 0..h {
-        for u in 0..w {
-            let i = v * w + u;
-            if u + 1 < w {
-                tally(i, i + 1);
-            }
-            if v + 1 < h {
-                tally(i, i + w);
-            }
-        }
-    }
+    crate::plan::render::for_each_neighbour_pair(w, h, tally);
     // convex completion: pixels of each front object inside the back object's hull
     let mut hull_hidden: BTreeMap<(u16, u16), usize> = BTreeMap::new();
     for &(front, back) in votes.keys() {

@@ -193,6 +193,22 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
     r
 }
 
+/// Call `f(i, j)` for every pair of 4-neighbour pixels of a row-major `w × h` image, each
+/// pair once (right and lower neighbour of every pixel), in row order.
+pub fn for_each_neighbour_pair(w: usize, h: usize, mut f: impl FnMut(usize, usize)) {
+    for v in 0..h {
+        for u in 0..w {
+            let i = v * w + u;
+            if u + 1 < w {
+                f(i, i + 1);
+            }
+            if v + 1 < h {
+                f(i, i + w);
+            }
+        }
+    }
+}
+
 /// Pixels of a grey image.
 enum Grey<'a> {
     Sixteen(&'a [u16]),
