@@ -14,14 +14,22 @@ fn rerun_tool() -> Option<()> {
     ok.then_some(())
 }
 
+/// True when the tool is there; otherwise says the test is skipped (a failure under CI).
+fn rerun_or_skip() -> bool {
+    if rerun_tool().is_some() {
+        return true;
+    }
+    assert!(
+        std::env::var("DEXGRASP_REQUIRE_RERUN").is_err(),
+        "the `rerun` tool (pip install rerun-sdk==0.36.3) is required"
+    );
+    eprintln!("skipped: `rerun` tool not found (pip install rerun-sdk==0.36.3)");
+    false
+}
+
 #[test]
 fn grasp_rrd_has_object_hands_and_contacts() {
-    if rerun_tool().is_none() {
-        assert!(
-            std::env::var("DEXGRASP_REQUIRE_RERUN").is_err(),
-            "the `rerun` tool (pip install rerun-sdk==0.36.3) is required"
-        );
-        eprintln!("skipped: `rerun` tool not found (pip install rerun-sdk==0.36.3)");
+    if !rerun_or_skip() {
         return;
     }
     let d = std::env::temp_dir().join(format!("dexgrasp_viz_{}", std::process::id()));
@@ -88,12 +96,7 @@ fn grasp_rrd_has_object_hands_and_contacts() {
 
 #[test]
 fn plan_rrd_has_scene_images_and_grasps() {
-    if rerun_tool().is_none() {
-        assert!(
-            std::env::var("DEXGRASP_REQUIRE_RERUN").is_err(),
-            "the `rerun` tool (pip install rerun-sdk==0.36.3) is required"
-        );
-        eprintln!("skipped: `rerun` tool not found (pip install rerun-sdk==0.36.3)");
+    if !rerun_or_skip() {
         return;
     }
     let d = std::env::temp_dir().join(format!("dexgrasp_vizplan_{}", std::process::id()));
