@@ -200,6 +200,38 @@ impl Default for ValidityParams {
     }
 }
 
+/// Settings of the pregrasp / squeeze construction ([`crate::optim::stages`]).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct StageParams {
+    /// Friction coefficient of the squeeze forces; half the hold test's 0.6 as a margin.
+    pub mu: f64,
+    /// Normal force per contact (N); the hold test pulls a 0.1 kg object with 1 N.
+    pub normal_force: f64,
+    /// Actuator gain K (N·m/rad); must equal the exported hand's `kp`
+    /// ([`crate::hand::export::ExportParams`], tested).
+    pub kp: f64,
+    /// Wrist back-off distances to try for the pregrasp (m), largest first.
+    pub backoff_m: Vec<f64>,
+    /// Opening fractions toward the open pose to try, largest first.
+    pub open_fraction: Vec<f64>,
+    /// Clearance the pregrasp keeps from the object (m).
+    pub clearance_m: f64,
+}
+
+impl Default for StageParams {
+    fn default() -> Self {
+        StageParams {
+            mu: 0.3,
+            normal_force: 1.0,
+            kp: 5.0,
+            backoff_m: vec![0.045, 0.03, 0.02, 0.01, 0.0],
+            open_fraction: vec![1.0, 0.6, 0.3, 0.0],
+            clearance_m: 0.005,
+        }
+    }
+}
+
 /// All settings of one synthesis run.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
 #[serde(default, deny_unknown_fields)]
@@ -210,6 +242,7 @@ pub struct Config {
     pub anneal: AnnealParams,
     pub polish: PolishParams,
     pub validity: ValidityParams,
+    pub stages: StageParams,
 }
 
 impl Config {
@@ -249,6 +282,17 @@ impl Config {
         }
         if !(1..=4).contains(&self.init.finger_contacts) {
             return Err(Error::Config("init.finger_contacts must be 1 to 4".into()));
+        }
+        let st = &self.stages;
+        if !(st.mu.is_finite() && st.mu >= 0.0 && st.normal_force.is_finite() && st.normal_force > 0.0) {
+            return Err(Error::Config(
+                "stages.mu must be ≥ 0 and stages.normal_force > 0".into(),
+            ));
+        }
+        if !(st.kp.is_finite() && st.kp > 0.0) || st.backoff_m.is_empty() || st.open_fraction.is_empty() {
+            return Err(Error::Config(
+                "stages.kp must be > 0; stages.backoff_m and stages.open_fraction need a value each".into(),
+            ));
         }
         if self.validity.max_candidates_factor == 0 {
             return Err(Error::Config("validity.max_candidates_factor must be ≥ 1".into()));

@@ -33,6 +33,25 @@
 //! A whole synthesis: [`object::Object::load`], [`object::parts::resolve`],
 //! [`energy::EnergyModel::new`], then [`optim::synthesize`] (see `src/cli/grasp.rs`).
 //!
+//! ## Every loop that input can reach is bounded
+//! No input file makes a command spin: each iterative procedure has a documented cap.
+//! - Cloud normals ([`object::cloud`]): PCA eigen-decomposition capped at
+//!   [`object::cloud::EIGEN_MAX_SWEEPS`] sweeps; ray-parity marching at most
+//!   `⌈2 · diagonal / ρ_min⌉ + 1 ≤ 10⁴ + 1` steps per ray (ρ floored at a quarter of the median
+//!   spacing); orientation spreading at most n · k heap pops; isolated points dropped first.
+//! - Grasp-matrix rank term ([`energy::rank`]): 6×6 eigen-decomposition capped at
+//!   [`energy::rank::EIGEN_MAX_SWEEPS`].
+//! - L-BFGS polish ([`optim::polish`]): `polish.iterations` iterations and an evaluation
+//!   budget that also caps argmin's More–Thuente line search (which has none of its own).
+//! - Annealing: `anneal.iterations` steps per candidate; the driver tries at most
+//!   `validity.max_candidates_factor × num` candidates; truncated-normal joint sampling ([`optim::init`]) at most 65 draws.
+//! - k-NN / nearest queries ([`object::kdtree`]): each node visited at most once.
+//! - Cloud sampling ([`object::sample_cloud`]): at most 50 tries per requested point.
+//! - Physics ([`eval::sim`], [`plan`]): fixed step counts from the protocol settings.
+//! - K-means ([`eval::metrics::kmeans`]): `iters` Lloyd rounds; Hungarian matching
+//!   ([`plan::unobench::hungarian`]): at most n + 1 passes per row; cycle removal in obstruction
+//!   graphs drops one edge per pass; execution at most `max_steps` removals.
+//!
 //! ## Layout
 //! - [`hand`]: hand model (data file), forward kinematics, Jacobians, MANO export, posed meshes.
 //! - [`object`]: mesh / cloud loading, exact signed distance, sampled distance grids, parts,

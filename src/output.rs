@@ -1,6 +1,8 @@
 //! The versioned `grasps.json` schema and atomic file writing.
 //!
-//! Schema `dexgrasp.grasps/1` (all poses and points in the object frame, metres, radians):
+//! Schema `dexgrasp.grasps/2` (all poses and points in the object frame, metres, radians;
+//! version 2 added `pregrasp`, `squeeze`, `contact_forces`, `force_residual` and
+//! `pregrasp_clearance_mm` per grasp, [`crate::optim::stages`]):
 //! ```text
 //! { schema, dexgrasp_version, object {name, source, parts, watertight, kind},
 //!   hand {name, dof_names}, request {target, avoid, prompt, reading}, seed, num_requested,
@@ -11,7 +13,11 @@
 //!               transl, wrist_position}, contacts [{point, normal, link, finger, part,
 //!               distance_mm}], metrics {max_penetration_mm, hand_in_object_mm,
 //!               object_in_hand_mm, fingers_in_contact, contact_count, target_share,
-//!               touches_avoided, valid} } ],
+//!               touches_avoided, valid},
+//!               pregrasp {wrist {translation, rotation}, joints {name: rad}},
+//!               squeeze {wrist {translation, rotation}, joints {name: rad}},
+//!               contact_forces [[fx, fy, fz] N, one per contact], force_residual,
+//!               pregrasp_clearance_mm } ],
 //!   timing { total_s, grid_s, optimize_s, grasps_per_second } }
 //! ```
 //! Everything except `timing` is byte-identical for the same inputs and seed.
@@ -19,7 +25,7 @@ use crate::error::Result;
 use std::path::Path;
 
 /// Current schema identifier.
-pub const SCHEMA: &str = "dexgrasp.grasps/1";
+pub const SCHEMA: &str = "dexgrasp.grasps/2";
 
 /// Write bytes atomically: a temporary file in the same folder, then rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -48,6 +54,9 @@ pub struct ObjectRecord {
     pub bbox_min: [f64; 3],
     pub bbox_max: [f64; 3],
     pub grid_spacing_m: f64,
+    /// Point clouds: isolated samples dropped at loading (stray depth points).
+    #[serde(default)]
+    pub outliers_removed: usize,
 }
 
 /// Hand description in the output.
@@ -81,6 +90,77 @@ pub struct GraspRecord {
     pub selected_contacts: Vec<usize>,
     pub contacts: Vec<Contact>,
     pub metrics: QuickMetrics,
+    /// Hand backed off and opened: where a test or a robot starts.
+    pub pregrasp: StageRecord,
+    /// The position-controller target that presses with `contact_forces`.
+    pub squeeze: StageRecord,
+    /// Force of the hand on the object at each of `contacts` (N, object frame).
+    pub contact_forces: Vec<[f64; 3]>,
+    /// Relative net-wrench residual of those forces (0: the contacts balance each other).
+    pub force_residual: f64,
+    /// Smallest distance of the pregrasp hand to the object (mm; negative = penetrating).
+    pub pregrasp_clearance_mm: f64,
+}
+
+/// Wrist pose of a stage: translation (m) and rotation (3×3 row-major, canonical hand frame →
+/// object frame), as in [`WristRecord`].
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StageWrist {
+    pub translation: [f64; 3],
+    pub rotation: [[f64; 3]; 3],
+}
+
+/// One stage of a grasp: wrist and joints (rad per DoF name).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StageRecord {
+    pub wrist: StageWrist,
+    pub joints: BTreeMap<String, f64>,
+}
+
+impl StageRecord {
+    /// Record of a pose.
+    pub fn new(hand: &HandModel, p: &crate::hand::HandPose) -> StageRecord {
+        StageRecord {
+            wrist: StageWrist {
+                translation: arr(&p.translation),
+                rotation: rows(&p.rotation),
+            },
+            joints: joint_map(hand, &p.joints),
+        }
+    }
+    /// The pose back (DoFs missing from the record take the open pose).
+    pub fn pose(&self, hand: &HandModel) -> crate::hand::HandPose {
+        pose_from(hand, &self.wrist.translation, &self.wrist.rotation, &self.joints)
+    }
+}
+
+fn rows(r: &crate::math::M3) -> [[f64; 3]; 3] {
+    [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]])
+}
+
+fn joint_map(hand: &HandModel, q: &[f64]) -> BTreeMap<String, f64> {
+    hand.dofs.iter().zip(q).map(|(d, v)| (d.name.clone(), *v)).collect()
+}
+
+fn pose_from(
+    hand: &HandModel,
+    t: &[f64; 3],
+    r: &[[f64; 3]; 3],
+    joints: &BTreeMap<String, f64>,
+) -> crate::hand::HandPose {
+    crate::hand::HandPose {
+        translation: crate::math::V3::new(t[0], t[1], t[2]),
+        rotation: crate::math::M3::new(
+            r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+        ),
+        joints: hand
+            .dofs
+            .iter()
+            .map(|d| joints.get(&d.name).copied().unwrap_or(d.open))
+            .collect(),
+    }
 }
 
 /// Wall-clock figures (the only part that varies between identical runs).
@@ -119,6 +199,7 @@ fn arr(v: &crate::math::V3) -> [f64; 3] {
 /// Convert one result to its record.
 pub fn grasp_record(hand: &HandModel, rank: usize, g: &GraspResult) -> GraspRecord {
     let r = &g.pose.rotation;
+    let st = g.stages.as_ref();
     GraspRecord {
         rank,
         candidate: g.candidate,
@@ -126,19 +207,19 @@ pub fn grasp_record(hand: &HandModel, rank: usize, g: &GraspResult) -> GraspReco
         energy_terms: g.terms,
         wrist: WristRecord {
             translation: arr(&g.pose.translation),
-            rotation: [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]),
+            rotation: rows(r),
             axis_angle: arr(&crate::math::log_so3(r)),
         },
-        joints: hand
-            .dofs
-            .iter()
-            .zip(&g.pose.joints)
-            .map(|(d, v)| (d.name.clone(), *v))
-            .collect(),
+        joints: joint_map(hand, &g.pose.joints),
         mano: hand.mano_params(&g.pose),
         selected_contacts: g.selected.clone(),
         contacts: g.contacts.clone(),
         metrics: g.metrics.clone(),
+        pregrasp: StageRecord::new(hand, st.map_or(&g.pose, |s| &s.pregrasp)),
+        squeeze: StageRecord::new(hand, st.map_or(&g.pose, |s| &s.squeeze)),
+        contact_forces: st.map_or_else(Vec::new, |s| s.forces.iter().map(arr).collect()),
+        force_residual: st.map_or(1.0, |s| s.force_residual),
+        pregrasp_clearance_mm: st.map_or(0.0, |s| s.pregrasp_clearance * 1e3),
     }
 }
 
@@ -168,6 +249,7 @@ pub fn grasp_file(
             bbox_min: arr(&obj.bbox.0),
             bbox_max: arr(&obj.bbox.1),
             grid_spacing_m: model.sdf.spacing,
+            outliers_removed: obj.outliers_removed,
         },
         hand: HandRecord {
             name: model.hand.name.clone(),
@@ -193,21 +275,6 @@ pub fn grasp_file(
 impl GraspRecord {
     /// The pose back from its record.
     pub fn pose(&self, hand: &HandModel) -> crate::hand::HandPose {
-        let r = self.wrist.rotation;
-        crate::hand::HandPose {
-            translation: crate::math::V3::new(
-                self.wrist.translation[0],
-                self.wrist.translation[1],
-                self.wrist.translation[2],
-            ),
-            rotation: crate::math::M3::new(
-                r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
-            ),
-            joints: hand
-                .dofs
-                .iter()
-                .map(|d| self.joints.get(&d.name).copied().unwrap_or(d.open))
-                .collect(),
-        }
+        pose_from(hand, &self.wrist.translation, &self.wrist.rotation, &self.joints)
     }
 }

@@ -54,7 +54,7 @@ fn demo_grasp_writes_valid_output_and_meshes() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-    assert_eq!(v["schema"], "dexgrasp.grasps/1");
+    assert_eq!(v["schema"], "dexgrasp.grasps/2");
     let g = v["grasps"].as_array().unwrap();
     assert_eq!(g.len(), 6);
     assert_eq!(v["request"]["target"][0], "handle");
@@ -64,6 +64,31 @@ fn demo_grasp_writes_valid_output_and_meshes() {
         assert!(x["metrics"]["fingers_in_contact"].as_u64().unwrap() >= 3);
         assert!(x["metrics"]["max_penetration_mm"].as_f64().unwrap() <= 5.0);
         assert!(meshes.join(format!("grasp_{i:03}.ply")).exists());
+        assert!(meshes.join(format!("grasp_{i:03}_pregrasp.ply")).exists());
+        assert!(meshes.join(format!("grasp_{i:03}_squeeze.ply")).exists());
+        // three stages in the grasp's own layout; the squeeze keeps the wrist
+        for st in ["pregrasp", "squeeze"] {
+            assert_eq!(x[st]["joints"].as_object().unwrap().len(), 21, "{st}");
+            assert_eq!(x[st]["wrist"]["rotation"].as_array().unwrap().len(), 3, "{st}");
+        }
+        assert_eq!(x["squeeze"]["wrist"]["translation"], x["wrist"]["translation"]);
+        assert_eq!(
+            x["contact_forces"].as_array().unwrap().len(),
+            x["contacts"].as_array().unwrap().len()
+        );
+        // the pregrasp stands off: its wrist is away from the grasp's
+        let t = |k: &str| -> Vec<f64> {
+            let w = if k.is_empty() { &x["wrist"] } else { &x[k]["wrist"] };
+            w["translation"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect()
+        };
+        let (a, b) = (t(""), t("pregrasp"));
+        let back = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+        assert!(back <= 0.045 + 1e-9, "{back}");
         // energies sorted best first
         if i > 0 {
             assert!(g[i - 1]["energy"].as_f64().unwrap() <= x["energy"].as_f64().unwrap());
@@ -266,4 +291,138 @@ fn objects_info_lists_parts() {
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success());
     assert!(s.contains("handle") && s.contains("blade"), "{s}");
+}
+
+/// Run a command to completion within `limit`; kill it and fail the test otherwise.
+fn run_within(cmd: &mut Command, limit: std::time::Duration) -> std::process::Output {
+    let mut child = cmd
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("command did not finish within {limit:?}: {cmd:?}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn stray_point_cloud_completes() {
+    // 210 points of a one-view mug cloud and one stray point 7 mm above its rim: normal
+    // estimation used to spin forever on it (the stray point's own ray march never advanced)
+    let d = tmp("stray");
+    let cloud = repo("tests/data/normals_hang.ply");
+    let limit = std::time::Duration::from_secs(5);
+    let o = run_within(bin().args(["objects", "info"]).arg(&cloud), limit);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = d.join("g.json");
+    let o = run_within(
+        bin()
+            .args([
+                "grasp",
+                cloud.to_str().unwrap(),
+                "--part",
+                "handle",
+                "--num",
+                "2",
+                "--seed",
+                "1",
+                "--out",
+            ])
+            .arg(&out),
+        limit,
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    // completion: grasps, or a clear error without output
+    match o.status.code() {
+        Some(0) => {
+            let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+            assert_eq!(v["object"]["kind"], "point_cloud");
+        }
+        Some(2) => assert!(!out.exists(), "output left behind: {err}"),
+        c => panic!("exit {c:?}: {err}"),
+    }
+}
+
+#[test]
+fn cloud_with_uniform_outliers_still_delivers() {
+    // the demo cloud (8000 labelled points of a mug) plus 2 % points uniform in its bounding
+    // box grown by 2 cm: isolated ones are dropped (and counted) before normals are estimated
+    let d = tmp("outliers");
+    let text = std::fs::read_to_string(repo("objects/clouds/mug_04.ply")).unwrap();
+    let body: Vec<&str> = text.split("end_header\n").nth(1).unwrap().lines().collect();
+    let pts: Vec<[f64; 3]> = body
+        .iter()
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().take(3).map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in &pts {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k] - 0.02);
+            hi[k] = hi[k].max(p[k] + 0.02);
+        }
+    }
+    let extra = pts.len() / 50;
+    let mut s: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut uniform = || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut lines: Vec<String> = body.iter().map(|l| l.to_string()).collect();
+    for _ in 0..extra {
+        let p: Vec<f64> = (0..3).map(|k| lo[k] + (hi[k] - lo[k]) * uniform()).collect();
+        lines.push(format!("{:.6} {:.6} {:.6} 0", p[0], p[1], p[2]));
+    }
+    let cloud = d.join("mug_outliers.ply");
+    let header = format!(
+        "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty int label\nend_header\n",
+        lines.len()
+    );
+    std::fs::write(&cloud, header + &lines.join("\n") + "\n").unwrap();
+    std::fs::copy(
+        repo("objects/clouds/mug_04.parts.json"),
+        d.join("mug_outliers.parts.json"),
+    )
+    .unwrap();
+    let out = d.join("g.json");
+    let o = run_within(
+        bin()
+            .args([
+                "grasp",
+                cloud.to_str().unwrap(),
+                "--part",
+                "handle",
+                "--num",
+                "8",
+                "--seed",
+                "1",
+                "--out",
+            ])
+            .arg(&out),
+        std::time::Duration::from_secs(120),
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("isolated point"), "no outlier report: {err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let removed = v["object"]["outliers_removed"].as_u64().unwrap() as usize;
+    // most of the 160 uniform points lie far from the surface; none of the real ones is lost
+    // beyond a handful
+    assert!(
+        removed >= extra / 2 && removed <= extra + 40,
+        "removed {removed} of {extra}"
+    );
+    assert!(!v["grasps"].as_array().unwrap().is_empty(), "no grasps delivered");
 }

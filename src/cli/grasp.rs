@@ -24,7 +24,7 @@ pub struct GraspArgs {
     pub num: usize,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Output JSON (schema dexgrasp.grasps/1).
+    /// Output JSON (schema dexgrasp.grasps/2).
     #[arg(long, default_value = "grasps.json")]
     pub out: PathBuf,
     /// Write each grasp's posed hand as PLY (object frame, metres) into this folder.
@@ -117,11 +117,16 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let file = grasp_file(&obj, &model, &req, a.seed, a.num, &syn, timing);
     if let Some(dir) = &a.export_meshes {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        for g in &syn.grasps {
-            let fk = model.hand.fk(&g.pose);
-            let mesh = model.hand.posed_mesh(&fk, 4);
-            let rank = file.grasps.iter().position(|r| r.candidate == g.candidate).unwrap_or(0);
-            dexgrasp::hand::mesh::write_ply(&dir.join(format!("grasp_{rank:03}.ply")), &mesh)?;
+        for (rank, g) in file.grasps.iter().enumerate() {
+            let hand = &model.hand;
+            for (suffix, pose) in [
+                ("", g.pose(hand)),
+                ("_pregrasp", g.pregrasp.pose(hand)),
+                ("_squeeze", g.squeeze.pose(hand)),
+            ] {
+                let mesh = hand.posed_mesh(&hand.fk(&pose), 4);
+                dexgrasp::hand::mesh::write_ply(&dir.join(format!("grasp_{rank:03}{suffix}.ply")), &mesh)?;
+            }
         }
     }
     let json = serde_json::to_string_pretty(&file)?;

@@ -2,6 +2,7 @@
 mod bench;
 mod eval;
 mod grasp;
+mod hand;
 mod objects;
 mod plan;
 mod scene;
@@ -50,6 +51,11 @@ enum Cmd {
     Plan(plan::PlanArgs),
     /// UNOBench metrics, execution and timing over a folder of scenes.
     PlanBench(plan::PlanBenchArgs),
+    /// Hand tools: export to MuJoCo (MJCF) or URDF.
+    Hand {
+        #[command(subcommand)]
+        cmd: hand::HandCmd,
+    },
 }
 
 pub fn run() -> Result<()> {
@@ -69,6 +75,7 @@ pub fn run() -> Result<()> {
         Cmd::Scene { cmd } => scene::run(cmd),
         Cmd::Plan(a) => plan::run(a),
         Cmd::PlanBench(a) => plan::run_bench_cmd(a),
+        Cmd::Hand { cmd } => hand::run(cmd),
     }
 }
 

@@ -7,6 +7,7 @@
 //! ([`crate::object::grid`]) of the object; gradients are exact for those grids and are
 //! checked against central finite differences in tests.
 pub mod contact;
+pub mod contact_forces;
 pub mod force_closure;
 pub mod hand_penetration;
 pub mod joints;

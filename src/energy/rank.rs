@@ -5,10 +5,16 @@
 //! directions; it keeps the contacts from collapsing onto one point or line.
 //! Gradient (simple eigenvalues, eigenvector `v = [v_f; v_τ]`):
 //! `∂λ/∂rᵢ = 2 (v_f + v_τ × rᵢ) × v_τ`.
+//! Bound: the 6×6 eigen-decomposition runs at most [`EIGEN_MAX_SWEEPS`] QR sweeps
+//! (`SymmetricEigen::try_new`); one that does not converge (non-finite contact positions)
+//! makes the term infinite, so the optimizer rejects that state.
 use super::{EnergyModel, Sink};
 use crate::hand::Fk;
 use crate::math::{V3, skew};
 use nalgebra::{Matrix6, SymmetricEigen};
+
+/// Iteration cap of the eigen-decomposition (finite 6×6 matrices converge in far fewer).
+pub const EIGEN_MAX_SWEEPS: usize = 200;
 
 pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64 {
     let eps = m.config.energy.rank_eps;
@@ -25,7 +31,9 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
         mat += a * a.transpose();
         pts.push((cc.joint, x, r));
     }
-    let eig = SymmetricEigen::new(mat);
+    let Some(eig) = SymmetricEigen::try_new(mat, f64::EPSILON, EIGEN_MAX_SWEEPS) else {
+        return f64::INFINITY;
+    };
     let mut e = 0.0;
     for j in 0..6 {
         let lam = eig.eigenvalues[j];

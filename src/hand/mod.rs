@@ -1,8 +1,9 @@
 //! The hand: model data, forward kinematics with exact Jacobians, link geometry,
-//! posed meshes and MANO parameter export.
+//! posed meshes, MANO parameter export and MJCF / URDF export.
 //!
 //! The default hand ([`HandModel::default_hand`]) is `hand_models/dexhand.json`,
 //! embedded in the binary and also loadable from disk with [`HandModel::load`].
+pub mod export;
 pub mod geometry;
 pub mod kinematics;
 pub mod mano;

@@ -21,8 +21,104 @@
 //! than the sample spacing (a knife blade) the sign can be wrong. A partial (one-view) cloud has no
 //! back surface: points behind it read as "inside" only within the local normal's half
 //! space, so penetration through the unseen side is not detected.
+//!
+//! Outliers: [`isolated_points`] finds samples with fewer than [`OUTLIER_NEIGHBOURS`]
+//! neighbours within [`OUTLIER_RADIUS_FACTOR`] × the cloud's median spacing, or far sparser
+//! than their own neighbourhood; cloud loading drops them before normals are estimated and
+//! reports the count.
+//!
+//! Bounds (every loop here terminates for any finite input, NaN included):
+//! - PCA: `SymmetricEigen::try_new` with at most [`EIGEN_MAX_SWEEPS`] QR sweeps; a covariance
+//!   that does not converge (non-finite input) gives the normal +z.
+//! - Ray-parity marching: a sample's ρ is its mean distance to the neighbours kept in the
+//!   orientation graph, or to its raw k nearest when none are kept, floored at
+//!   `ρ_min = max(¼ median ρ, 2·10⁻⁴ · diagonal)`; every step advances by at least ρ_min / 2,
+//!   and the march stops after `⌈2 · diagonal / ρ_min⌉ + 1 ≤ 10⁴ + 1` steps. (Before this
+//!   bound, a stray point whose neighbour edges were all dropped had ρ = 0 and its own march
+//!   never advanced: the hang of `tests/data/normals_hang.ply`.)
+//! - Orientation spreading: every heap pop marks one sample done and pushes at most k edges,
+//!   so it runs at most n·k pops; the vote runs twice.
+//! - k-NN: the kd-tree visits each node at most once per query.
 use super::kdtree::KdTree;
 use crate::math::V3;
+
+/// Neighbours (besides itself) the outlier tests look at.
+pub const OUTLIER_NEIGHBOURS: usize = 6;
+/// The outlier radius as a multiple of the cloud's median distance to the
+/// [`OUTLIER_NEIGHBOURS`]-th nearest neighbour.
+pub const OUTLIER_RADIUS_FACTOR: f64 = 3.0;
+/// A sample whose [`OUTLIER_NEIGHBOURS`]-th neighbour distance exceeds this multiple of the
+/// median of its neighbours' own such distances is an outlier (a stray point hovering off a
+/// denser surface).
+pub const OUTLIER_DENSITY_RATIO: f64 = 2.5;
+/// A sample farther than this multiple of its mean neighbour distance from the plane of its 12
+/// nearest others hovers off the surface (noise there is far smaller than the spacing).
+pub const OUTLIER_PLANE_FACTOR: f64 = 0.7;
+/// Iteration cap of the 3×3 eigen-decomposition (nalgebra QR sweeps); 3×3 covariances of
+/// finite points converge in well under 20.
+pub const EIGEN_MAX_SWEEPS: usize = 100;
+
+/// Indices of isolated samples, and the radius used (m). With `d(i)` the distance from sample
+/// `i` to its [`OUTLIER_NEIGHBOURS`]-th nearest other sample, `i` is isolated when
+/// `d(i) > OUTLIER_RADIUS_FACTOR · median_j d(j)` (fewer than k neighbours within a radius that
+/// follows the cloud's own density) or `d(i) > OUTLIER_DENSITY_RATIO · median_{j ∈ kNN(i)} d(j)`
+/// (far sparser than the surface around it) or it lies farther than
+/// `OUTLIER_PLANE_FACTOR` × its mean 12-neighbour distance from the plane of its 12 nearest
+/// others (hovering off the surface). Empty for clouds of fewer than `2 · OUTLIER_NEIGHBOURS`
+/// points. On the demo mug cloud (8000 points) with 160 points uniform in its box grown by
+/// 2 cm, a numpy replica of these rules drops 136 of the 160 (those left lie within about
+/// 1.5 mm of the surface) and 5 of the 8000 surface points.
+pub fn isolated_points(pts: &[V3]) -> (Vec<usize>, f64) {
+    let k = OUTLIER_NEIGHBOURS;
+    if pts.len() < 2 * k {
+        return (Vec::new(), 0.0);
+    }
+    let tree = KdTree::new(pts);
+    use rayon::prelude::*;
+    // the query point itself comes back first (distance 0)
+    let nn: Vec<Vec<(usize, f64)>> = pts.par_iter().map(|p| tree.knn(p, k + 1)).collect();
+    let dk: Vec<f64> = nn.iter().map(|v| v[k].1.sqrt()).collect();
+    let median = |mut v: Vec<f64>| -> f64 {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let radius = OUTLIER_RADIUS_FACTOR * median(dk.clone());
+    // off-surface test: distance to the plane of the 12 nearest others over their mean distance
+    let off_plane: Vec<bool> = pts
+        .par_iter()
+        .map(|p| {
+            let nb = tree.knn(p, 13);
+            let others: Vec<V3> = nb[1..].iter().map(|e| pts[e.0]).collect();
+            let spacing = nb[1..].iter().map(|e| e.1.sqrt()).sum::<f64>() / 12.0;
+            let mean = others.iter().sum::<V3>() / others.len() as f64;
+            let cov = others.iter().fold(nalgebra::Matrix3::zeros(), |c, q| {
+                c + (q - mean) * (q - mean).transpose()
+            });
+            (p - mean).dot(&plane_normal(&cov)).abs() > OUTLIER_PLANE_FACTOR * spacing
+        })
+        .collect();
+    let out = (0..pts.len())
+        .filter(|&i| {
+            dk[i] > radius
+                || dk[i] > OUTLIER_DENSITY_RATIO * median(nn[i][1..].iter().map(|e| dk[e.0]).collect())
+                || off_plane[i]
+        })
+        .collect();
+    (out, radius)
+}
+
+/// Unit normal of a 3×3 covariance: the eigenvector of its smallest eigenvalue, from
+/// `SymmetricEigen::try_new` capped at [`EIGEN_MAX_SWEEPS`]; +z when it does not converge or
+/// the input is not finite.
+pub fn plane_normal(cov: &nalgebra::Matrix3<f64>) -> V3 {
+    match nalgebra::SymmetricEigen::try_new(*cov, f64::EPSILON, EIGEN_MAX_SWEEPS) {
+        Some(eig) => {
+            let n: V3 = eig.eigenvectors.column(eig.eigenvalues.imin()).into_owned();
+            if n.iter().all(|c| c.is_finite()) { n } else { V3::z() }
+        }
+        None => V3::z(),
+    }
+}
 
 /// Estimate oriented normals (see module docs).
 pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
@@ -40,13 +136,11 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
                 let d = pts[e.0] - mean;
                 cov += d * d.transpose();
             }
-            let eig = nalgebra::SymmetricEigen::new(cov);
-            let i = eig.eigenvalues.imin();
-            let nv: V3 = eig.eigenvectors.column(i).into_owned();
+            let nv = plane_normal(&cov);
             (nv, nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect::<Vec<_>>())
         })
         .collect();
-    let (mut normals, nbrs): (Vec<V3>, Vec<Vec<usize>>) = est.into_iter().unzip();
+    let (mut normals, raw_nbrs): (Vec<V3>, Vec<Vec<usize>>) = est.into_iter().unzip();
     if n == 0 {
         return normals;
     }
@@ -59,7 +153,7 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     // wall of a cup) and would carry the orientation through it
     let nbrs: Vec<Vec<usize>> = (0..n)
         .map(|i| {
-            nbrs[i]
+            raw_nbrs[i]
                 .iter()
                 .copied()
                 .filter(|&j| {
@@ -79,19 +173,42 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     // along +n and −n and count the sample sheets crossed; toward the outside of a closed
     // surface the count is even, toward the inside odd. Where the two parities differ the
     // even side is outward; elsewhere (one-view clouds, noisy spots) the sample is undecided.
-    let rho: Vec<f64> = (0..n)
-        .map(|i| nbrs[i].iter().map(|&j| (pts[j] - pts[i]).norm()).sum::<f64>() / nbrs[i].len().max(1) as f64)
+    let mean_dist = |i: usize, js: &mut dyn Iterator<Item = usize>| -> Option<f64> {
+        let (s, c) = js.fold((0.0, 0usize), |(s, c), j| (s + (pts[j] - pts[i]).norm(), c + 1));
+        (c > 0).then(|| s / c as f64)
+    };
+    let rho_raw: Vec<f64> = (0..n)
+        .map(|i| {
+            mean_dist(i, &mut nbrs[i].iter().copied())
+                .or_else(|| mean_dist(i, &mut raw_nbrs[i].iter().copied()))
+                .unwrap_or(0.0)
+        })
         .collect();
     let (blo, bhi) = pts.iter().fold(
         (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY)),
         |(a, b), p| (a.inf(p), b.sup(p)),
     );
     let diag = (bhi - blo).norm();
+    // ρ is floored (module docs), so every step of the march advances by at least
+    // h_min = ρ_min / 2 and the march takes at most diag / h_min steps
+    let rho_min = {
+        let mut s = rho_raw.clone();
+        s.sort_by(f64::total_cmp);
+        (0.25 * s[n / 2]).max(2e-4 * diag)
+    };
+    let rho: Vec<f64> = rho_raw.iter().map(|r| r.max(rho_min)).collect();
+    let max_steps = if rho_min > 0.0 {
+        (2.0 * diag / rho_min).ceil() as usize + 1
+    } else {
+        0
+    };
     let crossings = |i: usize, dir: V3| -> usize {
         let mut t = 1.2 * rho[i];
         let mut in_sheet = false;
         let mut count = 0;
-        while t < diag {
+        let mut steps = 0;
+        while t < diag && steps < max_steps {
+            steps += 1;
             let (j, d2) = tree.nearest(&(pts[i] + dir * t));
             let d = d2.sqrt();
             let thr = 0.9 * rho[j];
@@ -289,5 +406,60 @@ mod tests {
         let nr = estimate_normals(&pts, &tree);
         let bad = pts.iter().zip(&nr).filter(|(p, n)| p.dot(n) < 0.0).count();
         assert_eq!(bad, 0, "sphere: {bad} inward normals");
+    }
+
+    fn fibonacci_sphere(n: usize, r: f64) -> Vec<V3> {
+        (0..n)
+            .map(|i| {
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+                let phi = i as f64 * 2.399_963_229_728_653;
+                let s = (1.0 - z * z).sqrt();
+                V3::new(s * phi.cos(), s * phi.sin(), z) * r
+            })
+            .collect()
+    }
+
+    #[test]
+    fn stray_points_and_duplicates_terminate() {
+        // a stray point just off the surface, a cluster of coincident points and a far
+        // outlier: each used to be able to stall the parity march (ρ = 0)
+        let mut pts = fibonacci_sphere(400, 0.04);
+        pts.push(V3::new(0.0, 0.0, 0.047));
+        for _ in 0..13 {
+            pts.push(V3::new(0.1, 0.1, 0.1));
+        }
+        let tree = KdTree::new(&pts);
+        let t0 = std::time::Instant::now();
+        let nr = estimate_normals(&pts, &tree);
+        assert_eq!(nr.len(), pts.len());
+        assert!(nr.iter().all(|n| n.iter().all(|c| c.is_finite())));
+        assert!(t0.elapsed().as_secs_f64() < 5.0);
+        // the sphere itself is still oriented outward
+        let bad = (0..400).filter(|&i| pts[i].dot(&nr[i]) < 0.0).count();
+        assert!(bad <= 4, "{bad} inward normals");
+    }
+
+    #[test]
+    fn isolated_points_found() {
+        let mut pts = fibonacci_sphere(2000, 0.04);
+        let far = [
+            V3::new(0.0, 0.0, 0.0),
+            V3::new(0.06, 0.0, 0.0),
+            V3::new(0.0, -0.07, 0.02),
+        ];
+        pts.extend(far);
+        let (out, radius) = isolated_points(&pts);
+        assert_eq!(out, vec![2000, 2001, 2002], "radius {radius}");
+        // spacing of 2000 points on a 4 cm sphere is about 3 mm
+        assert!(radius > 0.003 && radius < 0.03, "{radius}");
+        assert!(isolated_points(&pts[..5]).0.is_empty());
+    }
+
+    #[test]
+    fn plane_normal_is_bounded_on_bad_input() {
+        let flat = nalgebra::Matrix3::new(1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1e-9);
+        assert!((plane_normal(&flat).z.abs() - 1.0).abs() < 1e-12);
+        let nan = nalgebra::Matrix3::from_element(f64::NAN);
+        assert_eq!(plane_normal(&nan), V3::z());
     }
 }

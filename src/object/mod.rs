@@ -62,6 +62,8 @@ pub struct Object {
     pub watertight: bool,
     /// Non-fatal problems found while loading.
     pub warnings: Vec<String>,
+    /// Point clouds: isolated samples dropped at loading ([`cloud::isolated_points`]).
+    pub outliers_removed: usize,
     /// Dense surface samples: point, outward normal, part.
     pub samples: Vec<(V3, V3, usize)>,
     pub bbox: (V3, V3),
@@ -110,6 +112,12 @@ fn check_finite(pts: &[V3], path: &Path) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// Keep `v[i]` where `keep[i]` (same length).
+fn retain_mask<T>(v: &mut Vec<T>, keep: &[bool]) {
+    let mut it = keep.iter();
+    v.retain(|_| *it.next().unwrap_or(&true));
 }
 
 fn check_size(pts: &[V3]) -> Result<(V3, V3)> {
@@ -349,6 +357,7 @@ impl Object {
             geometry: Geometry::Mesh { components, patches },
             watertight,
             warnings,
+            outliers_removed: 0,
             samples,
             bbox,
             center,
@@ -367,10 +376,38 @@ impl Object {
                 raw.points.len()
             )));
         }
-        let pts: Vec<V3> = raw.points.iter().map(|p| p * scale).collect();
+        let mut raw = raw;
+        let mut pts: Vec<V3> = raw.points.iter().map(|p| p * scale).collect();
         check_finite(&pts, path)?;
         if let Some(n) = &raw.normals {
             check_finite(n, path)?;
+        }
+        // isolated samples (a depth camera's stray points) go before anything is estimated
+        let (isolated, radius) = cloud::isolated_points(&pts);
+        let mut warnings = Vec::new();
+        if !isolated.is_empty() {
+            let mut keep = vec![true; pts.len()];
+            isolated.iter().for_each(|&i| keep[i] = false);
+            retain_mask(&mut pts, &keep);
+            if let Some(n) = raw.normals.as_mut() {
+                retain_mask(n, &keep);
+            }
+            if let Some(l) = raw.labels.as_mut() {
+                retain_mask(l, &keep);
+            }
+            warnings.push(format!(
+                "removed {} isolated point(s) (fewer than {} neighbours within {:.1} mm, or far sparser than their surroundings)",
+                isolated.len(),
+                cloud::OUTLIER_NEIGHBOURS,
+                radius * 1e3
+            ));
+            if pts.len() < 16 {
+                return Err(Error::Geometry(format!(
+                    "{}: point cloud has {} points after removing isolated ones; at least 16 are needed",
+                    path.display(),
+                    pts.len()
+                )));
+            }
         }
         let bbox = check_size(&pts)?;
         let side = sidecar(path)?;
@@ -405,7 +442,8 @@ impl Object {
             parts,
             geometry: Geometry::Cloud(field),
             watertight: false,
-            warnings: vec![],
+            warnings,
+            outliers_removed: isolated.len(),
             samples,
             bbox,
             center,

@@ -34,6 +34,8 @@ pub struct GraspResult {
     pub contacts: Vec<Contact>,
     /// Optimizer trace, when requested.
     pub trace: Option<Vec<TraceStep>>,
+    /// Pregrasp and squeeze (computed for returned grasps only).
+    pub stages: Option<super::stages::Stages>,
 }
 
 /// Outcome of a synthesis run.
@@ -99,6 +101,7 @@ pub fn run_candidate(
         metrics,
         contacts,
         trace,
+        stages: None,
     }
 }
 
@@ -163,6 +166,19 @@ pub fn synthesize(
     let mut valid: Vec<GraspResult> = all.iter().filter(|g| g.metrics.valid).cloned().collect();
     valid.sort_by(|a, b| a.energy.total_cmp(&b.energy).then(a.candidate.cmp(&b.candidate)));
     valid.truncate(num);
+    // the torque scale of the force problem: half the object's bounding-box diagonal
+    let length = 0.5 * (obj.bbox.1 - obj.bbox.0).norm();
+    valid.par_iter_mut().for_each(|g| {
+        g.stages = Some(super::stages::build(
+            &m.hand,
+            obj,
+            &g.pose,
+            &g.contacts,
+            &m.center,
+            length,
+            &m.config.stages,
+        ))
+    });
     Ok(Synthesis {
         grasps: valid,
         tried,

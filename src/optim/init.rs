@@ -115,12 +115,16 @@ pub fn initial_pose(hand: &HandModel, hull: &HullSampler, p: &InitParams, rng: &
         .iter()
         .map(|dof| {
             let sigma = p.joint_sigma * (dof.hi - dof.lo);
-            let z: f64 = loop {
-                let z: f64 = normal.sample(rng);
+            // truncated at ±2σ by rejection (accepts 95 %); after 64 rejections in a row
+            // (probability 0.05⁶⁴) the last draw is clamped, so the loop is bounded
+            let mut z: f64 = normal.sample(rng);
+            for _ in 0..64 {
                 if z.abs() <= 2.0 {
-                    break z;
+                    break;
                 }
-            };
+                z = normal.sample(rng);
+            }
+            let z = z.clamp(-2.0, 2.0);
             (dof.open + sigma * z).clamp(dof.lo, dof.hi)
         })
         .collect();

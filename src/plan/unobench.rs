@@ -101,6 +101,12 @@ pub fn hungarian(cost: &[Vec<f64>]) -> Vec<usize> {
                     minv[j] -= delta;
                 }
             }
+            // j1 == 0: no unused column improved (only with non-finite costs); stop rather
+            // than revisit column 0 forever. Otherwise each pass marks one more column used,
+            // so this loop runs at most n + 1 times per row.
+            if j1 == 0 {
+                break;
+            }
             j0 = j1;
             if p[j0] == 0 {
                 break;

@@ -1,0 +1,42 @@
+use anyhow::Result;
+use clap::{Subcommand, ValueEnum};
+use dexgrasp::hand::export::{ExportParams, Format};
+use std::path::PathBuf;
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ExportFormat {
+    /// MuJoCo MJCF (`<hand>.xml`): bodies, hinge joints named as the DoFs, position actuators.
+    Mjcf,
+    /// URDF (`<hand>.urdf`): links, revolute joints named as the DoFs.
+    Urdf,
+}
+
+#[derive(Subcommand)]
+pub enum HandCmd {
+    /// Write the hand as MJCF or URDF (canonical hand frame; see `src/hand/export.rs`).
+    Export {
+        #[arg(long, value_enum)]
+        format: ExportFormat,
+        /// Output folder; the file is `<hand name>.xml` or `.urdf`.
+        #[arg(long)]
+        out: PathBuf,
+        /// Hand model JSON (default: the embedded open hand).
+        #[arg(long)]
+        hand: Option<PathBuf>,
+    },
+}
+
+pub fn run(cmd: HandCmd) -> Result<()> {
+    match cmd {
+        HandCmd::Export { format, out, hand } => {
+            let hand = super::load_hand(hand.as_deref())?;
+            let f = match format {
+                ExportFormat::Mjcf => Format::Mjcf,
+                ExportFormat::Urdf => Format::Urdf,
+            };
+            let path = dexgrasp::hand::export::export(&hand, f, &ExportParams::default(), &out)?;
+            println!("{}", path.display());
+            Ok(())
+        }
+    }
+}

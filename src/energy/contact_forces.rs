@@ -1,0 +1,209 @@
+//! Contact forces in linearized friction cones (the lower level of BODex's bilevel problem).
+//!
+//! Contact `i` at `xᵢ` (object frame, m) with object outward normal `nᵢ` may push with
+//! `fᵢ = Σₖ λᵢₖ gᵢₖ`, `λᵢₖ ≥ 0`, over the 8 edges of the friction pyramid
+//! `gᵢₖ = −nᵢ + μ (cos φₖ t₁ + sin φₖ t₂)`, `φₖ = 2πk/8` (so `λᵢ = Σₖ λᵢₖ` is the normal
+//! force, N). The net wrench on the object is `w = Σᵢ [fᵢ; (xᵢ − c) × fᵢ / L]` (torque over the
+//! length scale `L`, so both blocks are in N). [`internal_forces`] solves
+//!
+//! `min_{λ ≥ 0} ‖W λ − w_target‖² + Σᵢ (λᵢ − F_n)²`
+//!
+//! by Lawson–Hanson non-negative least squares ([`nnls`]): forces that press every contact with
+//! about `F_n` and cancel each other (`w_target = 0`: an internal squeeze that friction can lean
+//! on in any direction), or balance a wanted load. The *relative residual*
+//! `‖W λ − w_target‖ / (Σᵢ λᵢ + ‖w_target‖)` is 0 when the contacts can hold each other in their
+//! cones and 1 when they cannot at all (all pressing one way).
+use crate::math::V3;
+use nalgebra::{DMatrix, DVector};
+
+/// Edges of the linearized friction cone.
+pub const CONE_EDGES: usize = 8;
+
+/// Lawson–Hanson active-set NNLS: `argmin_{x ≥ 0} ‖A x − b‖`.
+///
+/// Bounded: at most `3·n` outer iterations (one variable enters the passive set each) and
+/// `n` inner ones (one leaves at least each), n = columns; sub-problems are solved by
+/// Cholesky on the normal equations with a 1e-12 ridge.
+pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
+    let n = a.ncols();
+    let mut x = DVector::zeros(n);
+    let mut passive = vec![false; n];
+    let tol = 1e-10 * (1.0 + a.norm() * b.norm());
+    let solve = |passive: &[bool]| -> DVector<f64> {
+        let idx: Vec<usize> = (0..n).filter(|&j| passive[j]).collect();
+        let ap = a.select_columns(&idx);
+        let mut m = ap.transpose() * &ap;
+        for k in 0..idx.len() {
+            m[(k, k)] += 1e-12;
+        }
+        let rhs = ap.transpose() * b;
+        let sp = m
+            .cholesky()
+            .map(|c| c.solve(&rhs))
+            .unwrap_or_else(|| DVector::zeros(idx.len()));
+        let mut s = DVector::zeros(n);
+        for (k, &j) in idx.iter().enumerate() {
+            s[j] = sp[k];
+        }
+        s
+    };
+    for _ in 0..3 * n {
+        let w = a.transpose() * (b - a * &x);
+        let Some(j) = (0..n)
+            .filter(|&j| !passive[j] && w[j] > tol)
+            .max_by(|&p, &q| w[p].total_cmp(&w[q]).then(q.cmp(&p)))
+        else {
+            break;
+        };
+        passive[j] = true;
+        for _ in 0..n {
+            let s = solve(&passive);
+            if (0..n).all(|k| !passive[k] || s[k] > 0.0) {
+                x = s;
+                break;
+            }
+            // step from x toward s until the first passive variable reaches zero
+            let alpha = (0..n)
+                .filter(|&k| passive[k] && s[k] <= 0.0)
+                .map(|k| x[k] / (x[k] - s[k]))
+                .fold(1.0f64, f64::min);
+            x = &x + (s - &x) * alpha;
+            for k in 0..n {
+                if passive[k] && x[k] <= 1e-14 {
+                    passive[k] = false;
+                    x[k] = 0.0;
+                }
+            }
+        }
+    }
+    x
+}
+
+/// Two unit tangents orthogonal to the unit normal `n`.
+pub fn tangents(n: &V3) -> (V3, V3) {
+    let a = if n.x.abs() < 0.9 { V3::x() } else { V3::y() };
+    let t1 = n.cross(&a).normalize();
+    (t1, n.cross(&t1))
+}
+
+/// Result of the contact-force problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactForces {
+    /// Force of the hand on the object at each contact (N, object frame).
+    pub forces: Vec<V3>,
+    /// `‖W λ − w_target‖ / (Σᵢ λᵢ + ‖w_target‖)` (module docs); 1 without contacts.
+    pub residual: f64,
+}
+
+/// Internal (or load-balancing) contact forces, module docs. `contacts`: (point, outward
+/// object normal); `center`: torque origin; `length`: torque scale L (m); `load`: the target
+/// wrench `[force N; torque N·m]` the contacts should produce (zero for a pure squeeze).
+pub fn internal_forces(
+    contacts: &[(V3, V3)],
+    center: &V3,
+    length: f64,
+    mu: f64,
+    normal_force: f64,
+    load: &[f64; 6],
+) -> ContactForces {
+    let nc = contacts.len();
+    if nc == 0 {
+        return ContactForces {
+            forces: Vec::new(),
+            residual: 1.0,
+        };
+    }
+    let cols = nc * CONE_EDGES;
+    let mut a = DMatrix::zeros(6 + nc, cols);
+    let mut gens = Vec::with_capacity(cols);
+    for (i, (x, n)) in contacts.iter().enumerate() {
+        let (t1, t2) = tangents(n);
+        let r = x - center;
+        for k in 0..CONE_EDGES {
+            let phi = std::f64::consts::TAU * k as f64 / CONE_EDGES as f64;
+            let g = -n + (t1 * phi.cos() + t2 * phi.sin()) * mu;
+            let tq = r.cross(&g) / length;
+            let c = i * CONE_EDGES + k;
+            for d in 0..3 {
+                a[(d, c)] = g[d];
+                a[(3 + d, c)] = tq[d];
+            }
+            a[(6 + i, c)] = 1.0;
+            gens.push(g);
+        }
+    }
+    let mut b = DVector::zeros(6 + nc);
+    for d in 0..3 {
+        b[d] = load[d];
+        b[3 + d] = load[3 + d] / length;
+    }
+    for i in 0..nc {
+        b[6 + i] = normal_force;
+    }
+    let lam = nnls(&a, &b);
+    let forces: Vec<V3> = (0..nc)
+        .map(|i| {
+            (0..CONE_EDGES)
+                .map(|k| gens[i * CONE_EDGES + k] * lam[i * CONE_EDGES + k])
+                .sum()
+        })
+        .collect();
+    let wrench = a.rows(0, 6) * &lam - b.rows(0, 6);
+    let scale = lam.sum() + b.rows(0, 6).norm();
+    ContactForces {
+        forces,
+        residual: if scale > 0.0 {
+            (wrench.norm() / scale).min(1.0)
+        } else {
+            1.0
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn nnls_matches_brute_force_on_small_problems() {
+        use rand::{RngExt, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(3);
+        for _ in 0..30 {
+            let a = DMatrix::from_fn(5, 3, |_, _| rng.random_range(-1.0..1.0));
+            let b = DVector::from_fn(5, |_, _| rng.random_range(-1.0..1.0));
+            let x = nnls(&a, &b);
+            assert!(x.iter().all(|v| *v >= 0.0));
+            // brute force over the 8 active sets
+            let mut best = f64::INFINITY;
+            for mask in 0..8u32 {
+                let idx: Vec<usize> = (0..3).filter(|j| mask >> j & 1 == 1).collect();
+                let ap = a.select_columns(&idx);
+                let Some(c) = (ap.transpose() * &ap).cholesky() else {
+                    continue;
+                };
+                let s = c.solve(&(ap.transpose() * &b));
+                if s.iter().any(|v| *v < 0.0) {
+                    continue;
+                }
+                best = best.min((&ap * s - &b).norm());
+            }
+            best = best.min(b.norm());
+            assert!(((&a * &x - &b).norm() - best).abs() < 1e-9);
+        }
+    }
+    #[test]
+    fn opposed_pinch_balances_and_one_sided_does_not() {
+        let c = V3::zeros();
+        let pinch = [(V3::new(0.02, 0.0, 0.0), V3::x()), (V3::new(-0.02, 0.0, 0.0), -V3::x())];
+        let f = internal_forces(&pinch, &c, 0.05, 0.3, 1.0, &[0.0; 6]);
+        assert!(f.residual < 1e-6, "{}", f.residual);
+        // each presses inward with 1 N
+        assert!((f.forces[0] + V3::x()).norm() < 1e-6 && (f.forces[1] - V3::x()).norm() < 1e-6);
+        let one_side = [(V3::new(0.02, 0.0, 0.0), V3::x()), (V3::new(0.02, 0.01, 0.0), V3::x())];
+        let g = internal_forces(&one_side, &c, 0.05, 0.3, 1.0, &[0.0; 6]);
+        assert!(g.residual > 0.99, "{}", g.residual);
+        // a load along +z is carried by friction (1 N normal each, μ 0.3: up to 0.6 N)
+        let h = internal_forces(&pinch, &c, 0.05, 0.3, 1.0, &[0.0, 0.0, 0.5, 0.0, 0.0, 0.0]);
+        assert!(h.residual < 1e-6, "{}", h.residual);
+        assert!((h.forces[0] + h.forces[1] - V3::new(0.0, 0.0, 0.5)).norm() < 1e-6);
+    }
+}
