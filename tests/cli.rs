@@ -312,6 +312,18 @@ fn run_within(cmd: &mut Command, limit: std::time::Duration) -> std::process::Ou
     child.wait_with_output().unwrap()
 }
 
+/// `grasp CLOUD --part handle --num N --seed 1 --out OUT`, within `limit`.
+fn grasp_handle(cloud: &Path, num: usize, out: &Path, limit: std::time::Duration) -> std::process::Output {
+    run_within(
+        bin()
+            .arg("grasp")
+            .arg(cloud)
+            .args(["--part", "handle", "--num", &num.to_string(), "--seed", "1", "--out"])
+            .arg(out),
+        limit,
+    )
+}
+
 #[test]
 fn stray_point_cloud_completes() {
     // 210 points of a one-view mug cloud and one stray point 7 mm above its rim: normal
@@ -322,22 +334,7 @@ fn stray_point_cloud_completes() {
     let o = run_within(bin().args(["objects", "info"]).arg(&cloud), limit);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = d.join("g.json");
-    let o = run_within(
-        bin()
-            .args([
-                "grasp",
-                cloud.to_str().unwrap(),
-                "--part",
-                "handle",
-                "--num",
-                "2",
-                "--seed",
-                "1",
-                "--out",
-            ])
-            .arg(&out),
-        limit,
-    );
+    let o = grasp_handle(&cloud, 2, &out, limit);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains("panicked"), "{err}");
     // completion: grasps, or a clear error without output
@@ -397,22 +394,7 @@ fn cloud_with_uniform_outliers_still_delivers() {
     )
     .unwrap();
     let out = d.join("g.json");
-    let o = run_within(
-        bin()
-            .args([
-                "grasp",
-                cloud.to_str().unwrap(),
-                "--part",
-                "handle",
-                "--num",
-                "8",
-                "--seed",
-                "1",
-                "--out",
-            ])
-            .arg(&out),
-        std::time::Duration::from_secs(120),
-    );
+    let o = grasp_handle(&cloud, 8, &out, std::time::Duration::from_secs(120));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("isolated point"), "no outlier report: {err}");

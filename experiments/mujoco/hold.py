@@ -78,9 +78,11 @@ def build_model(hand_xml, pieces):
     root = spec.body("wrist")
     root.add_freejoint(name="hand_root")
     spec.worldbody.add_body(name="hand_mocap", mocap=True)
-    spec.add_equality(
+    weld = spec.add_equality(
         type=mujoco.mjtEq.mjEQ_WELD, name1="hand_mocap", name2="wrist", objtype=mujoco.mjtObj.mjOBJ_BODY
     )
+    # MuJoCo's default weld (solref 0.02) lets the hand trail the mocap by ~4 mm while moving
+    weld.solref = [0.004, 1.0]
     obj = spec.worldbody.add_body(name="object")
     obj.add_freejoint(name="object_root")
     for i, (v, f) in enumerate(pieces):

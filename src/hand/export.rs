@@ -18,9 +18,14 @@
 //!   two hemispheres; box solid), combined per body about its centre of mass;
 //! - MJCF only: one `<position>` actuator per DoF (`joint=` the DoF, gain
 //!   [`ExportParams::kp`] N·m/rad, torque limit ±[`ExportParams::force_limit`] N·m, control
-//!   range = the DoF's limits), joint damping [`ExportParams::damping`], and the contact
+//!   range = the DoF's limits), joint damping [`ExportParams::damping`] and armature
+//!   [`ExportParams::armature`], and the contact
 //!   settings of DexGraspBench's hold test on every hand geom (condim 4, friction 0.6 /
-//!   0.02, solimp 0.5 0.99 1e-4, solref 0.005 1).
+//!   0.02, solimp 0.5 0.99 1e-4, solref 0.005 1). Hand geoms do not collide with each other
+//!   (contype 2, conaffinity 1; other geoms keep MuJoCo's default 1 / 1 and do collide with
+//!   the hand): neighbouring proximal capsules touch at rest, which our self-penetration term
+//!   allows, and left colliding they jam the fingers (seen: the squeeze then never reached
+//!   the object).
 //!
 //! The actuator gain is the `K` of the squeeze stage (`squeeze = grasp + K⁻¹ Jᵀ f`), so a
 //! position-controlled hand that tracks the squeeze target presses with the contact forces `f`.
@@ -39,8 +44,12 @@ pub struct ExportParams {
     pub kp: f64,
     /// Actuator torque limit (N·m).
     pub force_limit: f64,
-    /// Joint damping (N·m·s/rad).
+    /// Joint damping (N·m·s/rad); about critical for `kp` and `armature`.
     pub damping: f64,
+    /// Joint armature (rotor inertia, kg·m²). The phalanges weigh grams (inertia ~1e-7 kg·m²):
+    /// without it a position servo of gain kp would oscillate at √(kp/I) ≈ 7000 rad/s, far
+    /// beyond what MuJoCo's 4 ms step of the hold test resolves; with it √(kp/armature) ≈ 32 rad/s.
+    pub armature: f64,
     /// Density of the link solids (kg/m³).
     pub density: f64,
 }
@@ -50,7 +59,8 @@ impl Default for ExportParams {
         ExportParams {
             kp: 5.0,
             force_limit: 3.0,
-            damping: 0.1,
+            damping: 0.3,
+            armature: 0.005,
             density: 1000.0,
         }
     }
@@ -135,9 +145,14 @@ pub fn to_mjcf(hand: &HandModel, p: &ExportParams) -> String {
     );
     s.push_str("  <compiler angle=\"radian\" autolimits=\"true\"/>\n");
     s.push_str("  <default>\n    <default class=\"hand\">\n");
-    let _ = writeln!(s, "      <joint damping=\"{}\"/>", f(p.damping));
+    let _ = writeln!(
+        s,
+        "      <joint damping=\"{}\" armature=\"{}\"/>",
+        f(p.damping),
+        f(p.armature)
+    );
     s.push_str(
-        "      <geom condim=\"4\" friction=\"0.6 0.02 0.0001\" solimp=\"0.5 0.99 0.0001\" solref=\"0.005 1\" rgba=\"0.45 0.6 0.85 1\"/>\n",
+        "      <geom contype=\"2\" conaffinity=\"1\" condim=\"4\" friction=\"0.6 0.02 0.0001\" solimp=\"0.5 0.99 0.0001\" solref=\"0.005 1\" rgba=\"0.45 0.6 0.85 1\"/>\n",
     );
     let _ = writeln!(
         s,
