@@ -326,7 +326,7 @@ pub fn to_urdf(hand: &HandModel, p: &ExportParams) -> String {
             );
         }
     }
-    for (j, jt) in hand.joints.iter().enumerate() {
+    for jt in &hand.joints {
         let Some(parent) = jt.parent else { continue };
         let dofs: Vec<usize> = jt.dofs.clone().collect();
         let mut from = xml_escape(&hand.joints[parent].name);
@@ -361,7 +361,6 @@ pub fn to_urdf(hand: &HandModel, p: &ExportParams) -> String {
             );
             from = to;
         }
-        let _ = j;
     }
     s.push_str("</robot>\n");
     s

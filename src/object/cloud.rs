@@ -23,8 +23,8 @@
 //! space, so penetration through the unseen side is not detected.
 //!
 //! Outliers: [`isolated_points`] finds samples with fewer than [`OUTLIER_NEIGHBOURS`]
-//! neighbours within [`OUTLIER_RADIUS_FACTOR`] × the cloud's median spacing, or far sparser
-//! than their own neighbourhood; cloud loading drops them before normals are estimated and
+//! neighbours within [`OUTLIER_RADIUS_FACTOR`] × the cloud's median spacing, far sparser
+//! than their own neighbourhood, or off the plane of their neighbours; cloud loading drops them before normals are estimated and
 //! reports the count.
 //!
 //! Bounds (every loop here terminates for any finite input, NaN included):

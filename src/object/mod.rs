@@ -396,7 +396,7 @@ impl Object {
                 retain_mask(l, &keep);
             }
             warnings.push(format!(
-                "removed {} isolated point(s) (fewer than {} neighbours within {:.1} mm, or far sparser than their surroundings)",
+                "removed {} isolated point(s) (fewer than {} neighbours within {:.1} mm, far sparser than their surroundings, or off the local surface)",
                 isolated.len(),
                 cloud::OUTLIER_NEIGHBOURS,
                 radius * 1e3
