@@ -32,6 +32,15 @@ fn benches(c: &mut Criterion) {
     c.bench_function("energy_and_gradient_2000_points", |b| {
         b.iter(|| black_box(m.evaluate(black_box(&q), &r, &contacts, Some((&mut g, &mut acc)))))
     });
+    // the friction-cone term alone (six NNLS solves), whatever its default weight
+    let mut mc = m.clone();
+    mc.config.weights = dexgrasp::config::Weights {
+        cone: 1.0,
+        ..dexgrasp::config::Weights::default()
+    };
+    c.bench_function("energy_and_gradient_with_cone_term", |b| {
+        b.iter(|| black_box(mc.evaluate(black_box(&q), &r, &contacts, Some((&mut g, &mut acc)))))
+    });
     c.bench_function("energy_only_2000_points", |b| {
         b.iter(|| black_box(m.evaluate(black_box(&q), &r, &contacts, None)))
     });

@@ -13,6 +13,8 @@ pub struct Weights {
     /// development grasps, 10 raised the hold-test success from 44 % to 55 % but halved the
     /// candidate yield on the demo mug; 3 gave 45 %.)
     pub fc: f64,
+    /// Friction-cone load residual (N⁻², [`crate::energy::cone`]); 0 skips the term.
+    pub cone: f64,
     /// Grasp-matrix rank term (keeps `G Gᵀ` well conditioned).
     pub rank: f64,
     /// Contact distance to the target part (per metre), DexGraspNet weight 100.
@@ -31,10 +33,29 @@ pub struct Weights {
     pub table: f64,
 }
 
+impl Weights {
+    /// Weights in the order of [`crate::energy::Terms::NAMES`].
+    pub fn values(&self) -> [f64; 10] {
+        [
+            self.fc,
+            self.cone,
+            self.rank,
+            self.dis,
+            self.pen,
+            self.hpen,
+            self.spen,
+            self.joints,
+            self.part,
+            self.table,
+        ]
+    }
+}
+
 impl Default for Weights {
     fn default() -> Self {
         Weights {
             fc: 1.0,
+            cone: 0.0,
             rank: 1.0,
             dis: 100.0,
             pen: 100.0,
@@ -60,6 +81,13 @@ pub struct EnergyParams {
     /// Optional table plane `n·x = h` in the object frame: `[nx, ny, nz, h]`; the hand must
     /// stay on the side `n·x > h`.
     pub table: Option<[f64; 4]>,
+    /// Friction coefficient of the cone term (below the hold test's 0.6, as BODex's 0.1 is).
+    pub cone_mu: f64,
+    /// Price ρ of the normal forces in the cone term (per N², dimensionless ratio to the load²).
+    pub cone_rho: f64,
+    /// Load the cone term's contacts must resist along each axis (N): the hold test's
+    /// 0.1 kg × 10 m/s².
+    pub cone_load: f64,
     /// Distance-grid spacing bounds (m); the spacing is chosen per object within them.
     pub grid_min_spacing: f64,
     pub grid_max_spacing: f64,
@@ -76,6 +104,9 @@ impl Default for EnergyParams {
             rank_eps: 2e-4,
             part_margin: 0.008,
             table: None,
+            cone_mu: 0.3,
+            cone_rho: 0.01,
+            cone_load: 1.0,
             grid_min_spacing: 0.0015,
             grid_max_spacing: 0.004,
             grid_nodes: 400_000,
@@ -184,6 +215,10 @@ pub struct ValidityParams {
     pub contact_mm: f64,
     /// Smallest share of contacts on the target part (partial requests only).
     pub min_target_share: f64,
+    /// Largest relative residual of the hold test's loads over the grasp's contacts
+    /// ([`crate::optim::stages::load_residual`]); 1 accepts every grasp. Tuned on the YCB
+    /// development objects in MuJoCo (experiments/README.md).
+    pub max_load_residual: f64,
     /// Candidates tried at most, as a multiple of the requested number.
     pub max_candidates_factor: usize,
 }
@@ -195,6 +230,7 @@ impl Default for ValidityParams {
             min_fingers: 3,
             contact_mm: 5.0,
             min_target_share: 0.6,
+            max_load_residual: 1.0,
             max_candidates_factor: 4,
         }
     }
@@ -208,15 +244,29 @@ pub struct StageParams {
     pub mu: f64,
     /// Normal force per contact (N); the hold test pulls a 0.1 kg object with 1 N.
     pub normal_force: f64,
+    /// The load of the stages' load check (N): the hold test's 0.1 kg × 10 m/s².
+    pub load: f64,
     /// Actuator gain K (N·m/rad); must equal the exported hand's `kp`
     /// ([`crate::hand::export::ExportParams`], tested).
     pub kp: f64,
     /// Wrist back-off distances to try for the pregrasp (m), largest first.
     pub backoff_m: Vec<f64>,
+    /// Pregrasp openings to try first: the digit contacts retreat along their normals by
+    /// each of these (m, damped least squares on the joints), before the
+    /// [`Self::open_fraction`] openings.
+    pub retreat_m: Vec<f64>,
     /// Opening fractions toward the open pose to try, largest first.
     pub open_fraction: Vec<f64>,
-    /// Clearance the pregrasp keeps from the object (m).
+    /// Clearance the pregrasp keeps from the object (m); along the approach the hand keeps
+    /// this times the remaining fraction of the way ([`crate::optim::stages::approach_margin`]).
     pub clearance_m: f64,
+    /// Poses checked along the approach.
+    pub path_samples: usize,
+    /// Joint steps that bring the digit contacts of an optimized grasp onto the surface
+    /// ([`crate::optim::stages::touch`]); 0 returns the optimizer's pose as it is.
+    pub touch_iterations: usize,
+    /// Signed distance (m) those contacts are brought to.
+    pub touch_target_m: f64,
 }
 
 impl Default for StageParams {
@@ -224,10 +274,15 @@ impl Default for StageParams {
         StageParams {
             mu: 0.3,
             normal_force: 1.0,
+            load: 1.0,
             kp: 5.0,
             backoff_m: vec![0.045, 0.03, 0.02, 0.01, 0.0],
+            retreat_m: vec![0.02, 0.01],
             open_fraction: vec![1.0, 0.6, 0.3, 0.0],
             clearance_m: 0.005,
+            path_samples: 10,
+            touch_iterations: 4,
+            touch_target_m: 0.0,
         }
     }
 }
@@ -256,17 +311,7 @@ impl Config {
     /// Check ranges.
     pub fn validate(&self) -> Result<()> {
         let w = &self.weights;
-        for (n, v) in [
-            ("fc", w.fc),
-            ("rank", w.rank),
-            ("dis", w.dis),
-            ("pen", w.pen),
-            ("hpen", w.hpen),
-            ("spen", w.spen),
-            ("joints", w.joints),
-            ("part", w.part),
-            ("table", w.table),
-        ] {
+        for (n, v) in crate::energy::Terms::NAMES.iter().zip(w.values()) {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(Error::Config(format!("weights.{n} must be finite and ≥ 0")));
             }
@@ -292,6 +337,15 @@ impl Config {
         if !(st.kp.is_finite() && st.kp > 0.0) || st.backoff_m.is_empty() || st.open_fraction.is_empty() {
             return Err(Error::Config(
                 "stages.kp must be > 0; stages.backoff_m and stages.open_fraction need a value each".into(),
+            ));
+        }
+        if st.path_samples == 0
+            || st.path_samples > 100
+            || st.touch_iterations > 20
+            || !(st.touch_target_m.is_finite() && st.touch_target_m.abs() <= 0.005)
+        {
+            return Err(Error::Config(
+                "stages.path_samples must be 1 to 100, stages.touch_iterations ≤ 20 and |stages.touch_target_m| ≤ 0.005".into(),
             ));
         }
         if self.validity.max_candidates_factor == 0 {

@@ -43,6 +43,9 @@ pub struct QuickMetrics {
     pub touches_avoided: bool,
     /// All joints within limits (always true for returned grasps).
     pub joints_in_limits: bool,
+    /// Largest relative residual of the hold test's six loads over these contacts
+    /// ([`crate::optim::stages::load_residual`]); 1 until computed.
+    pub load_residual: f64,
     /// Passes the validity thresholds.
     pub valid: bool,
 }
@@ -67,6 +70,40 @@ impl MetricContext {
     }
 }
 
+/// Each link's surface sample nearest the object, when within `within` (m) of it: (link index,
+/// the sample in the object frame, its exact closest object point). Samples farther than 1 cm
+/// by the grid `sdf` are skipped (so links farther than that are never reported).
+pub fn link_contacts(
+    hand: &HandModel,
+    fk: &Fk,
+    obj: &Object,
+    sdf: &Grid,
+    ctx: &MetricContext,
+    within: f64,
+) -> Vec<(usize, V3, crate::object::Closest)> {
+    let mut out = Vec::new();
+    for (li, pts) in ctx.link_points.iter().enumerate() {
+        let link = &hand.links[li];
+        let mut best: Option<(V3, crate::object::Closest)> = None;
+        for p in pts {
+            let x = fk.point(link.joint, p);
+            if sdf.eval(&x).0 > 0.01 {
+                continue;
+            }
+            let c = obj.closest(&x);
+            if best.as_ref().is_none_or(|b| c.distance < b.1.distance) {
+                best = Some((x, c));
+            }
+        }
+        if let Some((x, c)) = best
+            && c.distance <= within
+        {
+            out.push((li, x, c));
+        }
+    }
+    out
+}
+
 /// Compute the metrics of a posed hand. `sdf` (the optimizer's grid) only pre-filters which
 /// hand points get an exact query (those within 1 cm by the grid).
 #[allow(clippy::too_many_arguments)]
@@ -85,23 +122,10 @@ pub fn quick_metrics(
     let tmask = req.target_mask(obj);
     let amask = req.avoid_mask(obj);
     let cd = v.contact_mm * 1e-3;
-    for (li, pts) in ctx.link_points.iter().enumerate() {
-        let link = &hand.links[li];
-        let mut best: Option<(f64, V3, crate::object::Closest)> = None;
-        for p in pts {
-            let x = fk.point(link.joint, p);
-            if sdf.eval(&x).0 > 0.01 {
-                continue;
-            }
-            let c = obj.closest(&x);
-            hand_in = hand_in.max(-c.distance);
-            if best.as_ref().is_none_or(|b| c.distance < b.0) {
-                best = Some((c.distance, x, c));
-            }
-        }
-        if let Some((d, x, c)) = best
-            && d <= cd
-        {
+    for (li, x, c) in link_contacts(hand, fk, obj, sdf, ctx, f64::INFINITY) {
+        hand_in = hand_in.max(-c.distance);
+        if c.distance <= cd {
+            let link = &hand.links[li];
             contacts.push(Contact {
                 point: [x.x, x.y, x.z],
                 normal: [c.normal.x, c.normal.y, c.normal.z],
@@ -109,7 +133,7 @@ pub fn quick_metrics(
                 joint: hand.joints[link.joint].name.clone(),
                 finger: link.finger,
                 part: obj.parts[c.part].clone(),
-                distance_mm: d * 1e3,
+                distance_mm: c.distance * 1e3,
             });
         }
     }
@@ -166,6 +190,7 @@ pub fn quick_metrics(
             target_share,
             touches_avoided,
             joints_in_limits,
+            load_residual: 1.0,
             valid,
         },
         contacts,

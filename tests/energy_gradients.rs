@@ -12,6 +12,7 @@ use std::sync::OnceLock;
 fn zero_weights() -> Weights {
     Weights {
         fc: 0.0,
+        cone: 0.0,
         rank: 0.0,
         dis: 0.0,
         pen: 0.0,
@@ -110,6 +111,10 @@ fn check_term(set: fn(&mut Weights), pick: fn(&Terms) -> f64, seed: u64) -> usiz
 #[test]
 fn gradient_force_closure() {
     assert!(check_term(|w| w.fc = 1.0, |t| t.fc, 1) > 5);
+}
+#[test]
+fn gradient_friction_cone() {
+    assert!(check_term(|w| w.cone = 1.0, |t| t.cone, 12) > 5);
 }
 #[test]
 fn gradient_rank() {

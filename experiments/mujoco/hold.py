@@ -37,7 +37,7 @@ ACC = 10.0
 DIRS = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
 
 
-def convex_pieces(mesh_path, cache):
+def convex_pieces(mesh_path, cache, threshold=0.05):
     """CoACD convex pieces of a mesh (list of (vertices, faces)), cached as .npz."""
     import coacd
     import trimesh
@@ -45,14 +45,14 @@ def convex_pieces(mesh_path, cache):
     data = open(mesh_path, "rb").read()
     key = hashlib.sha256(data).hexdigest()[:16]
     os.makedirs(cache, exist_ok=True)
-    f = os.path.join(cache, f"{os.path.basename(mesh_path)}.{key}.npz")
+    f = os.path.join(cache, f"{os.path.basename(mesh_path)}.{key}.t{threshold}.npz")
     if os.path.exists(f):
         z = np.load(f)
         n = int(z["n"])
         return [(z[f"v{i}"], z[f"f{i}"]) for i in range(n)]
     m = trimesh.load(mesh_path, force="mesh")
     coacd.set_log_level("error")
-    parts = coacd.run_coacd(coacd.Mesh(m.vertices, m.faces), threshold=0.05, max_convex_hull=32, seed=1)
+    parts = coacd.run_coacd(coacd.Mesh(m.vertices, m.faces), threshold=threshold, max_convex_hull=64, seed=1)
     out = [(np.asarray(v, float), np.asarray(fc, int)) for v, fc in parts]
     np.savez(f, n=len(out), **{f"v{i}": v for i, (v, _) in enumerate(out)}, **{f"f{i}": fc for i, (_, fc) in enumerate(out)})
     return out
@@ -81,6 +81,10 @@ def build_model(hand_xml, pieces):
     weld = spec.add_equality(
         type=mujoco.mjtEq.mjEQ_WELD, name1="hand_mocap", name2="wrist", objtype=mujoco.mjtObj.mjOBJ_BODY
     )
+    # MjSpec's default weld data is not the XML default (its anchor is (0, 1, 0) m, 1 m from the
+    # wrist, and a 1 N push then swings the hand by ~4 cm): set the XML one, anchor and relative
+    # pose zero, relative quaternion identity, torque scale 1.
+    weld.data = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1]
     # MuJoCo's default weld (solref 0.02) lets the hand trail the mocap by ~4 mm while moving
     weld.solref = [0.004, 1.0]
     obj = spec.worldbody.add_body(name="object")
@@ -197,6 +201,12 @@ def main():
     ap.add_argument("grasps", nargs="+")
     ap.add_argument("--object", help="mesh file or part folder (default: the file's object.source)")
     ap.add_argument("--out")
+    ap.add_argument(
+        "--coacd-threshold",
+        type=float,
+        default=0.02,
+        help="CoACD concavity threshold (0.05 leaves hulls up to ~6 mm outside YCB surfaces; 0.02 about 2 mm)",
+    )
     ap.add_argument("--cache", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), ".cache"))
     a = ap.parse_args()
     results = []
@@ -209,7 +219,7 @@ def main():
             sys.exit(f"{gpath}: object source {src!r} not found; pass --object")
         pieces = []
         for f in mesh_files(src):
-            pieces += convex_pieces(f, a.cache)
+            pieces += convex_pieces(f, a.cache, a.coacd_threshold)
         model = build_model(a.hand, pieces)
         tester = Tester(model, gf["hand"]["dof_names"])
         for g in gf["grasps"]:

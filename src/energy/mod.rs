@@ -1,11 +1,12 @@
 //! Grasp energy: one file per term, each returning its value and adding its exact
 //! gradient to a [`GradAcc`].
 //!
-//! `E = w_fc E_fc + w_rank E_rank + w_dis E_dis + w_pen E_pen + w_hpen E_hpen +
-//! w_spen E_spen + w_joints E_joints + w_part E_part + w_table E_table`
+//! `E = w_fc E_fc + w_cone E_cone + w_rank E_rank + w_dis E_dis + w_pen E_pen +
+//! w_hpen E_hpen + w_spen E_spen + w_joints E_joints + w_part E_part + w_table E_table`
 //! (weights in [`crate::config::Weights`]). The terms use sampled distance grids
 //! ([`crate::object::grid`]) of the object; gradients are exact for those grids and are
 //! checked against central finite differences in tests.
+pub mod cone;
 pub mod contact;
 pub mod contact_forces;
 pub mod force_closure;
@@ -30,6 +31,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
 pub struct Terms {
     pub fc: f64,
+    pub cone: f64,
     pub rank: f64,
     pub dis: f64,
     pub pen: f64,
@@ -41,17 +43,31 @@ pub struct Terms {
 }
 
 impl Terms {
+    /// The terms' names, in the order of [`Terms::values`] and
+    /// [`crate::config::Weights::values`] (the one table of term names).
+    pub const NAMES: [&'static str; 10] = [
+        "fc", "cone", "rank", "dis", "pen", "hpen", "spen", "joints", "part", "table",
+    ];
+
+    /// Values in the order of [`Terms::NAMES`].
+    pub fn values(&self) -> [f64; 10] {
+        [
+            self.fc,
+            self.cone,
+            self.rank,
+            self.dis,
+            self.pen,
+            self.hpen,
+            self.spen,
+            self.joints,
+            self.part,
+            self.table,
+        ]
+    }
+
     /// Weighted total.
     pub fn total(&self, w: &crate::config::Weights) -> f64 {
-        w.fc * self.fc
-            + w.rank * self.rank
-            + w.dis * self.dis
-            + w.pen * self.pen
-            + w.hpen * self.hpen
-            + w.spen * self.spen
-            + w.joints * self.joints
-            + w.part * self.part
-            + w.table * self.table
+        self.values().iter().zip(w.values()).map(|(t, w)| w * t).sum()
     }
 }
 
@@ -139,6 +155,8 @@ pub struct EnergyModel {
     pub buckets: Buckets,
     /// Torque origin for force closure (object surface centroid).
     pub center: V3,
+    /// Torque scale `L` of the friction-cone term (m): half the object's bounding-box diagonal.
+    pub torque_length: f64,
 }
 
 /// Grid spacing for an object: `clamp(∛(V_box / nodes), min, max)`.
@@ -203,6 +221,7 @@ impl EnergyModel {
             points,
             buckets,
             center: obj.center,
+            torque_length: 0.5 * (obj.bbox.1 - obj.bbox.0).norm().max(1e-3),
         })
     }
 
@@ -246,6 +265,11 @@ impl EnergyModel {
         match grad {
             None => Terms {
                 fc: force_closure::eval(self, fk, contacts, None),
+                cone: if w.cone > 0.0 {
+                    cone::eval(self, fk, contacts, None)
+                } else {
+                    0.0
+                },
                 rank: rank::eval(self, fk, contacts, None),
                 dis: contact::eval(self, fk, contacts, None),
                 pen: penetration::eval(self, fk, None),
@@ -259,6 +283,11 @@ impl EnergyModel {
                 acc.clear();
                 let t = Terms {
                     fc: force_closure::eval(self, fk, contacts, Some((acc, w.fc))),
+                    cone: if w.cone > 0.0 {
+                        cone::eval(self, fk, contacts, Some((acc, w.cone)))
+                    } else {
+                        0.0
+                    },
                     rank: rank::eval(self, fk, contacts, Some((acc, w.rank))),
                     dis: contact::eval(self, fk, contacts, Some((acc, w.dis))),
                     pen: penetration::eval(self, fk, Some((acc, w.pen))),

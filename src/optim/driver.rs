@@ -57,6 +57,8 @@ pub struct Rejections {
     pub too_few_fingers: usize,
     pub off_target: usize,
     pub touches_avoided: usize,
+    /// Contacts that cannot hold the hold test's loads (`validity.max_load_residual`).
+    pub weak_hold: usize,
 }
 
 /// RNG seed of candidate `i` (SplitMix64 of `seed` and `i`).
@@ -88,10 +90,29 @@ pub fn run_candidate(
     let sel0 = slots.initial(&mut rng, m.config.init.finger_contacts);
     let mut trace = with_trace.then(Vec::new);
     let a = anneal(m, slots, &pose0, sel0, &m.config.anneal, &mut rng, trace.as_mut());
-    let (q, energy, terms) = polish(m, &a.q, &a.r_ref, &a.contacts, a.energy);
+    let (mut q, mut energy, mut terms) = polish(m, &a.q, &a.r_ref, &a.contacts, a.energy);
+    let st = &m.config.stages;
+    if st.touch_iterations > 0 {
+        let pose = HandPose::from_params(&q, &a.r_ref);
+        let touched = super::stages::touch(
+            &m.hand,
+            obj,
+            &m.sdf,
+            mctx,
+            &pose,
+            &a.contacts,
+            st.touch_target_m,
+            st.touch_iterations,
+        );
+        q[6..].copy_from_slice(&touched.joints);
+        terms = m.evaluate(&q, &a.r_ref, &a.contacts, None);
+        energy = terms.total(&m.config.weights);
+    }
     let pose = HandPose::from_params(&q, &a.r_ref);
     let fk = m.hand.fk(&pose);
-    let (metrics, contacts) = quick_metrics(&m.hand, &fk, &pose.joints, obj, &m.sdf, req, mctx, &m.config.validity);
+    let (mut metrics, contacts) = quick_metrics(&m.hand, &fk, &pose.joints, obj, &m.sdf, req, mctx, &m.config.validity);
+    metrics.load_residual = super::stages::load_residual(&contacts, &m.center, m.torque_length, st);
+    metrics.valid &= metrics.load_residual <= m.config.validity.max_load_residual;
     GraspResult {
         candidate: i,
         pose,
@@ -162,12 +183,12 @@ pub fn synthesize(
         rejections.too_few_fingers += (q.fingers_in_contact < v.min_fingers) as usize;
         rejections.off_target += (partial && q.target_share < v.min_target_share) as usize;
         rejections.touches_avoided += q.touches_avoided as usize;
+        rejections.weak_hold += (q.load_residual > v.max_load_residual) as usize;
     }
     let mut valid: Vec<GraspResult> = all.iter().filter(|g| g.metrics.valid).cloned().collect();
     valid.sort_by(|a, b| a.energy.total_cmp(&b.energy).then(a.candidate.cmp(&b.candidate)));
     valid.truncate(num);
-    // the torque scale of the force problem: half the object's bounding-box diagonal
-    let length = 0.5 * (obj.bbox.1 - obj.bbox.0).norm();
+    let length = m.torque_length;
     valid.par_iter_mut().for_each(|g| {
         g.stages = Some(super::stages::build(
             &m.hand,

@@ -36,6 +36,10 @@ pub struct Stages {
     pub forces: Vec<V3>,
     /// Relative wrench residual of the force problem (0: the contacts hold each other).
     pub force_residual: f64,
+    /// Largest relative residual over the hold test's six loads (±x, ±y, ±z, `p.load` N at
+    /// the torque origin) of the same contacts, each balanced by forces in their cones (0: every
+    /// load is held).
+    pub load_residual: f64,
 }
 
 /// Smallest signed distance (m) from the hand's spheres to the object's surface.
@@ -45,6 +49,154 @@ pub fn hand_clearance(hand: &HandModel, pose: &HandPose, obj: &Object) -> f64 {
         .iter()
         .map(|s| obj.closest(&fk.point(s.joint, &s.center)).distance - s.radius)
         .fold(f64::INFINITY, f64::min)
+}
+
+/// Margin of the approach from `pre` to `grasp` (wrist translation and joints interpolated
+/// linearly, as the hold test moves them): `min_k [c(s_k) − c_req (1 − s_k)]` over
+/// `s_k = k / n`, `k = 0 … n − 1`, with `c(s)` the hand's clearance ([`hand_clearance`]) at
+/// the interpolated pose (m). Non-negative when the hand keeps `c_req` at the pregrasp and
+/// closes in on the object no faster than linearly, touching it only on arrival.
+pub fn approach_margin(hand: &HandModel, obj: &Object, pre: &HandPose, grasp: &HandPose, c_req: f64, n: usize) -> f64 {
+    let n = n.max(1);
+    (0..n)
+        .map(|k| {
+            let s = k as f64 / n as f64;
+            let pose = HandPose {
+                translation: pre.translation * (1.0 - s) + grasp.translation * s,
+                rotation: grasp.rotation,
+                joints: pre
+                    .joints
+                    .iter()
+                    .zip(&grasp.joints)
+                    .map(|(a, b)| a * (1.0 - s) + b * s)
+                    .collect(),
+            };
+            hand_clearance(hand, &pose, obj) - c_req * (1.0 - s)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Damped least-squares joint motion on top of a base step: `Δθ = s + Aᵀ (A Aᵀ + λ² I)⁻¹ (b − A s)`
+/// (λ = 0.01 m) over the DoFs not at a limit, rows `A` = `nᵢᵀ Jᵢ` (1 × ndof each), `b` the
+/// wanted change of each row's distance (m), `s` the base step (rad). A DoF the motion would
+/// push past its limit is fixed at the limit and the rest solved again (at most ndof + 1
+/// passes, one DoF fixed each). Returns the clamped joints.
+pub fn limited_dls(
+    hand: &HandModel,
+    joints: &[f64],
+    rows: &[nalgebra::RowDVector<f64>],
+    rhs: &[f64],
+    base: &nalgebra::DVector<f64>,
+) -> Vec<f64> {
+    let nd = hand.ndof();
+    let a_full = nalgebra::DMatrix::from_fn(rows.len(), nd, |r, k| rows[r][k]);
+    let b_full = nalgebra::DVector::from_column_slice(rhs);
+    let mut free = vec![true; nd];
+    let mut out = joints.to_vec();
+    for _ in 0..=nd {
+        let mut step = nalgebra::DVector::<f64>::zeros(nd);
+        for k in (0..nd).filter(|&k| free[k]) {
+            step[k] = base[k];
+        }
+        if !rows.is_empty() {
+            let mut a = a_full.clone();
+            for k in (0..nd).filter(|&k| !free[k]) {
+                a.column_mut(k).fill(0.0);
+            }
+            let b = &b_full - &a * &step;
+            let m = &a * a.transpose() + nalgebra::DMatrix::identity(rows.len(), rows.len()) * 1e-4;
+            if let Some(ch) = m.cholesky() {
+                step += a.transpose() * ch.solve(&b);
+            }
+        }
+        let mut fixed_any = false;
+        for (k, d) in hand.dofs.iter().enumerate() {
+            let t = joints[k] + step[k];
+            if free[k] && (t < d.lo || t > d.hi) {
+                free[k] = false;
+                fixed_any = true;
+            }
+            out[k] = t.clamp(d.lo, d.hi);
+        }
+        if !fixed_any {
+            break;
+        }
+    }
+    out
+}
+
+/// Bring the grasp's selected contacts onto the surface: up to `iters` damped least-squares
+/// joint steps ([`limited_dls`]) that set the exact signed distance `dᵢ` of every selected
+/// contact point ([`crate::hand::ContactCandidate`], the points the force terms act at) to
+/// `target_m` (`nᵢᵀ Jᵢ Δθ = target − dᵢ`, `nᵢ` the object's outward normal at the closest
+/// object point), and push every other link that penetrates back to the surface (same row
+/// with target 0, at the link's deepest sample, [`crate::metrics::link_contacts`]),
+/// recomputing after each step. The wrist does not move, so the palm's contacts stay as
+/// they are. Stops early once every row is within 0.05 mm. The optimizer's contact term
+/// leaves gaps of millimetres: a free object in a hold test is knocked away by the first
+/// digit to arrive before the others touch, so the returned grasp touches at once.
+#[allow(clippy::too_many_arguments)]
+pub fn touch(
+    hand: &HandModel,
+    obj: &Object,
+    sdf: &crate::object::grid::Grid,
+    ctx: &crate::metrics::MetricContext,
+    pose: &HandPose,
+    selected: &[usize],
+    target_m: f64,
+    iters: usize,
+) -> HandPose {
+    let mut p = pose.clone();
+    let nd = hand.ndof();
+    for _ in 0..iters {
+        let fk = hand.fk(&p);
+        let mut rows = Vec::new();
+        let mut rhs = Vec::new();
+        let mut links = Vec::new();
+        for &s in selected {
+            let cc = &hand.contacts[s];
+            if cc.finger == crate::hand::Finger::Palm {
+                continue;
+            }
+            let x = fk.point(cc.joint, &cc.point);
+            let c = obj.closest(&x);
+            let jac = hand.point_jacobian(&fk, cc.joint, &x);
+            rows.push(c.normal.transpose() * jac.columns(6, nd));
+            rhs.push(target_m - c.distance);
+            links.push(cc.link);
+        }
+        for (li, x, c) in crate::metrics::link_contacts(hand, &fk, obj, sdf, ctx, 0.0) {
+            let link = &hand.links[li];
+            if link.finger == crate::hand::Finger::Palm || links.contains(&li) {
+                continue;
+            }
+            let jac = hand.point_jacobian(&fk, link.joint, &x);
+            rows.push(c.normal.transpose() * jac.columns(6, nd));
+            rhs.push(-c.distance);
+        }
+        if rhs.iter().all(|r| r.abs() < 5e-5) {
+            break;
+        }
+        p.joints = limited_dls(hand, &p.joints, &rows, &rhs, &nalgebra::DVector::zeros(nd));
+    }
+    p
+}
+
+/// Can the contacts hold the hold test's loads? The largest, over the six loads (`p.load` N
+/// along ±x, ±y, ±z at the torque origin `center`), relative residual of
+/// [`internal_forces`] balancing it with forces in the contacts' friction cones (μ =
+/// `p.mu`, about `p.normal_force` per contact): 0 when every load is held, 1 when one is not
+/// at all. Contacts: every link within the contact distance, palm included.
+pub fn load_residual(contacts: &[Contact], center: &V3, length: f64, p: &StageParams) -> f64 {
+    let v = |a: [f64; 3]| V3::new(a[0], a[1], a[2]);
+    let cps: Vec<(V3, V3)> = contacts.iter().map(|c| (v(c.point), v(c.normal))).collect();
+    crate::energy::cone::LOAD_DIRECTIONS
+        .iter()
+        .map(|d| {
+            let load = [-d[0] * p.load, -d[1] * p.load, -d[2] * p.load, 0.0, 0.0, 0.0];
+            internal_forces(&cps, center, length, p.mu, p.normal_force, &load).residual
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Build the stages of a grasp (module docs). `center` is the torque origin, `length` the
@@ -61,6 +213,7 @@ pub fn build(
     let v = |a: [f64; 3]| V3::new(a[0], a[1], a[2]);
     let cps: Vec<(V3, V3)> = contacts.iter().map(|c| (v(c.point), v(c.normal))).collect();
     let ContactForces { forces, residual } = internal_forces(&cps, center, length, p.mu, p.normal_force, &[0.0; 6]);
+    let load_residual = load_residual(contacts, center, length, p);
     let fk = hand.fk(grasp);
     let nd = hand.ndof();
     let mut tau = nalgebra::DVector::<f64>::zeros(nd);
@@ -75,78 +228,66 @@ pub fn build(
         rows.push(v(c.normal).transpose() * jt);
         rhs.push(-gap);
     }
-    // damped least squares over the DoFs not at a limit: Δθ = Aᵀ (A Aᵀ + λ² I)⁻¹ b; a DoF that
-    // the step would push past its limit is fixed there and the rest solved again (at most
-    // ndof + 1 passes, one DoF fixed each)
-    let a_full = nalgebra::DMatrix::from_fn(rows.len(), nd, |r, k| rows[r][k]);
-    let b_full = nalgebra::DVector::from_vec(rhs);
-    let mut free = vec![true; nd];
-    let mut sq = grasp.joints.clone();
-    for _ in 0..=nd {
-        let mut step = nalgebra::DVector::<f64>::zeros(nd);
-        for k in (0..nd).filter(|&k| free[k]) {
-            step[k] = tau[k] / p.kp;
-        }
-        if !rows.is_empty() {
-            let mut a = a_full.clone();
-            for k in (0..nd).filter(|&k| !free[k]) {
-                a.column_mut(k).fill(0.0);
-            }
-            // the closing motion comes on top of what the forces already move
-            let b = &b_full - &a * &step;
-            let m = &a * a.transpose() + nalgebra::DMatrix::identity(rows.len(), rows.len()) * 1e-4;
-            if let Some(ch) = m.cholesky() {
-                step += a.transpose() * ch.solve(&b);
-            }
-        }
-        let mut fixed_any = false;
-        for (k, d) in hand.dofs.iter().enumerate() {
-            let t = grasp.joints[k] + step[k];
-            if free[k] && (t < d.lo || t > d.hi) {
-                free[k] = false;
-                fixed_any = true;
-            }
-            sq[k] = t.clamp(d.lo, d.hi);
-        }
-        if !fixed_any {
-            break;
-        }
-    }
+    let sq = limited_dls(hand, &grasp.joints, &rows, &rhs, &tau.map(|t| t / p.kp));
     let squeeze = HandPose {
         translation: grasp.translation,
         rotation: grasp.rotation,
         joints: sq,
     };
-    // pregrasp: back off along the palm normal and open
+    // pregrasp: open (contacts retreat along their normals, or toward the open pose) and back
+    // off along the palm normal, keeping the whole approach clear
     let (_, palmar) = hand.palm_frame();
     let away = -(grasp.rotation * palmar);
     let open = hand.open_pose();
+    let mut openings: Vec<Vec<f64>> = Vec::new();
+    for &r in &p.retreat_m {
+        let fk = hand.fk(grasp);
+        let mut rows = Vec::new();
+        let mut rhs = Vec::new();
+        for c in contacts.iter().filter(|c| c.finger != crate::hand::Finger::Palm) {
+            let j = hand.links[c.link].joint;
+            let jac = hand.point_jacobian(&fk, j, &v(c.point));
+            rows.push(v(c.normal).transpose() * jac.columns(6, nd));
+            rhs.push(r);
+        }
+        openings.push(limited_dls(
+            hand,
+            &grasp.joints,
+            &rows,
+            &rhs,
+            &nalgebra::DVector::zeros(nd),
+        ));
+    }
+    for &a in &p.open_fraction {
+        openings.push(grasp.joints.iter().zip(&open).map(|(g, o)| g + a * (o - g)).collect());
+    }
     let mut best: Option<(f64, HandPose)> = None;
     'search: for &b in &p.backoff_m {
-        for &a in &p.open_fraction {
+        for joints in &openings {
             let pose = HandPose {
                 translation: grasp.translation + away * b,
                 rotation: grasp.rotation,
-                joints: grasp.joints.iter().zip(&open).map(|(g, o)| g + a * (o - g)).collect(),
+                joints: joints.clone(),
             };
-            let c = hand_clearance(hand, &pose, obj);
-            let better = best.as_ref().is_none_or(|(bc, _)| c > *bc);
-            if c >= p.clearance_m {
+            let c = approach_margin(hand, obj, &pose, grasp, p.clearance_m, p.path_samples);
+            if c >= 0.0 {
                 best = Some((c, pose));
                 break 'search;
             }
-            if better {
+            if best.as_ref().is_none_or(|(bc, _)| c > *bc) {
                 best = Some((c, pose));
             }
         }
     }
-    let (pregrasp_clearance, pregrasp) = best.unwrap_or_else(|| (hand_clearance(hand, grasp, obj), grasp.clone()));
+    let pregrasp = best.map(|b| b.1).unwrap_or_else(|| grasp.clone());
+    let pregrasp_clearance = hand_clearance(hand, &pregrasp, obj);
     Stages {
         pregrasp,
         squeeze,
         pregrasp_clearance,
         forces,
         force_residual: residual,
+        load_residual,
     }
 }
 

@@ -7,7 +7,7 @@
 //! - on the `grasp` timeline (sequence = rank in `grasps.json`): `grasp/hand` (posed hand
 //!   mesh, every link closed), `grasp/contacts` (contact points, coloured by part),
 //!   `grasp/normals` (object normals at the contacts, 1 cm arrows), `grasp/metrics` (text:
-//!   metrics and energy terms) and `grasp/energy` (nine scalar series, [`TERM_NAMES`]).
+//!   metrics and energy terms) and `grasp/energy` (one scalar series per term, [`TERM_NAMES`]).
 //! - with `--trace N`, on the `iter` timeline: `trace/<candidate>/energy` (nine series) and
 //!   `trace/<candidate>/total` (scalars every step) and `trace/<candidate>/hand` (the hand
 //!   mesh every 10 steps).
@@ -35,7 +35,7 @@ pub const PART_COLORS: [[u8; 3]; 6] = [
     [160, 160, 160],
 ];
 /// Series order of the energy scalars (`…/energy`).
-pub const TERM_NAMES: [&str; 9] = ["fc", "rank", "dis", "pen", "hpen", "spen", "joints", "part", "table"];
+pub const TERM_NAMES: [&str; 10] = Terms::NAMES;
 /// Colour of the hand.
 pub const HAND_COLOR: [u8; 3] = [70, 110, 230];
 
@@ -282,8 +282,8 @@ impl Viz {
     }
 
     fn log_terms(&self, path: &str, t: &Terms) -> Result<()> {
-        // one entity, nine series (order of TERM_NAMES), so the viewer draws one plot
-        let v = [t.fc, t.rank, t.dis, t.pen, t.hpen, t.spen, t.joints, t.part, t.table];
+        // one entity, one series per term (order of TERM_NAMES), so the viewer draws one plot
+        let v = t.values();
         self.rec
             .log_static(path, &rerun::SeriesLines::new().with_names(TERM_NAMES))
             .map_err(err)?;

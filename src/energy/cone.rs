@@ -1,0 +1,162 @@
+//! Friction-cone load residual (BODex's lower-level QP as an energy term): can the selected
+//! contacts, pushing inside their linearized friction cones, hold the hold test's loads?
+//!
+//! Contact `i` at `xᵢ` (object frame, m) with object outward normal `nᵢ = ∇S/|∇S|` (distance
+//! grid S) pushes with `fᵢ = sᵢ Σₖ λᵢₖ gᵢₖ`, `λ ≥ 0`, over the [`CONE_EDGES`] edges
+//! `gᵢₖ = −nᵢ + μ (cos φₖ t₁ᵢ + sin φₖ t₂ᵢ)` of the friction pyramid (`t₁ᵢ, t₂ᵢ` from
+//! [`tangents`], μ = `energy.cone_mu`). `sᵢ = relu(−hᵢ·nᵢ)` with `hᵢ` the hand surface's
+//! outward normal at the contact: a contact whose link surface does not face the object
+//! pushes with nothing. For each load `w_d` of the hold test — a force of `energy.cone_load`
+//! N along ±x, ±y, ±z at the torque origin `c` — the contacts must cancel it:
+//!
+//! `E_d = min_{λ ≥ 0} ‖W λ + w_d‖² + ρ ‖Sλ‖²`, `E_cone = (1/6) Σ_d E_d` (N²),
+//!
+//! with `W` the 6 × 8k wrench matrix (columns `sᵢ [gᵢₖ; (xᵢ − c) × gᵢₖ / L]`, torque over the
+//! length `L` (m) of [`EnergyModel::torque_length`], so every row is in N), `(Sλ)ᵢ = Σₖ λᵢₖ`
+//! the normal forces and ρ = `energy.cone_rho` the price of pressing. Solved exactly by
+//! Lawson–Hanson NNLS ([`nnls`]). About 0 when the contacts hold every load with moderate
+//! forces; `cone_load²` for a load no force in the cones can resist.
+//!
+//! Gradient (envelope theorem: λ* is optimal and its constraints do not depend on the pose,
+//! so `dE_d/dx = ∂E_d/∂x` at fixed λ*), with the residual `e = W λ* + w_d = [e_f; e_τ]`,
+//! `rᵢ = xᵢ − c` and for each column (i, k) with `λ = λᵢₖ`:
+//! `∂E/∂gᵢₖ = 2 λ sᵢ (e_f + e_τ × rᵢ / L)`, `∂E/∂rᵢ += 2 λ sᵢ gᵢₖ × e_τ / L`,
+//! `∂E/∂sᵢ += 2 λ (e_f·gᵢₖ + e_τ·(rᵢ × gᵢₖ) / L)`; then through
+//! `∂gᵢₖ/∂nᵢ` (tangents included), `∂nᵢ/∂xᵢ = (I − nᵢnᵢᵀ) H/|∇S|` (H: Hessian of S),
+//! `∂sᵢ/∂nᵢ = −hᵢ`, `∂sᵢ/∂hᵢ = −nᵢ` (hᵢ turns with its link). The gradient is exact where the
+//! active set of λ* does not change; it is checked against finite differences.
+pub use super::contact_forces::{CONE_EDGES, nnls, tangents};
+use super::{EnergyModel, Sink};
+use crate::hand::Fk;
+use crate::math::{M3, V3};
+use nalgebra::{DMatrix, DVector};
+
+/// The six loads: unit forces along ±x, ±y, ±z (scaled by `energy.cone_load`).
+pub const LOAD_DIRECTIONS: [[f64; 3]; 6] = [
+    [1.0, 0.0, 0.0],
+    [-1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, -1.0, 0.0],
+    [0.0, 0.0, 1.0],
+    [0.0, 0.0, -1.0],
+];
+
+/// Pull back `v = ∂E/∂g` through `g = −n + μ (cos φ t₁ + sin φ t₂)` to `∂E/∂n`
+/// (`t₁ = u/|u|`, `u = n × a`, `t₂ = n × t₁`, a the fixed helper axis of [`tangents`]).
+fn pull_back_normal(n: &V3, t1: &V3, mu: f64, phi: f64, v: &V3) -> V3 {
+    let a = if n.x.abs() < 0.9 { V3::x() } else { V3::y() };
+    let un = n.cross(&a).norm();
+    // J_t1ᵀ w = a × ((I − t₁t₁ᵀ) w) / |u|
+    let jt1 = |w: &V3| a.cross(&(w - t1 * t1.dot(w))) / un;
+    // J_t2ᵀ w = t₁ × w + J_t1ᵀ (w × n)
+    let jt2 = |w: &V3| t1.cross(w) + jt1(&w.cross(n));
+    -v + (jt1(v) * phi.cos() + jt2(v) * phi.sin()) * mu
+}
+
+pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64 {
+    let p = &m.config.energy;
+    let (mu, rho, load, len) = (p.cone_mu, p.cone_rho, p.cone_load, m.torque_length);
+    let nc = contacts.len();
+    if nc == 0 {
+        return load * load;
+    }
+    struct C {
+        joint: usize,
+        x: V3,
+        r: V3,
+        n: V3,
+        t1: V3,
+        t2: V3,
+        h: V3,
+        s: f64,
+        pn: M3,
+    }
+    let mut cs = Vec::with_capacity(nc);
+    for &c in contacts {
+        let cc = &m.hand.contacts[c];
+        let x = fk.point(cc.joint, &cc.point);
+        let (_, g, hess) = m.sdf.eval_hessian(&x);
+        let gn = g.norm().max(1e-9);
+        let n = g / gn;
+        let (t1, t2) = tangents(&n);
+        let h = fk.rot[cc.joint] * cc.normal;
+        let s = (-h.dot(&n)).max(0.0);
+        let pn = (M3::identity() - n * n.transpose()) * hess / gn;
+        cs.push(C {
+            joint: cc.joint,
+            x,
+            r: x - m.center,
+            n,
+            t1,
+            t2,
+            h,
+            s,
+            pn,
+        });
+    }
+    let cols = nc * CONE_EDGES;
+    let sr = rho.sqrt();
+    let mut a = DMatrix::zeros(6 + nc, cols);
+    let mut gens = Vec::with_capacity(cols);
+    for (i, c) in cs.iter().enumerate() {
+        for k in 0..CONE_EDGES {
+            let phi = std::f64::consts::TAU * k as f64 / CONE_EDGES as f64;
+            let g = -c.n + (c.t1 * phi.cos() + c.t2 * phi.sin()) * mu;
+            let tq = c.r.cross(&g) / len;
+            let col = i * CONE_EDGES + k;
+            for d in 0..3 {
+                a[(d, col)] = c.s * g[d];
+                a[(3 + d, col)] = c.s * tq[d];
+            }
+            a[(6 + i, col)] = sr;
+            gens.push((g, phi));
+        }
+    }
+    let mut total = 0.0;
+    // per contact: ∂E/∂n, ∂E/∂r, ∂E/∂s
+    let mut dn = vec![V3::zeros(); nc];
+    let mut dr = vec![V3::zeros(); nc];
+    let mut ds = vec![0.0; nc];
+    for dir in LOAD_DIRECTIONS {
+        let mut b = DVector::zeros(6 + nc);
+        for d in 0..3 {
+            b[d] = -dir[d] * load;
+        }
+        let lam = nnls(&a, &b);
+        let res = &a * &lam - &b;
+        total += res.norm_squared();
+        if sink.is_none() {
+            continue;
+        }
+        let ef = V3::new(res[0], res[1], res[2]);
+        let et = V3::new(res[3], res[4], res[5]);
+        for (i, c) in cs.iter().enumerate() {
+            for k in 0..CONE_EDGES {
+                let l = lam[i * CONE_EDGES + k];
+                if l == 0.0 {
+                    continue;
+                }
+                let (g, phi) = gens[i * CONE_EDGES + k];
+                let dg = (ef + et.cross(&c.r) / len) * (2.0 * l * c.s);
+                dn[i] += pull_back_normal(&c.n, &c.t1, mu, phi, &dg);
+                dr[i] += g.cross(&et) * (2.0 * l * c.s / len);
+                ds[i] += 2.0 * l * (ef.dot(&g) + et.dot(&c.r.cross(&g)) / len);
+            }
+        }
+    }
+    let scale = 1.0 / LOAD_DIRECTIONS.len() as f64;
+    if let Some((acc, w)) = sink.as_mut() {
+        for (i, c) in cs.iter().enumerate() {
+            let mut gn = dn[i];
+            let mut gh = V3::zeros();
+            if c.s > 0.0 {
+                gn -= c.h * ds[i];
+                gh = -c.n * ds[i];
+            }
+            let gx = dr[i] + c.pn.transpose() * gn;
+            acc.add_point(c.joint, &c.x, &(gx * (*w * scale)));
+            acc.add_dir(c.joint, &c.h, &(gh * (*w * scale)));
+        }
+    }
+    total * scale
+}
