@@ -9,11 +9,13 @@ use std::path::Path;
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct Weights {
-    /// Force closure (net wrench of unit normal forces), DexGraspNet weight 1. (On 64
-    /// development grasps, 10 raised the hold-test success from 44 % to 55 % but halved the
-    /// candidate yield on the demo mug; 3 gave 45 %.)
+    /// Force closure (net wrench of unit normal forces), DexGraspNet weight 1; off by default:
+    /// on the YCB development objects in MuJoCo's hold test, the friction-cone term alone
+    /// (weight 100, fc 0) held 11 of 64 grasps, with fc 1 beside it 7 of 64 (before the
+    /// validity filters; experiments/README.md).
     pub fc: f64,
-    /// Friction-cone load residual (N⁻², [`crate::energy::cone`]); 0 skips the term.
+    /// Friction-cone load residual (per N², [`crate::energy::cone`]); 0 skips the term. On the
+    /// YCB development objects in MuJoCo: weight 0 / 1 / 10 / 100 held 3 / 4 / 7 / 7 of 64.
     pub cone: f64,
     /// Grasp-matrix rank term (keeps `G Gᵀ` well conditioned).
     pub rank: f64,
@@ -54,8 +56,8 @@ impl Weights {
 impl Default for Weights {
     fn default() -> Self {
         Weights {
-            fc: 1.0,
-            cone: 0.0,
+            fc: 0.0,
+            cone: 100.0,
             rank: 1.0,
             dis: 100.0,
             pen: 100.0,
@@ -209,15 +211,19 @@ impl Default for PolishParams {
 pub struct ValidityParams {
     /// Largest allowed penetration, either direction (mm).
     pub max_penetration_mm: f64,
-    /// Fewest digits (thumb counts, palm does not) within `contact_mm` of the object.
+    /// Fewest digits (thumb counts, palm does not) within `contact_mm` of the object. (On the
+    /// YCB development objects, grasps touching with 4 digits held 31 % of the time in MuJoCo,
+    /// with all 5 74 %; 5 held no more grasps in all, and almost no mug-handle grasp has 5.)
     pub min_fingers: usize,
     /// Contact distance (mm): hand surface within this of the object counts as contact.
     pub contact_mm: f64,
     /// Smallest share of contacts on the target part (partial requests only).
     pub min_target_share: f64,
     /// Largest relative residual of the hold test's loads over the grasp's contacts
-    /// ([`crate::optim::stages::load_residual`]); 1 accepts every grasp. Tuned on the YCB
-    /// development objects in MuJoCo (experiments/README.md).
+    /// ([`crate::optim::stages::load_residual`]) for a grasp to be predicted to hold
+    /// (`metrics.holds`; such grasps come first and the driver runs until it has enough of
+    /// them). Tuned on the YCB development objects in MuJoCo: of 64 grasps, those at ≤ 0.07
+    /// held 69 %, ≤ 0.10 54 %, all 27 % (experiments/README.md).
     pub max_load_residual: f64,
     /// Candidates tried at most, as a multiple of the requested number.
     pub max_candidates_factor: usize,
@@ -230,7 +236,7 @@ impl Default for ValidityParams {
             min_fingers: 3,
             contact_mm: 5.0,
             min_target_share: 0.6,
-            max_load_residual: 1.0,
+            max_load_residual: 0.07,
             max_candidates_factor: 4,
         }
     }
@@ -242,14 +248,17 @@ impl Default for ValidityParams {
 pub struct StageParams {
     /// Friction coefficient of the squeeze forces; half the hold test's 0.6 as a margin.
     pub mu: f64,
-    /// Normal force per contact (N); the hold test pulls a 0.1 kg object with 1 N.
+    /// Normal force per contact (N) of the squeeze; the hold test pulls a 0.1 kg object with
+    /// 1 N and μ 0.6, so several contacts of 3 N carry it by friction with a margin.
     pub normal_force: f64,
     /// The load of the stages' load check (N): the hold test's 0.1 kg × 10 m/s².
     pub load: f64,
     /// Actuator gain K (N·m/rad); must equal the exported hand's `kp`
     /// ([`crate::hand::export::ExportParams`], tested).
     pub kp: f64,
-    /// Wrist back-off distances to try for the pregrasp (m), largest first.
+    /// Wrist back-off distances to try for the pregrasp (m), in order; the first whose
+    /// approach is clear is taken. Smallest first: the hand then arrives slowly (the hold test
+    /// moves it over a fixed 0.4 s) and knocks the free object less.
     pub backoff_m: Vec<f64>,
     /// Pregrasp openings to try first: the digit contacts retreat along their normals by
     /// each of these (m, damped least squares on the joints), before the
@@ -273,15 +282,15 @@ impl Default for StageParams {
     fn default() -> Self {
         StageParams {
             mu: 0.3,
-            normal_force: 1.0,
+            normal_force: 3.0,
             load: 1.0,
             kp: 5.0,
-            backoff_m: vec![0.045, 0.03, 0.02, 0.01, 0.0],
+            backoff_m: vec![0.01, 0.02, 0.03, 0.045, 0.0],
             retreat_m: vec![0.02, 0.01],
             open_fraction: vec![1.0, 0.6, 0.3, 0.0],
             clearance_m: 0.005,
             path_samples: 10,
-            touch_iterations: 4,
+            touch_iterations: 10,
             touch_target_m: 0.0,
         }
     }

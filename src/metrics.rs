@@ -48,6 +48,9 @@ pub struct QuickMetrics {
     pub load_residual: f64,
     /// Passes the validity thresholds.
     pub valid: bool,
+    /// Valid and `load_residual ≤ validity.max_load_residual`: predicted to hold (set by the
+    /// driver; false until then).
+    pub holds: bool,
 }
 
 /// Precomputed hand surface samples per link (joint frame) for metrics.
@@ -192,6 +195,7 @@ pub fn quick_metrics(
             joints_in_limits,
             load_residual: 1.0,
             valid,
+            holds: false,
         },
         contacts,
     )

@@ -1,23 +1,26 @@
 //! The versioned `grasps.json` schema and atomic file writing.
 //!
-//! Schema `dexgrasp.grasps/2` (all poses and points in the object frame, metres, radians;
+//! Schema `dexgrasp.grasps/3` (all poses and points in the object frame, metres, radians;
 //! version 2 added `pregrasp`, `squeeze`, `contact_forces`, `force_residual` and
-//! `pregrasp_clearance_mm` per grasp, [`crate::optim::stages`]):
+//! `pregrasp_clearance_mm` per grasp, [`crate::optim::stages`]; version 3 the energy term
+//! `cone`, `load_residual` and `holds` in each grasp's metrics, `load_residual` per grasp
+//! and `candidates_holding`):
 //! ```text
 //! { schema, dexgrasp_version, object {name, source, parts, watertight, kind},
 //!   hand {name, dof_names}, request {target, avoid, prompt, reading}, seed, num_requested,
-//!   candidates_tried, config {…every weight and schedule…},
-//!   grasps: [ { rank, candidate, energy, energy_terms {fc, rank, dis, pen, hpen, spen,
+//!   candidates_tried, candidates_valid, candidates_holding, rejections,
+//!   config {…every weight and schedule…},
+//!   grasps: [ { rank, candidate, energy, energy_terms {fc, cone, rank, dis, pen, hpen, spen,
 //!               joints, part, table}, wrist {translation, rotation (3×3 row-major),
 //!               axis_angle}, joints {name: rad}, mano {global_orient, hand_pose, betas,
 //!               transl, wrist_position}, contacts [{point, normal, link, finger, part,
 //!               distance_mm}], metrics {max_penetration_mm, hand_in_object_mm,
 //!               object_in_hand_mm, fingers_in_contact, contact_count, target_share,
-//!               touches_avoided, valid},
+//!               touches_avoided, joints_in_limits, load_residual, valid, holds},
 //!               pregrasp {wrist {translation, rotation}, joints {name: rad}},
 //!               squeeze {wrist {translation, rotation}, joints {name: rad}},
 //!               contact_forces [[fx, fy, fz] N, one per contact], force_residual,
-//!               pregrasp_clearance_mm } ],
+//!               load_residual, pregrasp_clearance_mm } ],
 //!   timing { total_s, grid_s, optimize_s, grasps_per_second } }
 //! ```
 //! Everything except `timing` is byte-identical for the same inputs and seed.
@@ -25,7 +28,7 @@ use crate::error::Result;
 use std::path::Path;
 
 /// Current schema identifier.
-pub const SCHEMA: &str = "dexgrasp.grasps/2";
+pub const SCHEMA: &str = "dexgrasp.grasps/3";
 
 /// Write bytes atomically: a temporary file in the same folder, then rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -188,6 +191,8 @@ pub struct GraspFile {
     pub num_requested: usize,
     pub candidates_tried: usize,
     pub candidates_valid: usize,
+    /// Valid candidates whose contacts pass the load check (`metrics.holds`).
+    pub candidates_holding: usize,
     pub rejections: crate::optim::driver::Rejections,
     pub config: Config,
     pub grasps: Vec<GraspRecord>,
@@ -263,6 +268,7 @@ pub fn grasp_file(
         num_requested: num,
         candidates_tried: syn.tried,
         candidates_valid: syn.valid,
+        candidates_holding: syn.holding,
         rejections: syn.rejections.clone(),
         config: model.config.clone(),
         grasps: syn

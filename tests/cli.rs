@@ -54,7 +54,7 @@ fn demo_grasp_writes_valid_output_and_meshes() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-    assert_eq!(v["schema"], "dexgrasp.grasps/2");
+    assert_eq!(v["schema"], "dexgrasp.grasps/3");
     let g = v["grasps"].as_array().unwrap();
     assert_eq!(g.len(), 6);
     assert_eq!(v["request"]["target"][0], "handle");
@@ -89,9 +89,19 @@ fn demo_grasp_writes_valid_output_and_meshes() {
         let (a, b) = (t(""), t("pregrasp"));
         let back = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
         assert!(back <= 0.045 + 1e-9, "{back}");
-        // energies sorted best first
+        // grasps that pass the load check first, each group sorted by energy
+        let lr = x["metrics"]["load_residual"].as_f64().unwrap();
+        let holds = x["metrics"]["holds"].as_bool().unwrap();
+        assert_eq!(
+            holds,
+            lr <= v["config"]["validity"]["max_load_residual"].as_f64().unwrap()
+        );
         if i > 0 {
-            assert!(g[i - 1]["energy"].as_f64().unwrap() <= x["energy"].as_f64().unwrap());
+            let prev_holds = g[i - 1]["metrics"]["holds"].as_bool().unwrap();
+            assert!(prev_holds >= holds, "a holding grasp after one that does not");
+            if prev_holds == holds {
+                assert!(g[i - 1]["energy"].as_f64().unwrap() <= x["energy"].as_f64().unwrap());
+            }
         }
     }
     let ply = std::fs::read_to_string(meshes.join("grasp_000.ply")).unwrap();

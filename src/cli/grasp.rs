@@ -24,7 +24,7 @@ pub struct GraspArgs {
     pub num: usize,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Output JSON (schema dexgrasp.grasps/2).
+    /// Output JSON (schema dexgrasp.grasps/3).
     #[arg(long, default_value = "grasps.json")]
     pub out: PathBuf,
     /// Write each grasp's posed hand as PLY (object frame, metres) into this folder.
@@ -105,6 +105,14 @@ pub fn run(a: GraspArgs) -> Result<()> {
             syn.tried
         );
     }
+    let holding = syn.grasps.iter().filter(|g| g.metrics.holds).count();
+    if holding < syn.grasps.len() {
+        eprintln!(
+            "warning: {} of the {} grasps pass the load check (validity.max_load_residual); the rest follow them",
+            holding,
+            syn.grasps.len()
+        );
+    }
     let total_s = t0.elapsed().as_secs_f64();
     let timing = Timing {
         total_s,
@@ -137,11 +145,12 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let n = file.grasps.len() as f64;
     let mean = |f: &dyn Fn(&dexgrasp::output::GraspRecord) -> f64| file.grasps.iter().map(f).sum::<f64>() / n;
     eprintln!(
-        "{} grasps ({} candidates tried, {} valid) in {:.2} s ({:.1} grasps/s); mean max penetration {:.2} mm, \
+        "{} grasps ({} candidates tried, {} valid, {} pass the load check) in {:.2} s ({:.1} grasps/s); mean max penetration {:.2} mm, \
          mean fingers in contact {:.2}, mean target share {:.2} -> {}",
         file.grasps.len(),
         syn.tried,
         syn.valid,
+        syn.holding,
         total_s,
         file.timing.grasps_per_second,
         mean(&|g| g.metrics.max_penetration_mm),

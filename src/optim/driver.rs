@@ -2,9 +2,12 @@
 //! result for a seed does not depend on the thread count.
 //!
 //! Candidates run in rounds (first `num`, then the missing count divided by the yield so
-//! far, × 1.2) until `num` valid grasps exist or
-//! `validity.max_candidates_factor × num` candidates were tried; valid grasps are sorted by
-//! energy (ties by candidate index) and the best `num` returned.
+//! far, × 1.2) until `num` valid grasps that pass the load check exist (`metrics.holds`:
+//! the grasp's contacts balance each of the hold test's loads in their friction cones with a
+//! relative residual ≤ `validity.max_load_residual`, [`super::stages::load_residual`]) or
+//! `validity.max_candidates_factor × num` candidates were tried; valid grasps are sorted
+//! holding first, then by energy (ties by candidate index), and the best `num` returned — a
+//! request with too few holding grasps is filled with valid ones that do not pass.
 use super::anneal::{TraceStep, anneal};
 use super::init::{ContactSlots, HullSampler, initial_pose};
 use super::polish::polish;
@@ -44,6 +47,8 @@ pub struct Synthesis {
     pub grasps: Vec<GraspResult>,
     pub tried: usize,
     pub valid: usize,
+    /// Valid candidates that also passed the load check (`metrics.holds`).
+    pub holding: usize,
     /// Why candidates failed (a candidate can fail several checks).
     pub rejections: Rejections,
     /// Optimizer traces of the first `trace_first` candidates, valid or not.
@@ -112,7 +117,7 @@ pub fn run_candidate(
     let fk = m.hand.fk(&pose);
     let (mut metrics, contacts) = quick_metrics(&m.hand, &fk, &pose.joints, obj, &m.sdf, req, mctx, &m.config.validity);
     metrics.load_residual = super::stages::load_residual(&contacts, &m.center, m.torque_length, st);
-    metrics.valid &= metrics.load_residual <= m.config.validity.max_load_residual;
+    metrics.holds = metrics.valid && metrics.load_residual <= m.config.validity.max_load_residual;
     GraspResult {
         candidate: i,
         pose,
@@ -147,13 +152,15 @@ pub fn synthesize(
     let done = AtomicUsize::new(0);
     let mut start = 0;
     let mut nvalid = 0;
-    while start < max && nvalid < num {
-        // first round: `num`; later rounds: what is missing, scaled by the yield so far
+    let mut nhold = 0;
+    while start < max && nhold < num {
+        // first round: `num`; later rounds: the holding grasps still missing, scaled by the
+        // holding yield so far
         let size = if start == 0 {
             num
         } else {
-            let y = (nvalid as f64 / start as f64).max(0.2);
-            (((num - nvalid) as f64 / y) * 1.2).ceil() as usize
+            let y = (nhold as f64 / start as f64).max(0.2);
+            (((num - nhold) as f64 / y) * 1.2).ceil() as usize
         };
         let end = (start + size.max(1)).min(max);
         let round: Vec<GraspResult> = (start..end)
@@ -166,6 +173,7 @@ pub fn synthesize(
             })
             .collect();
         nvalid += round.iter().filter(|g| g.metrics.valid).count();
+        nhold += round.iter().filter(|g| g.metrics.holds).count();
         all.extend(round);
         start = end;
     }
@@ -186,7 +194,14 @@ pub fn synthesize(
         rejections.weak_hold += (q.load_residual > v.max_load_residual) as usize;
     }
     let mut valid: Vec<GraspResult> = all.iter().filter(|g| g.metrics.valid).cloned().collect();
-    valid.sort_by(|a, b| a.energy.total_cmp(&b.energy).then(a.candidate.cmp(&b.candidate)));
+    // predicted to hold first, then by energy
+    valid.sort_by(|a, b| {
+        b.metrics
+            .holds
+            .cmp(&a.metrics.holds)
+            .then(a.energy.total_cmp(&b.energy))
+            .then(a.candidate.cmp(&b.candidate))
+    });
     valid.truncate(num);
     let length = m.torque_length;
     valid.par_iter_mut().for_each(|g| {
@@ -204,6 +219,7 @@ pub fn synthesize(
         grasps: valid,
         tried,
         valid: nvalid,
+        holding: nhold,
         rejections,
         traces,
     })

@@ -129,10 +129,13 @@ pub fn limited_dls(
 /// joint steps ([`limited_dls`]) that set the exact signed distance `dᵢ` of every selected
 /// contact point ([`crate::hand::ContactCandidate`], the points the force terms act at) to
 /// `target_m` (`nᵢᵀ Jᵢ Δθ = target − dᵢ`, `nᵢ` the object's outward normal at the closest
-/// object point), and push every other link that penetrates back to the surface (same row
-/// with target 0, at the link's deepest sample, [`crate::metrics::link_contacts`]),
-/// recomputing after each step. The wrist does not move, so the palm's contacts stay as
-/// they are. Stops early once every row is within 0.05 mm. The optimizer's contact term
+/// object point), and push every digit link that penetrates back to the surface (same row
+/// with target 0, at the link's deepest sample, [`crate::metrics::link_contacts`]; a
+/// selected link then tilts so that neither its contact point nor its deepest point is in),
+/// recomputing after each step; then up to [`TOUCH_SETTLE_STEPS`] steps that only push out
+/// (selected points deeper than the target, penetrating links). The wrist does not move, so
+/// the palm's contacts stay as they are. Each phase stops early once every row is within
+/// 0.05 mm. The optimizer's contact term
 /// leaves gaps of millimetres: a free object in a hold test is knocked away by the first
 /// digit to arrive before the others touch, so the returned grasp touches at once.
 #[allow(clippy::too_many_arguments)]
@@ -148,11 +151,13 @@ pub fn touch(
 ) -> HandPose {
     let mut p = pose.clone();
     let nd = hand.ndof();
-    for _ in 0..iters {
+    // the last few steps only push out: a pull that tilts a phalanx into the surface is undone
+    let settle = TOUCH_SETTLE_STEPS.min(iters);
+    for it in 0..iters + settle {
+        let pull = it < iters;
         let fk = hand.fk(&p);
         let mut rows = Vec::new();
         let mut rhs = Vec::new();
-        let mut links = Vec::new();
         for &s in selected {
             let cc = &hand.contacts[s];
             if cc.finger == crate::hand::Finger::Palm {
@@ -161,13 +166,16 @@ pub fn touch(
             let x = fk.point(cc.joint, &cc.point);
             let c = obj.closest(&x);
             let jac = hand.point_jacobian(&fk, cc.joint, &x);
+            let want = target_m - c.distance;
+            if !pull && want <= 0.0 {
+                continue;
+            }
             rows.push(c.normal.transpose() * jac.columns(6, nd));
-            rhs.push(target_m - c.distance);
-            links.push(cc.link);
+            rhs.push(want);
         }
         for (li, x, c) in crate::metrics::link_contacts(hand, &fk, obj, sdf, ctx, 0.0) {
             let link = &hand.links[li];
-            if link.finger == crate::hand::Finger::Palm || links.contains(&li) {
+            if link.finger == crate::hand::Finger::Palm {
                 continue;
             }
             let jac = hand.point_jacobian(&fk, link.joint, &x);
@@ -175,12 +183,18 @@ pub fn touch(
             rhs.push(-c.distance);
         }
         if rhs.iter().all(|r| r.abs() < 5e-5) {
+            if pull {
+                continue;
+            }
             break;
         }
         p.joints = limited_dls(hand, &p.joints, &rows, &rhs, &nalgebra::DVector::zeros(nd));
     }
     p
 }
+
+/// Push-out-only steps at the end of [`touch`].
+pub const TOUCH_SETTLE_STEPS: usize = 3;
 
 /// Can the contacts hold the hold test's loads? The largest, over the six loads (`p.load` N
 /// along ±x, ±y, ±z at the torque origin `center`), relative residual of
@@ -300,6 +314,139 @@ mod tests {
             StageParams::default().kp,
             crate::hand::export::ExportParams::default().kp
         );
+    }
+
+    fn contact(point: [f64; 3], normal: [f64; 3]) -> Contact {
+        Contact {
+            point,
+            normal,
+            link: 0,
+            joint: "wrist".into(),
+            finger: crate::hand::Finger::Index,
+            part: "object".into(),
+            distance_mm: 0.0,
+        }
+    }
+
+    #[test]
+    fn load_residual_sees_friction_and_one_sided_contacts() {
+        let p = StageParams::default();
+        let c = V3::zeros();
+        // an antipodal pinch: loads along the pinch axis by the normals, across it by friction
+        // (2 × μ 0.3 × 3 N = 1.8 N > 1 N)
+        let pinch = [
+            contact([0.02, 0.0, 0.0], [1.0, 0.0, 0.0]),
+            contact([-0.02, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+        ];
+        // (not exactly 0: the forces are pulled toward the wanted normal force, so an axial
+        // load, which needs 3.5 N and 2.5 N, leaves a residual of 1/21)
+        let r = load_residual(&pinch, &c, 0.05, &p);
+        assert!(r < 0.05, "{r}");
+        // too little friction for the cross loads at about the wanted normal force
+        let weak = StageParams {
+            mu: 0.05,
+            ..StageParams::default()
+        };
+        let rw = load_residual(&pinch, &c, 0.05, &weak);
+        assert!(rw > 1.5 * r, "{rw} vs {r}");
+        // both contacts on one side cannot hold the load that pushes the object away from them
+        let one = [
+            contact([0.02, 0.0, 0.0], [1.0, 0.0, 0.0]),
+            contact([0.02, 0.01, 0.0], [1.0, 0.0, 0.0]),
+        ];
+        assert!(load_residual(&one, &c, 0.05, &p) > 0.9);
+    }
+
+    #[test]
+    fn touch_brings_selected_contacts_to_the_surface_without_digging_in() {
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let hand = HandModel::default_hand();
+        let req = crate::object::parts::resolve(&obj, &["handle".to_string()], &[], None).unwrap();
+        let mut cfg = crate::config::Config::default();
+        cfg.stages.touch_iterations = 0;
+        let m = crate::energy::EnergyModel::new(hand.clone(), &obj, &req, cfg).unwrap();
+        let syn = crate::optim::synthesize(&m, &obj, &req, 3, 5, 0, &|_, _| {}).unwrap();
+        let ctx = crate::metrics::MetricContext::new(&hand, &obj);
+        let gap = |pose: &HandPose, sel: &[usize]| -> f64 {
+            let fk = hand.fk(pose);
+            sel.iter()
+                .filter(|&&s| hand.contacts[s].finger != crate::hand::Finger::Palm)
+                .map(|&s| {
+                    let cc = &hand.contacts[s];
+                    (obj.closest(&fk.point(cc.joint, &cc.point)).distance - 0.001).abs()
+                })
+                .sum()
+        };
+        let depth = |pose: &HandPose| -> f64 {
+            let fk = hand.fk(pose);
+            crate::metrics::link_contacts(&hand, &fk, &obj, &m.sdf, &ctx, 0.0)
+                .iter()
+                .filter(|(l, _, _)| hand.links[*l].finger != crate::hand::Finger::Palm)
+                .map(|(_, _, c)| -c.distance)
+                .fold(0.0, f64::max)
+        };
+        assert!(!syn.grasps.is_empty());
+        for g in &syn.grasps {
+            let t = touch(&hand, &obj, &m.sdf, &ctx, &g.pose, &g.selected, 0.001, 10);
+            assert_eq!(t.translation, g.pose.translation);
+            let (g0, g1) = (gap(&g.pose, &g.selected), gap(&t, &g.selected));
+            // (not all the way: some selected points are out of the fingers' reach or limits)
+            assert!(
+                g1 < 0.75 * g0 + 1e-4,
+                "selected contacts {g0} m off before, {g1} m after"
+            );
+            assert!(depth(&t) < depth(&g.pose).max(0.0) + 0.002, "touch digs a digit in");
+            for (k, d) in hand.dofs.iter().enumerate() {
+                assert!(t.joints[k] >= d.lo && t.joints[k] <= d.hi);
+            }
+        }
+    }
+
+    #[test]
+    fn pregrasp_approach_is_clear_until_arrival() {
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let hand = HandModel::default_hand();
+        let req = crate::object::parts::resolve(&obj, &["handle".to_string()], &[], None).unwrap();
+        let m = crate::energy::EnergyModel::new(hand.clone(), &obj, &req, crate::config::Config::default()).unwrap();
+        let syn = crate::optim::synthesize(&m, &obj, &req, 3, 5, 0, &|_, _| {}).unwrap();
+        let p = StageParams::default();
+        let mut margins = Vec::new();
+        for g in &syn.grasps {
+            let st = g.stages.as_ref().unwrap();
+            let margin = approach_margin(&hand, &obj, &st.pregrasp, &g.pose, p.clearance_m, p.path_samples);
+            margins.push(margin);
+            assert!(
+                st.pregrasp_clearance > 0.0,
+                "the pregrasp touches: {}",
+                st.pregrasp_clearance
+            );
+            // an approach straight in with the grasp's own joints hits earlier than the chosen one
+            let straight = HandPose {
+                translation: st.pregrasp.translation,
+                ..g.pose.clone()
+            };
+            assert!(
+                margin >= approach_margin(&hand, &obj, &straight, &g.pose, p.clearance_m, p.path_samples) - 1e-12
+                    || margin >= 0.0
+            );
+        }
+        // with no clearance asked for, the margin is the smallest clearance along the way: the
+        // approach cuts no deeper into the object than the grasp itself does (its palm may)
+        for g in &syn.grasps {
+            let along = approach_margin(
+                &hand,
+                &obj,
+                &g.stages.as_ref().unwrap().pregrasp,
+                &g.pose,
+                0.0,
+                p.path_samples,
+            );
+            let at = hand_clearance(&hand, &g.pose, &obj).min(0.0);
+            assert!(
+                along > at - 0.0005,
+                "{along} m along the approach, {at} m at the grasp (margins {margins:?})"
+            );
+        }
     }
 
     #[test]
