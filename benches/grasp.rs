@@ -1,4 +1,5 @@
-//! Criterion benchmarks: one energy + gradient evaluation (2000 object points) and one
+//! Criterion benchmarks: one energy + gradient evaluation (2000 object points; default weights,
+//! and without the friction-cone term as the baseline) and one
 //! full grasp (initialization, annealing, polish, metrics) on the demo mug's handle.
 use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::config::Config;
@@ -32,13 +33,10 @@ fn benches(c: &mut Criterion) {
     c.bench_function("energy_and_gradient_2000_points", |b| {
         b.iter(|| black_box(m.evaluate(black_box(&q), &r, &contacts, Some((&mut g, &mut acc)))))
     });
-    // the friction-cone term alone (six NNLS solves), whatever its default weight
+    // the same without the friction-cone term (six NNLS solves): its cost is the ratio
     let mut mc = m.clone();
-    mc.config.weights = dexgrasp::config::Weights {
-        cone: 1.0,
-        ..dexgrasp::config::Weights::default()
-    };
-    c.bench_function("energy_and_gradient_with_cone_term", |b| {
+    mc.config.weights.cone = 0.0;
+    c.bench_function("energy_and_gradient_without_cone_term", |b| {
         b.iter(|| black_box(mc.evaluate(black_box(&q), &r, &contacts, Some((&mut g, &mut acc)))))
     });
     c.bench_function("energy_only_2000_points", |b| {

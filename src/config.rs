@@ -357,9 +357,52 @@ impl Config {
                 "stages.path_samples must be 1 to 100, stages.touch_iterations ≤ 20 and |stages.touch_target_m| ≤ 0.005".into(),
             ));
         }
+        let e = &self.energy;
+        if !([e.cone_mu, e.cone_rho, e.cone_load]
+            .iter()
+            .all(|v| v.is_finite() && *v >= 0.0))
+        {
+            return Err(Error::Config(
+                "energy.cone_mu, energy.cone_rho and energy.cone_load must be finite and ≥ 0".into(),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.validity.max_load_residual)
+            || !(st.load.is_finite() && st.load >= 0.0)
+            || !st
+                .retreat_m
+                .iter()
+                .chain(&st.backoff_m)
+                .all(|v| v.is_finite() && (0.0..=0.5).contains(v))
+        {
+            return Err(Error::Config(
+                "validity.max_load_residual must be in [0, 1], stages.load ≥ 0, stages.retreat_m and stages.backoff_m in [0, 0.5] m".into(),
+            ));
+        }
         if self.validity.max_candidates_factor == 0 {
             return Err(Error::Config("validity.max_candidates_factor must be ≥ 1".into()));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn defaults_validate_and_new_ranges_are_checked() {
+        Config::default().validate().unwrap();
+        let bad: [fn(&mut Config); 6] = [
+            |c| c.weights.cone = -1.0,
+            |c| c.energy.cone_rho = f64::NAN,
+            |c| c.validity.max_load_residual = 1.5,
+            |c| c.stages.touch_iterations = 1000,
+            |c| c.stages.retreat_m = vec![f64::INFINITY],
+            |c| c.stages.path_samples = 0,
+        ];
+        for (i, f) in bad.iter().enumerate() {
+            let mut c = Config::default();
+            f(&mut c);
+            assert!(c.validate().is_err(), "case {i} accepted");
+        }
     }
 }

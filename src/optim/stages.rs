@@ -1,6 +1,8 @@
 //! Pregrasp → grasp → squeeze, as BODex and Dexonomy return them and DexGraspBench tests them.
 //!
-//! - **grasp**: the optimized pose (contacts touching).
+//! - **grasp**: the optimized pose after [`touch`]: the selected contact points brought onto
+//!   the surface by joint motion (the optimizer's contact term leaves gaps of millimetres,
+//!   and in a hold test the first digit to arrive knocks the free object away).
 //! - **squeeze**: the position-controller target that presses. With the contacts of the grasp
 //!   (each link within the contact distance: hand point `xᵢ`, object outward normal `nᵢ`,
 //!   signed gap `dᵢ`), contact forces `fᵢ` come from the friction-cone problem of
@@ -9,15 +11,19 @@
 //!   `θ_squeeze = clamp(θ + Δθ_close + K⁻¹ Σᵢ Jᵢᵀ fᵢ)`, with `Jᵢ = ∂xᵢ/∂θ` (3 × ndof) and
 //!   `K = kp·I` the actuator gain of the exported hand ([`crate::hand::export::ExportParams`]),
 //!   and `Δθ_close` the damped least-squares joint motion that closes the remaining gaps
-//!   (`nᵢᵀ Jᵢ Δθ = −max(dᵢ, 0)` on top of the force motion, damping 0.01 m; a DoF the step
-//!   would push past its limit is fixed at the limit and the rest solved again): a
+//!   (`nᵢᵀ Jᵢ Δθ = −max(dᵢ, 0)` on top of the force motion, [`limited_dls`]): a
 //!   position-controlled hand tracking the squeeze reaches the surface and then presses with
 //!   `fᵢ`. The wrist does not move.
-//! - **pregrasp**: the wrist backed off along the palm normal by `b` and the joints opened
-//!   toward the canonical open pose by a fraction `α`: the first (b, α) of
-//!   [`StageParams::backoff_m`] × [`StageParams::open_fraction`] (largest first) whose hand
-//!   keeps [`StageParams::clearance_m`] from the object (exact distance at every hand sphere),
-//!   else the one with the least penetration.
+//! - **pregrasp**: the joints opened — the digit contacts retreating along their normals by
+//!   each of [`StageParams::retreat_m`], or toward the canonical open pose by each of
+//!   [`StageParams::open_fraction`] — and the wrist backed off along the palm normal by each of
+//!   [`StageParams::backoff_m`] in turn: the first setting whose straight approach to the grasp
+//!   (wrist and joints interpolated linearly, as the hold test moves them) keeps
+//!   [`StageParams::clearance_m`] × the remaining fraction of the way from the object
+//!   ([`approach_margin`], exact distances at every hand sphere), else the one with the
+//!   largest margin.
+//! - [`load_residual`]: whether the grasp's contacts can balance each of the hold test's loads
+//!   in their friction cones; the driver returns grasps that pass it first.
 pub use crate::config::StageParams;
 use crate::energy::contact_forces::{ContactForces, internal_forces};
 use crate::hand::{HandModel, HandPose};

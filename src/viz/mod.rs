@@ -8,7 +8,7 @@
 //!   mesh, every link closed), `grasp/contacts` (contact points, coloured by part),
 //!   `grasp/normals` (object normals at the contacts, 1 cm arrows), `grasp/metrics` (text:
 //!   metrics and energy terms) and `grasp/energy` (one scalar series per term, [`TERM_NAMES`]).
-//! - with `--trace N`, on the `iter` timeline: `trace/<candidate>/energy` (nine series) and
+//! - with `--trace N`, on the `iter` timeline: `trace/<candidate>/energy` (one series per term) and
 //!   `trace/<candidate>/total` (scalars every step) and `trace/<candidate>/hand` (the hand
 //!   mesh every 10 steps).
 //! - `plan` (world frame, z up): `scene/bin` (boxes), `scene/objects/<id>` (meshes: the

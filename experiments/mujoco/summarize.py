@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Issue 9's figures for one run_set.sh folder: MuJoCo hold rate (5 cm and 2 cm), delivered,
+median max penetration at the grasp, grasps with >= 3 digits and >= 80 % of contacts on the
+part, and the hold rate split by dexgrasp's own load check (metrics.holds).
+
+    python3 experiments/mujoco/summarize.py OUT [--markdown]
+"""
+import glob
+import json
+import os
+import sys
+from statistics import median
+
+
+def main():
+    out = sys.argv[1]
+    hold = json.load(open(os.path.join(out, "mujoco_hold.json")))
+    res = {(r["file"], r["rank"]): r for r in hold["grasps"]}
+    req = got = 0
+    pens, good, split = [], 0, {True: [0, 0], False: [0, 0]}
+    per_object = []
+    for f in sorted(glob.glob(os.path.join(out, "*.json"))):
+        if f.endswith("mujoco_hold.json"):
+            continue
+        g = json.load(open(f))
+        req += g["num_requested"]
+        got += len(g["grasps"])
+        held = 0
+        for gr in g["grasps"]:
+            m = gr["metrics"]
+            pens.append(m["max_penetration_mm"])
+            good += m["fingers_in_contact"] >= 3 and m["target_share"] >= 0.8
+            r = res[(f, gr["rank"])] if (f, gr["rank"]) in res else res[(os.path.relpath(f), gr["rank"])]
+            split[m["holds"]][0] += 1
+            split[m["holds"]][1] += r["held"]
+            held += r["held"]
+        per_object.append((g["object"]["name"], len(g["grasps"]), g["num_requested"], held))
+    s = hold["summary"]
+    n = max(got, 1)
+    fig = {
+        "grasps": got,
+        "hold_rate": s["hold_rate"],
+        "hold_rate_2cm": s["hold_rate_2cm"],
+        "delivered": got / max(req, 1),
+        "median_max_penetration_mm": median(pens) if pens else None,
+        "digits3_part80": good / n,
+        "hold_rate_load_check_passed": split[True][1] / max(split[True][0], 1),
+        "grasps_load_check_passed": split[True][0],
+        "hold_rate_load_check_failed": split[False][1] / max(split[False][0], 1),
+        "grasps_load_check_failed": split[False][0],
+    }
+    print(json.dumps(fig, indent=1))
+    if "--markdown" in sys.argv:
+        print("| object | delivered | held (5 cm) |\n|---|---|---|")
+        for name, k, r, h in per_object:
+            print(f"| {name} | {k}/{r} | {h}/{k} |")
+
+
+if __name__ == "__main__":
+    main()
