@@ -371,9 +371,11 @@ impl Config {
             .iter()
             .chain(&st.backoff_m)
             .all(|v| v.is_finite() && (0.0..=0.5).contains(v));
-        if !((0.0..=1.0).contains(&self.validity.max_load_residual) && st.load.is_finite() && st.load >= 0.0)
-            || !stage_lengths_ok
-        {
+        let ok = (0.0..=1.0).contains(&self.validity.max_load_residual)
+            && st.load.is_finite()
+            && st.load >= 0.0
+            && stage_lengths_ok;
+        if !ok {
             return Err(Error::Config(
                 "validity.max_load_residual must be in [0, 1], stages.load ≥ 0, stages.retreat_m and stages.backoff_m in [0, 0.5] m".into(),
             ));
