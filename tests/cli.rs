@@ -183,6 +183,15 @@ fn bad_inputs_fail_cleanly() {
     );
     // zero grasps
     expect_error(&["grasp", "--num", "0", "--out", o], &out, "at least 1");
+    // a grasps file of another schema version is named as such
+    let old = d.join("old.json");
+    std::fs::write(&old, r#"{"schema": "dexgrasp.grasps/2", "grasps": []}"#).unwrap();
+    let eout = d.join("old.eval.json");
+    expect_error(
+        &["eval", old.to_str().unwrap(), "--out", eout.to_str().unwrap()],
+        &eout,
+        "schema 'dexgrasp.grasps/2'",
+    );
     // ambiguous prompt
     expect_error(
         &[

@@ -5,7 +5,7 @@
         [--object MESH] [--out results.json] [--cache DIR]
 
 HAND.xml comes from `dexgrasp hand export --format mjcf`; each grasps.json (schema
-dexgrasp.grasps/2) names its object's mesh in object.source (or give --object). The object is
+dexgrasp.grasps/2 or later) names its object's mesh in object.source (or give --object). The object is
 decomposed into convex pieces with CoACD (cached by the mesh's hash), given mass 0.1 kg, and
 placed at the origin of its own frame, where the grasps are.
 
