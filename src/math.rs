@@ -6,6 +6,17 @@ pub type V3 = Vector3<f64>;
 /// 3×3 matrix.
 pub type M3 = Matrix3<f64>;
 
+/// The six signed unit axes +x, −x, +y, −y, +z, −z, in that order: the load and gravity
+/// directions of the hold tests.
+pub const SIGNED_AXES: [[f64; 3]; 6] = [
+    [1.0, 0.0, 0.0],
+    [-1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, -1.0, 0.0],
+    [0.0, 0.0, 1.0],
+    [0.0, 0.0, -1.0],
+];
+
 /// Skew matrix `[w]ₓ` with `[w]ₓ v = w × v`.
 pub fn skew(w: &V3) -> M3 {
     M3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)

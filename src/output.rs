@@ -101,7 +101,8 @@ pub struct GraspRecord {
     pub contact_forces: Vec<[f64; 3]>,
     /// Relative net-wrench residual of those forces (0: the contacts balance each other).
     pub force_residual: f64,
-    /// Largest relative residual of the six hold-test loads ([`crate::optim::stages::Stages`]).
+    /// Largest relative residual of the six hold-test loads, the same as
+    /// `metrics.load_residual` ([`crate::optim::stages::load_residual`]).
     pub load_residual: f64,
     /// Smallest distance of the pregrasp hand to the object (mm; negative = penetrating).
     pub pregrasp_clearance_mm: f64,
@@ -226,7 +227,7 @@ pub fn grasp_record(hand: &HandModel, rank: usize, g: &GraspResult) -> GraspReco
         squeeze: StageRecord::new(hand, st.map_or(&g.pose, |s| &s.squeeze)),
         contact_forces: st.map_or_else(Vec::new, |s| s.forces.iter().map(arr).collect()),
         force_residual: st.map_or(1.0, |s| s.force_residual),
-        load_residual: st.map_or(1.0, |s| s.load_residual),
+        load_residual: g.metrics.load_residual,
         pregrasp_clearance_mm: st.map_or(0.0, |s| s.pregrasp_clearance * 1e3),
     }
 }

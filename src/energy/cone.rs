@@ -32,14 +32,7 @@ use crate::math::{M3, V3};
 use nalgebra::{DMatrix, DVector};
 
 /// The six loads: unit forces along ±x, ±y, ±z (scaled by `energy.cone_load`).
-pub const LOAD_DIRECTIONS: [[f64; 3]; 6] = [
-    [1.0, 0.0, 0.0],
-    [-1.0, 0.0, 0.0],
-    [0.0, 1.0, 0.0],
-    [0.0, -1.0, 0.0],
-    [0.0, 0.0, 1.0],
-    [0.0, 0.0, -1.0],
-];
+pub const LOAD_DIRECTIONS: [[f64; 3]; 6] = crate::math::SIGNED_AXES;
 
 /// Pull back `v = ∂E/∂g` through `g = −n + μ (cos φ t₁ + sin φ t₂)` to `∂E/∂n`
 /// (`t₁ = u/|u|`, `u = n × a`, `t₂ = n × t₁`, a the fixed helper axis of [`tangents`]).
@@ -75,13 +68,10 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
     for &c in contacts {
         let cc = &m.hand.contacts[c];
         let x = fk.point(cc.joint, &cc.point);
-        let (_, g, hess) = m.sdf.eval_hessian(&x);
-        let gn = g.norm().max(1e-9);
-        let n = g / gn;
+        let (n, pn) = m.normal_and_jacobian(&x);
         let (t1, t2) = tangents(&n);
         let h = fk.rot[cc.joint] * cc.normal;
         let s = (-h.dot(&n)).max(0.0);
-        let pn = (M3::identity() - n * n.transpose()) * hess / gn;
         cs.push(C {
             joint: cc.joint,
             x,

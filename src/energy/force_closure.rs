@@ -20,15 +20,13 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
     for &c in contacts {
         let cc = &m.hand.contacts[c];
         let x = fk.point(cc.joint, &cc.point);
-        let (_, g, h) = m.sdf.eval_hessian(&x);
-        let gn = g.norm().max(1e-9);
-        let n = g / gn;
+        let (n, pn) = m.normal_and_jacobian(&x);
         let r = x - m.center;
         f += n;
         t += r.cross(&n);
         xs.push((cc.joint, x, r));
         ns.push(n);
-        ps.push((M3::identity() - n * n.transpose()) * h / gn);
+        ps.push(pn);
     }
     if let Some((acc, w)) = sink.as_mut() {
         for i in 0..k {

@@ -225,6 +225,16 @@ impl EnergyModel {
         })
     }
 
+    /// Object outward normal at `x` from the distance grid, `n = ∇S/|∇S|`, and its Jacobian
+    /// `∂n/∂x = (I − nnᵀ) H/|∇S|` (H: Hessian of S), as the force terms use them.
+    #[inline]
+    pub fn normal_and_jacobian(&self, x: &V3) -> (V3, M3) {
+        let (_, g, h) = self.sdf.eval_hessian(x);
+        let gn = g.norm().max(1e-9);
+        let n = g / gn;
+        (n, (M3::identity() - n * n.transpose()) * h / gn)
+    }
+
     /// Distance to the target (value, gradient): the target grid, or `|sdf|`.
     #[inline]
     pub fn target_distance(&self, p: &V3) -> (f64, V3) {

@@ -204,14 +204,7 @@ pub struct SimResult {
 }
 
 /// The six gravity directions of the hold test, in order.
-pub const DIRECTIONS: [[f64; 3]; 6] = [
-    [1.0, 0.0, 0.0],
-    [-1.0, 0.0, 0.0],
-    [0.0, 1.0, 0.0],
-    [0.0, -1.0, 0.0],
-    [0.0, 0.0, 1.0],
-    [0.0, 0.0, -1.0],
-];
+pub const DIRECTIONS: [[f64; 3]; 6] = crate::math::SIGNED_AXES;
 
 /// Displacement and hold tests of one grasp.
 pub fn simulate_grasp(

@@ -42,10 +42,6 @@ pub struct Stages {
     pub forces: Vec<V3>,
     /// Relative wrench residual of the force problem (0: the contacts hold each other).
     pub force_residual: f64,
-    /// Largest relative residual over the hold test's six loads (±x, ±y, ±z, `p.load` N at
-    /// the torque origin) of the same contacts, each balanced by forces in their cones (0: every
-    /// load is held).
-    pub load_residual: f64,
 }
 
 /// Smallest signed distance (m) from the hand's spheres to the object's surface.
@@ -233,7 +229,6 @@ pub fn build(
     let v = |a: [f64; 3]| V3::new(a[0], a[1], a[2]);
     let cps: Vec<(V3, V3)> = contacts.iter().map(|c| (v(c.point), v(c.normal))).collect();
     let ContactForces { forces, residual } = internal_forces(&cps, center, length, p.mu, p.normal_force, &[0.0; 6]);
-    let load_residual = load_residual(contacts, center, length, p);
     let fk = hand.fk(grasp);
     let nd = hand.ndof();
     let mut tau = nalgebra::DVector::<f64>::zeros(nd);
@@ -307,7 +302,6 @@ pub fn build(
         pregrasp_clearance,
         forces,
         force_residual: residual,
-        load_residual,
     }
 }
 
