@@ -72,6 +72,7 @@ pub mod object;
 pub mod optim;
 pub mod output;
 pub mod plan;
+pub mod sim;
 #[cfg(feature = "viz")]
 pub mod viz;
 

@@ -200,3 +200,13 @@ pub fn quick_metrics(
         contacts,
     )
 }
+
+/// Smallest signed distance (m) from the hand's spheres to the object's surface (negative:
+/// the hand penetrates), from the object's exact distance.
+pub fn hand_clearance(hand: &HandModel, pose: &crate::hand::HandPose, obj: &Object) -> f64 {
+    let fk = hand.fk(pose);
+    hand.spheres
+        .iter()
+        .map(|s| obj.closest(&fk.point(s.joint, &s.center)).distance - s.radius)
+        .fold(f64::INFINITY, f64::min)
+}

@@ -20,9 +20,13 @@
 //!               pregrasp {wrist {translation, rotation}, joints {name: rad}},
 //!               squeeze {wrist {translation, rotation}, joints {name: rad}},
 //!               contact_forces [[fx, fy, fz] N, one per contact], force_residual,
-//!               load_residual, pregrasp_clearance_mm } ],
+//!               load_residual, pregrasp_clearance_mm, hold? } ],
+//!   validation? { object, tested, held, held_2cm, params },
 //!   timing { total_s, grid_s, optimize_s, grasps_per_second } }
 //! ```
+//! `hold` (per grasp, [`crate::sim::hold::HoldResult`]) and `validation` are written only by
+//! `grasp --validate`, which keeps the grasps that held the articulated hold test; readers of
+//! version 3 without them take them as absent.
 //! Everything except `timing` is byte-identical for the same inputs and seed.
 use crate::error::Result;
 use std::path::Path;
@@ -106,6 +110,9 @@ pub struct GraspRecord {
     pub load_residual: f64,
     /// Smallest distance of the pregrasp hand to the object (mm; negative = penetrating).
     pub pregrasp_clearance_mm: f64,
+    /// The articulated hold test's result, present when `grasp --validate` ran it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold: Option<crate::sim::hold::HoldResult>,
 }
 
 /// Wrist pose of a stage: translation (m) and rotation (3×3 row-major, canonical hand frame →
@@ -169,6 +176,23 @@ fn pose_from(
     }
 }
 
+/// What `grasp --validate` did: the articulated hold test ([`crate::sim::hold`]) of every
+/// valid candidate, run in the candidate loop until `num_requested` held (or the candidate
+/// budget ran out); only holding grasps are kept in `grasps`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Validation {
+    /// The mesh the test ran against.
+    pub object: String,
+    /// Valid candidates tested.
+    pub tested: usize,
+    /// Of those, held (the best `num_requested` of them are written).
+    pub held: usize,
+    /// Held at the strict 2 cm threshold.
+    pub held_2cm: usize,
+    pub params: crate::sim::hold::HoldParams,
+}
+
 /// Wall-clock figures (the only part that varies between identical runs).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
 pub struct Timing {
@@ -197,6 +221,9 @@ pub struct GraspFile {
     pub rejections: crate::optim::driver::Rejections,
     pub config: Config,
     pub grasps: Vec<GraspRecord>,
+    /// Present when `grasp --validate` hold-tested the grasps: only holding ones are listed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<Validation>,
     pub timing: Timing,
 }
 
@@ -229,6 +256,7 @@ pub fn grasp_record(hand: &HandModel, rank: usize, g: &GraspResult) -> GraspReco
         force_residual: st.map_or(1.0, |s| s.force_residual),
         load_residual: g.metrics.load_residual,
         pregrasp_clearance_mm: st.map_or(0.0, |s| s.pregrasp_clearance * 1e3),
+        hold: None,
     }
 }
 
@@ -278,6 +306,7 @@ pub fn grasp_file(
             .enumerate()
             .map(|(i, g)| grasp_record(&model.hand, i, g))
             .collect(),
+        validation: None,
         timing,
     }
 }

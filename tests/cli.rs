@@ -109,6 +109,65 @@ fn demo_grasp_writes_valid_output_and_meshes() {
 }
 
 #[test]
+fn validate_keeps_grasps_that_hold_and_eval_agrees() {
+    let d = tmp("validate");
+    let out = d.join("g.json");
+    // a development object whose grasps often hold (the demo mug's handle rarely does)
+    let can = repo("objects/ycb/010_potted_meat_can.stl");
+    let o = bin()
+        .arg("grasp")
+        .arg(&can)
+        .args(["--num", "2", "--seed", "1", "--validate", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("held the articulated hold test"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let g = v["grasps"].as_array().unwrap();
+    let val = &v["validation"];
+    assert_eq!(val["held"].as_u64().unwrap() as usize, g.len());
+    assert!(val["tested"].as_u64().unwrap() >= val["held"].as_u64().unwrap());
+    for x in g {
+        assert_eq!(x["hold"]["held"], true);
+    }
+    // eval runs the same test on the stages read back from the file: all of them hold
+    let e = d.join("g.eval.json");
+    let o = bin()
+        .arg("eval")
+        .arg(&out)
+        .arg("--object")
+        .arg(&can)
+        .arg("--out")
+        .arg(&e)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ev: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&e).unwrap()).unwrap();
+    assert_eq!(ev["eval_summary"]["sim_success_rate"].as_f64().unwrap(), 1.0);
+    for (x, y) in g.iter().zip(ev["grasps"].as_array().unwrap()) {
+        assert_eq!(x["hold"], y["eval"]["hold"]);
+    }
+    // a bad hold setting in an eval config is a clear error
+    let cfg = d.join("bad_eval.json");
+    std::fs::write(&cfg, r#"{"hold": {"dt": 0}}"#).unwrap();
+    let o = bin()
+        .arg("eval")
+        .arg(&out)
+        .arg("--object")
+        .arg(&can)
+        .arg("--config")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(d.join("x.json"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("hold.dt"));
+}
+
+#[test]
 fn same_seed_same_output_whatever_the_thread_count() {
     let d = tmp("det");
     let mut outs = Vec::new();

@@ -4,6 +4,7 @@ use dexgrasp::hand::{HandModel, HandPose};
 use dexgrasp::math::{M3, V3};
 use dexgrasp::object::parts::resolve;
 use dexgrasp::object::{Object, mesh, procedural};
+use dexgrasp::sim::hold::StagePoses;
 use std::path::Path;
 
 /// A 10 cm cube object centred at the origin.
@@ -57,7 +58,7 @@ fn sphere_sunk_3mm_has_3mm_depth() {
     let req = resolve(&obj, &[], &[], None).unwrap();
     let ev = Evaluator::new(&hand, &obj, req, params());
     // centre 7 mm outside the +x face: the ball reaches 3 mm inside
-    let e = ev.grasp(&pose_at(0.05 + r - 0.003));
+    let e = ev.grasp(&StagePoses::unstaged(&pose_at(0.05 + r - 0.003)));
     assert!(
         (e.penetration_depth_mm - 3.0).abs() < 0.05,
         "{}",
@@ -65,7 +66,7 @@ fn sphere_sunk_3mm_has_3mm_depth() {
     );
     assert!(e.in_contact);
     // 2 cm away: no contact, no depth
-    let e = ev.grasp(&pose_at(0.05 + r + 0.02));
+    let e = ev.grasp(&StagePoses::unstaged(&pose_at(0.05 + r + 0.02)));
     assert_eq!(e.penetration_depth_mm, 0.0);
     assert!(!e.in_contact);
 }
@@ -78,21 +79,24 @@ fn box_overlap_volume_within_one_voxel() {
     let hand = block_hand([0.02, 0.02, 0.02], 1e-5);
     let req = resolve(&obj, &[], &[], None).unwrap();
     let ev = Evaluator::new(&hand, &obj, req, params());
-    let e = ev.grasp(&pose_at(0.05 + 0.02 - 0.010));
+    let e = ev.grasp(&StagePoses::unstaged(&pose_at(0.05 + 0.02 - 0.010)));
     assert!(
         (e.intersection_volume_cm3 - 16.0).abs() < 0.125,
         "{}",
         e.intersection_volume_cm3
     );
     // sunk 1.2 cm (19.2 cm³): within one voxel layer over the 16 cm² overlap face (8 cm³)
-    let e = ev.grasp(&pose_at(0.05 + 0.02 - 0.012));
+    let e = ev.grasp(&StagePoses::unstaged(&pose_at(0.05 + 0.02 - 0.012)));
     assert!(
         (e.intersection_volume_cm3 - 19.2).abs() <= 16.0 * 0.5,
         "{}",
         e.intersection_volume_cm3
     );
     // outside: zero
-    assert_eq!(ev.grasp(&pose_at(0.2)).intersection_volume_cm3, 0.0);
+    assert_eq!(
+        ev.grasp(&StagePoses::unstaged(&pose_at(0.2))).intersection_volume_cm3,
+        0.0
+    );
 }
 
 #[test]
@@ -103,13 +107,19 @@ fn physics_runs_and_a_free_object_falls() {
     let ev = Evaluator::new(&hand, &obj, req, EvalParams::default());
     assert!(ev.sim_note.is_none());
     // the ball far away: nothing holds the cube
-    let e = ev.grasp(&pose_at(0.3));
+    let e = ev.grasp(&StagePoses::unstaged(&pose_at(0.3)));
     let s = e.sim.unwrap();
     assert!(!s.hold_success);
     assert!(s.displacement_cm > 5.0, "{}", s.displacement_cm);
     // deterministic: the same pose (touching the cube) simulates identically twice
-    let a = ev.grasp(&pose_at(0.05 + 0.005 - 0.0005)).sim.unwrap();
-    let b = ev.grasp(&pose_at(0.05 + 0.005 - 0.0005)).sim.unwrap();
+    let a = ev
+        .grasp(&StagePoses::unstaged(&pose_at(0.05 + 0.005 - 0.0005)))
+        .sim
+        .unwrap();
+    let b = ev
+        .grasp(&StagePoses::unstaged(&pose_at(0.05 + 0.005 - 0.0005)))
+        .sim
+        .unwrap();
     assert_eq!(a, b);
 }
 

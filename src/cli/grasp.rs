@@ -51,6 +51,13 @@ pub struct GraspArgs {
     /// Table plane nx,ny,nz,h in the object frame (hand stays where n·x > h).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub table: Option<Vec<f64>>,
+    /// Run the articulated hold test (DexGraspBench protocol, `dexgrasp::sim::hold`) on every
+    /// grasp and keep only those that hold; the output records the yield.
+    #[arg(long)]
+    pub validate: bool,
+    /// The mesh to hold-test against (needed for point clouds; default: the object itself).
+    #[arg(long, requires = "validate")]
+    pub validate_object: Option<PathBuf>,
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {
@@ -89,9 +96,54 @@ pub fn run(a: GraspArgs) -> Result<()> {
         super::viz::log_object(v, &obj)?;
     }
     let trace = if viz.is_some() { a.trace } else { 0 };
-    let syn = dexgrasp::optim::synthesize(&model, &obj, &req, a.num, a.seed, trace, &super::progress("grasp"))?;
+    // --validate: the articulated hold test is the driver's acceptance test
+    let vobj = match &a.validate_object {
+        Some(p) => Some(super::load_object(Some(p), a.scale)?),
+        None => None,
+    };
+    let vobj = vobj.as_ref().unwrap_or(&obj);
+    let hold_params = dexgrasp::sim::hold::HoldParams::default();
+    let sim = if a.validate {
+        Some(
+            dexgrasp::sim::hold::HoldObject::new(vobj, &hold_params)
+                .with_context(|| format!("--validate against {}", vobj.source.display()))?,
+        )
+    } else {
+        None
+    };
+    let held = std::sync::Mutex::new(std::collections::BTreeMap::new());
+    let test = |g: &dexgrasp::optim::GraspResult| -> bool {
+        let Some(sim) = &sim else { return true };
+        let st = dexgrasp::eval::bench::stage_poses(g);
+        match dexgrasp::sim::hold::hold_test(sim, vobj, &model.hand, &st, &hold_params) {
+            Ok(r) => {
+                let ok = r.held;
+                held.lock().expect("not poisoned").insert(g.candidate, r);
+                ok
+            }
+            Err(_) => false,
+        }
+    };
+    let accept: Option<dexgrasp::optim::Accept> = if a.validate { Some(&test) } else { None };
+    let syn = dexgrasp::optim::synthesize_accepting(
+        &model,
+        &obj,
+        &req,
+        a.num,
+        a.seed,
+        trace,
+        &super::progress("grasp"),
+        accept,
+    )?;
     let optimize_s = t2.elapsed().as_secs_f64();
     if syn.grasps.is_empty() {
+        if a.validate {
+            bail!(
+                "no grasp held the hold test among {} candidates ({} valid; --validate); nothing written",
+                syn.tried,
+                syn.valid
+            );
+        }
         bail!(
             "no valid grasp among {} candidates (thresholds in config.validity); nothing written",
             syn.tried
@@ -99,9 +151,10 @@ pub fn run(a: GraspArgs) -> Result<()> {
     }
     if syn.grasps.len() < a.num {
         eprintln!(
-            "warning: only {} of {} requested grasps passed the validity thresholds ({} candidates tried)",
+            "warning: only {} of {} requested grasps passed the validity thresholds{} ({} candidates tried)",
             syn.grasps.len(),
             a.num,
+            if a.validate { " and the hold test" } else { "" },
             syn.tried
         );
     }
@@ -122,7 +175,25 @@ pub fn run(a: GraspArgs) -> Result<()> {
         grasps_per_second: syn.grasps.len() as f64 / (grid_s + optimize_s),
         threads: rayon::current_num_threads(),
     };
-    let file = grasp_file(&obj, &model, &req, a.seed, a.num, &syn, timing);
+    let mut file = grasp_file(&obj, &model, &req, a.seed, a.num, &syn, timing);
+    if a.validate {
+        let results = held.into_inner().expect("not poisoned");
+        for (g, s) in file.grasps.iter_mut().zip(&syn.grasps) {
+            g.hold = results.get(&s.candidate).cloned();
+        }
+        let v = dexgrasp::output::Validation {
+            object: vobj.source.display().to_string(),
+            tested: results.len(),
+            held: results.values().filter(|r| r.held).count(),
+            held_2cm: results.values().filter(|r| r.held_strict).count(),
+            params: hold_params.clone(),
+        };
+        eprintln!(
+            "validate: {} of {} valid candidates held the articulated hold test ({} at 2 cm)",
+            v.held, v.tested, v.held_2cm
+        );
+        file.validation = Some(v);
+    }
     if let Some(dir) = &a.export_meshes {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         for (rank, g) in file.grasps.iter().enumerate() {

@@ -126,13 +126,20 @@ pub fn read_grasp_file(path: &std::path::Path) -> Result<(String, dexgrasp::outp
 /// Evaluation settings from a JSON file, or the defaults.
 pub fn load_eval_params(path: Option<&std::path::Path>) -> Result<dexgrasp::eval::evaluate::EvalParams> {
     use anyhow::Context;
-    Ok(match path {
+    let params: dexgrasp::eval::evaluate::EvalParams = match path {
         Some(p) => {
             serde_json::from_str(&std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?)
                 .with_context(|| format!("malformed eval config {}", p.display()))?
         }
         None => Default::default(),
-    })
+    };
+    if let Some(p) = path {
+        params
+            .hold
+            .validate()
+            .with_context(|| format!("invalid eval config {}", p.display()))?;
+    }
+    Ok(params)
 }
 
 /// A progress printer on stderr, silent when stderr is not a terminal.

@@ -66,6 +66,18 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+/// A synthesized grasp's three stages (the grasp alone when it has none).
+pub fn stage_poses(g: &crate::optim::GraspResult) -> crate::sim::hold::StagePoses {
+    match &g.stages {
+        Some(s) => crate::sim::hold::StagePoses {
+            pregrasp: s.pregrasp.clone(),
+            grasp: g.pose.clone(),
+            squeeze: s.squeeze.clone(),
+        },
+        None => crate::sim::hold::StagePoses::unstaged(&g.pose),
+    }
+}
+
 fn run_one(
     e: &SetEntry,
     index: usize,
@@ -97,7 +109,8 @@ fn run_one(
             }
         }
         let poses: Vec<_> = syn.grasps.iter().map(|g| g.pose.clone()).collect();
-        let (grasp_evals, summary) = ev.all(&poses);
+        let staged: Vec<_> = syn.grasps.iter().map(stage_poses).collect();
+        let (grasp_evals, summary) = ev.all(&staged);
         Ok(ObjectResult {
             key: String::new(),
             index,
@@ -223,7 +236,13 @@ pub struct Summary {
     pub share_3_fingers_and_target_80: f64,
     pub joints_always_in_limits: bool,
     /// Hold-test success over grasps with physics (None when none had physics).
+    /// Articulated hold test ([`crate::sim::hold`]): share held at 5 cm / 15°.
     pub sim_success_rate: Option<f64>,
+    /// The same at 2 cm.
+    pub sim_success_rate_2cm: Option<f64>,
+    /// Rigid legacy hold test ([`super::sim`], static hand, gravity).
+    pub rigid_success_rate: Option<f64>,
+    /// GraspTTA simulation displacement of the rigid legacy test (cm).
     pub sim_displacement_cm_mean: Option<f64>,
     /// Hand-into-object depth (mm), mean over grasps.
     pub penetration_depth_mm_mean: f64,
@@ -270,6 +289,7 @@ fn summarize_results(
     let ge: Vec<&GraspEval> = results.iter().flat_map(|r| r.grasp_evals.iter()).collect();
     let gn = ge.len().max(1) as f64;
     let sims: Vec<_> = ge.iter().filter_map(|g| g.sim.as_ref()).collect();
+    let holds: Vec<_> = ge.iter().filter_map(|g| g.hold.as_ref()).collect();
     let part_evals: Vec<f64> = results
         .iter()
         .filter(|r| r.part.is_some())
@@ -292,7 +312,11 @@ fn summarize_results(
         share_target_80: share.iter().filter(|s| **s >= 0.8).count() as f64 / nf,
         share_3_fingers_and_target_80: both as f64 / nf,
         joints_always_in_limits: results.iter().all(|r| r.joints_in_limits),
-        sim_success_rate: (!sims.is_empty())
+        sim_success_rate: (!holds.is_empty())
+            .then(|| holds.iter().filter(|s| s.held).count() as f64 / holds.len() as f64),
+        sim_success_rate_2cm: (!holds.is_empty())
+            .then(|| holds.iter().filter(|s| s.held_strict).count() as f64 / holds.len() as f64),
+        rigid_success_rate: (!sims.is_empty())
             .then(|| sims.iter().filter(|s| s.hold_success).count() as f64 / sims.len() as f64),
         sim_displacement_cm_mean: (!sims.is_empty())
             .then(|| sims.iter().map(|s| s.displacement_cm).sum::<f64>() / sims.len() as f64),
@@ -315,7 +339,7 @@ fn summarize_results(
 fn per_object_csv(results: &[ObjectResult]) -> String {
     let mut csv = String::from(
         "object,part,kind,grasps,tried,valid,time_s,penetration_mm_median,share_3_fingers,target_share_mean,\
-         hold_success,displacement_cm_mean,intersection_volume_cm3_mean,q1_mean,entropy,error\n",
+         hold_success,hold_success_2cm,rigid_hold_success,displacement_cm_mean,intersection_volume_cm3_mean,q1_mean,entropy,error\n",
     );
     for r in results {
         let mut p = r.max_penetration_mm.clone();
@@ -323,7 +347,7 @@ fn per_object_csv(results: &[ObjectResult]) -> String {
         let opt = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or_default();
         let e = r.eval.as_ref();
         csv.push_str(&format!(
-            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{},{},{},{},{},{},{},{}\n",
             r.name,
             r.part.clone().unwrap_or_else(|| "-".into()),
             r.kind,
@@ -335,6 +359,8 @@ fn per_object_csv(results: &[ObjectResult]) -> String {
             r.fingers.iter().filter(|f| **f >= 3).count() as f64 / g,
             r.target_share.iter().sum::<f64>() / g,
             opt(e.and_then(|e| e.sim_success_rate)),
+            opt(e.and_then(|e| e.sim_success_rate_2cm)),
+            opt(e.and_then(|e| e.rigid_success_rate)),
             opt(e.and_then(|e| e.sim_displacement_cm_mean)),
             opt(e.map(|e| e.intersection_volume_cm3_mean)),
             opt(e.map(|e| e.q1_mean)),
@@ -357,7 +383,9 @@ fn report_md(s: &Summary) -> String {
          | both | {:.1}% |\n| joints always within limits | {} |\n\
          | candidate yield (valid / tried) | {:.1}% ({} tried) |\n\
          | grasps per second (grid + optimization) | {:.1} |\n\
-         | hold-test success (6 directions, μ = {}) | {} |\n| simulation displacement (cm) | {} |\n\
+         | hold success, articulated (DexGraspBench protocol, μ = {}) | {} |\n\
+         | hold success at 2 cm | {} |\n\
+         | rigid legacy hold test (static hand, μ = {}) | {} |\n| simulation displacement (cm, legacy) | {} |\n\
          | penetration depth (mm, mean) | {:.2} |\n| intersection volume (cm³, mean) | {:.3} |\n\
          | contact ratio | {:.1}% |\n| part accuracy | {} |\n| Q1 (μ = {}) | {:.3} |\n\
          | diversity entropy (20 clusters, max 3.0) | {:.2} |\n| mean cluster size | {:.2} |\n\
@@ -379,8 +407,11 @@ fn report_md(s: &Summary) -> String {
         100.0 * s.candidate_yield,
         s.candidates_tried,
         s.grasps_per_second,
-        s.eval_params.sim.friction,
+        s.eval_params.hold.friction,
         pct(s.sim_success_rate),
+        pct(s.sim_success_rate_2cm),
+        s.eval_params.sim.friction,
+        pct(s.rigid_success_rate),
         num(s.sim_displacement_cm_mean),
         s.penetration_depth_mm_mean,
         s.intersection_volume_cm3_mean,

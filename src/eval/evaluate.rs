@@ -1,5 +1,6 @@
-//! Evaluate finished grasps: every metric of [`super::metrics`] and the physics of
-//! [`super::sim`], per grasp and summarized.
+//! Evaluate finished grasps: every metric of [`super::metrics`], the articulated hold test of
+//! [`crate::sim::hold`] (`sim_success_rate`) and the rigid legacy tests of [`super::sim`],
+//! per grasp and summarized.
 use super::metrics::{Diversity, Voxels, diversity, intersection_volume_cm3, q1_and_residual};
 use super::sim::{SimObject, SimParams, SimResult, simulate_grasp};
 use crate::config::ValidityParams;
@@ -9,6 +10,7 @@ use crate::metrics::{Contact, MetricContext, QuickMetrics, quick_metrics};
 use crate::object::Object;
 use crate::object::grid::Grid;
 use crate::object::parts::PartRequest;
+use crate::sim::hold::{HoldObject, HoldParams, HoldResult, StagePoses, hold_test};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -24,7 +26,10 @@ pub struct EvalParams {
     pub clusters: usize,
     /// Run the physics tests.
     pub physics: bool,
+    /// The rigid legacy tests (static hand, gravity, DexGraspNet-style).
     pub sim: SimParams,
+    /// The articulated hold test (DexGraspBench protocol): `sim_success_rate`.
+    pub hold: HoldParams,
 }
 
 impl Default for EvalParams {
@@ -35,6 +40,7 @@ impl Default for EvalParams {
             clusters: 20,
             physics: true,
             sim: SimParams::default(),
+            hold: HoldParams::default(),
         }
     }
 }
@@ -51,14 +57,23 @@ pub struct GraspEval {
     pub touches_avoided: bool,
     pub q1: f64,
     pub fc_residual: f64,
+    /// Rigid legacy tests (static hand).
     pub sim: Option<SimResult>,
+    /// Articulated hold test of the three stages.
+    pub hold: Option<HoldResult>,
 }
 
 /// Aggregates over the grasps of one evaluation.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
 pub struct EvalSummary {
     pub grasps: usize,
+    /// Share held by the articulated hold test (5 cm / 15°, six pushes).
     pub sim_success_rate: Option<f64>,
+    /// The same at 2 cm.
+    pub sim_success_rate_2cm: Option<f64>,
+    /// Share held by the rigid legacy test ([`super::sim`]).
+    pub rigid_success_rate: Option<f64>,
+    /// GraspTTA simulation displacement of the rigid legacy test (cm).
     pub sim_displacement_cm_mean: Option<f64>,
     pub penetration_depth_mm_mean: f64,
     pub intersection_volume_cm3_mean: f64,
@@ -80,6 +95,7 @@ pub struct Evaluator<'a> {
     mctx: MetricContext,
     voxels: Voxels,
     sim: Option<SimObject>,
+    hold: Option<HoldObject>,
     /// Why physics is unavailable, if it is.
     pub sim_note: Option<String>,
 }
@@ -95,13 +111,13 @@ impl<'a> Evaluator<'a> {
             grid_spacing(obj, &cfg),
             |p| obj.sdf(p),
         );
-        let (sim, sim_note) = if params.physics {
-            match SimObject::new(obj, &params.sim) {
-                Ok(s) => (Some(s), None),
-                Err(e) => (None, Some(e.to_string())),
+        let (sim, hold, sim_note) = if params.physics {
+            match SimObject::new(obj, &params.sim).and_then(|s| Ok((s, HoldObject::new(obj, &params.hold)?))) {
+                Ok((s, h)) => (Some(s), Some(h), None),
+                Err(e) => (None, None, Some(e.to_string())),
             }
         } else {
-            (None, Some("physics disabled".into()))
+            (None, None, Some("physics disabled".into()))
         };
         Evaluator {
             hand,
@@ -112,6 +128,7 @@ impl<'a> Evaluator<'a> {
             params,
             grid,
             sim,
+            hold,
             sim_note,
         }
     }
@@ -131,8 +148,9 @@ impl<'a> Evaluator<'a> {
         )
     }
 
-    /// Evaluate one pose.
-    pub fn grasp(&self, pose: &HandPose) -> GraspEval {
+    /// Evaluate one grasp (metrics at its grasp stage; the hold test runs all three).
+    pub fn grasp(&self, st: &StagePoses) -> GraspEval {
+        let pose = &st.grasp;
         let fk = self.hand.fk(pose);
         let (qm, contacts) = self.quick_metrics(pose, &ValidityParams::default());
         let rho = 0.5 * (self.obj.bbox.1 - self.obj.bbox.0).norm();
@@ -141,6 +159,16 @@ impl<'a> Evaluator<'a> {
             .sim
             .as_ref()
             .map(|s| simulate_grasp(s, self.hand, &fk, &contacts, qm.max_penetration_mm, &self.params.sim));
+        // a world that cannot be built (a hand without DoFs) counts as not held
+        let hold = self.hold.as_ref().map(|h| {
+            hold_test(h, self.obj, self.hand, st, &self.params.hold).unwrap_or(HoldResult {
+                held: false,
+                held_strict: false,
+                displacement_m: [None; 6],
+                max_rotation_deg: 0.0,
+                pregrasp_depth_m: 0.0,
+            })
+        });
         GraspEval {
             penetration_depth_mm: qm.hand_in_object_mm,
             object_in_hand_mm: qm.object_in_hand_mm,
@@ -152,13 +180,15 @@ impl<'a> Evaluator<'a> {
             q1,
             fc_residual,
             sim,
+            hold,
         }
     }
 
-    /// Evaluate many poses in parallel (order kept) and summarize.
-    pub fn all(&self, poses: &[HandPose]) -> (Vec<GraspEval>, EvalSummary) {
-        let evals: Vec<GraspEval> = poses.par_iter().map(|p| self.grasp(p)).collect();
-        let s = summarize(&evals, diversity(self.hand, poses, self.params.clusters, 0));
+    /// Evaluate many grasps in parallel (order kept) and summarize.
+    pub fn all(&self, grasps: &[StagePoses]) -> (Vec<GraspEval>, EvalSummary) {
+        let evals: Vec<GraspEval> = grasps.par_iter().map(|p| self.grasp(p)).collect();
+        let poses: Vec<HandPose> = grasps.iter().map(|g| g.grasp.clone()).collect();
+        let s = summarize(&evals, diversity(self.hand, &poses, self.params.clusters, 0));
         (evals, s)
     }
 }
@@ -169,9 +199,13 @@ pub fn summarize(e: &[GraspEval], diversity: Diversity) -> EvalSummary {
     let mean = |f: &dyn Fn(&GraspEval) -> f64| e.iter().map(f).sum::<f64>() / n;
     let sims: Vec<&SimResult> = e.iter().filter_map(|g| g.sim.as_ref()).collect();
     let ns = sims.len();
+    let holds: Vec<&HoldResult> = e.iter().filter_map(|g| g.hold.as_ref()).collect();
+    let nh = holds.len();
     EvalSummary {
         grasps: e.len(),
-        sim_success_rate: (ns > 0).then(|| sims.iter().filter(|s| s.hold_success).count() as f64 / ns as f64),
+        sim_success_rate: (nh > 0).then(|| holds.iter().filter(|s| s.held).count() as f64 / nh as f64),
+        sim_success_rate_2cm: (nh > 0).then(|| holds.iter().filter(|s| s.held_strict).count() as f64 / nh as f64),
+        rigid_success_rate: (ns > 0).then(|| sims.iter().filter(|s| s.hold_success).count() as f64 / ns as f64),
         sim_displacement_cm_mean: (ns > 0).then(|| sims.iter().map(|s| s.displacement_cm).sum::<f64>() / ns as f64),
         penetration_depth_mm_mean: mean(&|g| g.penetration_depth_mm),
         intersection_volume_cm3_mean: mean(&|g| g.intersection_volume_cm3),

@@ -37,8 +37,11 @@ pub struct GraspResult {
     pub contacts: Vec<Contact>,
     /// Optimizer trace, when requested.
     pub trace: Option<Vec<TraceStep>>,
-    /// Pregrasp and squeeze (computed for returned grasps only).
+    /// Pregrasp and squeeze (computed for returned grasps only, or for every valid candidate
+    /// under an acceptance test).
     pub stages: Option<super::stages::Stages>,
+    /// Outcome of the acceptance test of [`synthesize_accepting`], when one ran.
+    pub accepted: Option<bool>,
 }
 
 /// Outcome of a synthesis run.
@@ -64,6 +67,18 @@ pub struct Rejections {
     pub touches_avoided: usize,
     /// Contacts that cannot hold the hold test's loads (`validity.max_load_residual`).
     pub weak_hold: usize,
+}
+
+fn build_stages(m: &EnergyModel, obj: &Object, g: &GraspResult) -> super::stages::Stages {
+    super::stages::build(
+        &m.hand,
+        obj,
+        &g.pose,
+        &g.contacts,
+        &m.center,
+        m.torque_length,
+        &m.config.stages,
+    )
 }
 
 /// RNG seed of candidate `i` (SplitMix64 of `seed` and `i`).
@@ -128,6 +143,7 @@ pub fn run_candidate(
         contacts,
         trace,
         stages: None,
+        accepted: None,
     }
 }
 
@@ -140,6 +156,28 @@ pub fn synthesize(
     seed: u64,
     trace_first: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Synthesis> {
+    synthesize_accepting(m, obj, req, num, seed, trace_first, progress, None)
+}
+
+/// A test a finished candidate (valid, with its stages) must pass to count as holding, e.g.
+/// the articulated hold test (`grasp --validate`). It must be deterministic per candidate.
+pub type Accept<'a> = &'a (dyn Fn(&GraspResult) -> bool + Sync);
+
+/// [`synthesize`] with an acceptance test: when given, every valid candidate gets its stages
+/// in the loop and is tested; the loop then runs until `num` candidates pass it (or the
+/// candidate budget is spent), `Synthesis::holding` counts the accepted ones and only they
+/// are returned (`GraspResult::accepted`), in the usual order (load check, then energy).
+#[allow(clippy::too_many_arguments)]
+pub fn synthesize_accepting(
+    m: &EnergyModel,
+    obj: &Object,
+    req: &PartRequest,
+    num: usize,
+    seed: u64,
+    trace_first: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    accept: Option<Accept>,
 ) -> Result<Synthesis> {
     if num == 0 {
         return Err(Error::Config("the number of grasps must be at least 1".into()));
@@ -166,14 +204,24 @@ pub fn synthesize(
         let round: Vec<GraspResult> = (start..end)
             .into_par_iter()
             .map(|i| {
-                let r = run_candidate(m, obj, req, &hull, &slots, &mctx, seed, i, i < trace_first);
+                let mut r = run_candidate(m, obj, req, &hull, &slots, &mctx, seed, i, i < trace_first);
+                if let (Some(test), true) = (accept, r.metrics.valid) {
+                    r.stages = Some(build_stages(m, obj, &r));
+                    r.accepted = Some(test(&r));
+                }
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress(d, max);
                 r
             })
             .collect();
         nvalid += round.iter().filter(|g| g.metrics.valid).count();
-        nhold += round.iter().filter(|g| g.metrics.holds).count();
+        nhold += round
+            .iter()
+            .filter(|g| match accept {
+                Some(_) => g.accepted == Some(true),
+                None => g.metrics.holds,
+            })
+            .count();
         all.extend(round);
         start = end;
     }
@@ -193,7 +241,11 @@ pub fn synthesize(
         rejections.touches_avoided += q.touches_avoided as usize;
         rejections.weak_hold += (q.load_residual > v.max_load_residual) as usize;
     }
-    let mut valid: Vec<GraspResult> = all.iter().filter(|g| g.metrics.valid).cloned().collect();
+    let mut valid: Vec<GraspResult> = all
+        .iter()
+        .filter(|g| g.metrics.valid && (accept.is_none() || g.accepted == Some(true)))
+        .cloned()
+        .collect();
     // predicted to hold first, then by energy
     valid.sort_by(|a, b| {
         b.metrics
@@ -203,17 +255,8 @@ pub fn synthesize(
             .then(a.candidate.cmp(&b.candidate))
     });
     valid.truncate(num);
-    let length = m.torque_length;
-    valid.par_iter_mut().for_each(|g| {
-        g.stages = Some(super::stages::build(
-            &m.hand,
-            obj,
-            &g.pose,
-            &g.contacts,
-            &m.center,
-            length,
-            &m.config.stages,
-        ))
+    valid.par_iter_mut().filter(|g| g.stages.is_none()).for_each(|g| {
+        g.stages = Some(build_stages(m, obj, g));
     });
     Ok(Synthesis {
         grasps: valid,

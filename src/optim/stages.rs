@@ -44,14 +44,7 @@ pub struct Stages {
     pub force_residual: f64,
 }
 
-/// Smallest signed distance (m) from the hand's spheres to the object's surface.
-pub fn hand_clearance(hand: &HandModel, pose: &HandPose, obj: &Object) -> f64 {
-    let fk = hand.fk(pose);
-    hand.spheres
-        .iter()
-        .map(|s| obj.closest(&fk.point(s.joint, &s.center)).distance - s.radius)
-        .fold(f64::INFINITY, f64::min)
-}
+pub use crate::metrics::hand_clearance;
 
 /// Margin of the approach from `pre` to `grasp` (wrist translation and joints interpolated
 /// linearly, as the hold test moves them): `min_k [c(s_k) − c_req (1 − s_k)]` over
