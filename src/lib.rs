@@ -13,7 +13,7 @@
 //! - The **hand canonical frame** is MANO's right-hand rest frame: wrist joint at
 //!   the origin, fingers along −x, palm facing −y, thumb toward +z.
 //! - Geometry types: our own math is `nalgebra` (`f64`); parry3d-f64 and rapier3d-f64 work
-//!   in glam `DVec3`. Conversions sit at the boundaries: [`object::mesh`], [`eval::sim`] and
+//!   in glam `DVec3`. Conversions sit at the boundaries: [`object::mesh`], [`sim`] and
 //!   the scene code in [`plan`] (rendering, dropping, settling).
 //! - The **world frame** of scenes ([`plan::scene`]): z up, bin floor at z = 0; object poses
 //!   map object frame → world; cameras follow OpenCV (x right, y down, z forward).
@@ -47,7 +47,7 @@
 //!   `validity.max_candidates_factor × num` candidates; truncated-normal joint sampling ([`optim::init`]) at most 65 draws.
 //! - k-NN / nearest queries ([`object::kdtree`]): each node visited at most once.
 //! - Cloud sampling ([`object::sample_cloud`]): at most 50 tries per requested point.
-//! - Physics ([`eval::sim`], [`plan`]): fixed step counts from the protocol settings.
+//! - Physics ([`sim`], [`plan`]): fixed step counts from the protocol settings.
 //! - K-means ([`eval::metrics::kmeans`]): `iters` Lloyd rounds; Hungarian matching
 //!   ([`plan::unobench::hungarian`]): at most n + 1 passes per row; cycle removal in obstruction
 //!   graphs drops one edge per pass; execution at most `max_steps` removals.
@@ -59,6 +59,9 @@
 //! - [`energy`]: one file per energy term, each with value and exact gradient.
 //! - [`optim`]: initialization, annealing, quasi-Newton polish, the batch driver.
 //! - [`output`]: the versioned `grasps.json` schema.
+//! - [`sim`]: physics — the articulated hold test (DexGraspBench protocol) and the rigid
+//!   legacy tests.
+//! - [`eval`]: object sets, the field's metrics, `bench`.
 //! - [`plan`]: cluttered scenes, obstruction graphs from images, removal planning,
 //!   closed-loop execution, UNOBench metrics.
 pub mod config;

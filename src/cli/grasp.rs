@@ -121,6 +121,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
                 held.lock().expect("not poisoned").insert(g.candidate, r);
                 ok
             }
+            // rapier refused the hand's joints: the grasp is not accepted
             Err(_) => false,
         }
     };
@@ -159,7 +160,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
         );
     }
     let holding = syn.grasps.iter().filter(|g| g.metrics.holds).count();
-    if holding < syn.grasps.len() {
+    if holding < syn.grasps.len() && !a.validate {
         eprintln!(
             "warning: {} of the {} grasps pass the load check (validity.max_load_residual); the rest follow them",
             holding,
@@ -216,12 +217,17 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let n = file.grasps.len() as f64;
     let mean = |f: &dyn Fn(&dexgrasp::output::GraspRecord) -> f64| file.grasps.iter().map(f).sum::<f64>() / n;
     eprintln!(
-        "{} grasps ({} candidates tried, {} valid, {} pass the load check) in {:.2} s ({:.1} grasps/s); mean max penetration {:.2} mm, \
+        "{} grasps ({} candidates tried, {} valid, {} {}) in {:.2} s ({:.1} grasps/s); mean max penetration {:.2} mm, \
          mean fingers in contact {:.2}, mean target share {:.2} -> {}",
         file.grasps.len(),
         syn.tried,
         syn.valid,
         syn.holding,
+        if a.validate {
+            "held the hold test"
+        } else {
+            "pass the load check"
+        },
         total_s,
         file.timing.grasps_per_second,
         mean(&|g| g.metrics.max_penetration_mm),

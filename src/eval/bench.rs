@@ -240,7 +240,7 @@ pub struct Summary {
     pub sim_success_rate: Option<f64>,
     /// The same at 2 cm.
     pub sim_success_rate_2cm: Option<f64>,
-    /// Rigid legacy hold test ([`super::sim`], static hand, gravity).
+    /// Rigid legacy hold test ([`crate::sim::rigid`], static hand, gravity).
     pub rigid_success_rate: Option<f64>,
     /// GraspTTA simulation displacement of the rigid legacy test (cm).
     pub sim_displacement_cm_mean: Option<f64>,

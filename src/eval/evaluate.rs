@@ -1,8 +1,7 @@
 //! Evaluate finished grasps: every metric of [`super::metrics`], the articulated hold test of
-//! [`crate::sim::hold`] (`sim_success_rate`) and the rigid legacy tests of [`super::sim`],
+//! [`crate::sim::hold`] (`sim_success_rate`) and the rigid legacy tests of [`crate::sim::rigid`],
 //! per grasp and summarized.
 use super::metrics::{Diversity, Voxels, diversity, intersection_volume_cm3, q1_and_residual};
-use super::sim::{SimObject, SimParams, SimResult, simulate_grasp};
 use crate::config::ValidityParams;
 use crate::energy::grid_spacing;
 use crate::hand::{HandModel, HandPose};
@@ -11,6 +10,7 @@ use crate::object::Object;
 use crate::object::grid::Grid;
 use crate::object::parts::PartRequest;
 use crate::sim::hold::{HoldObject, HoldParams, HoldResult, StagePoses, hold_test};
+use crate::sim::rigid::{SimObject, SimParams, SimResult, simulate_grasp};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -71,7 +71,7 @@ pub struct EvalSummary {
     pub sim_success_rate: Option<f64>,
     /// The same at 2 cm.
     pub sim_success_rate_2cm: Option<f64>,
-    /// Share held by the rigid legacy test ([`super::sim`]).
+    /// Share held by the rigid legacy test ([`crate::sim::rigid`]).
     pub rigid_success_rate: Option<f64>,
     /// GraspTTA simulation displacement of the rigid legacy test (cm).
     pub sim_displacement_cm_mean: Option<f64>,
@@ -112,7 +112,12 @@ impl<'a> Evaluator<'a> {
             |p| obj.sdf(p),
         );
         let (sim, hold, sim_note) = if params.physics {
-            match SimObject::new(obj, &params.sim).and_then(|s| Ok((s, HoldObject::new(obj, &params.hold)?))) {
+            let built = params
+                .hold
+                .validate()
+                .and_then(|_| SimObject::new(obj, &params.sim))
+                .and_then(|s| Ok((s, HoldObject::new(obj, &params.hold)?)));
+            match built {
                 Ok((s, h)) => (Some(s), Some(h), None),
                 Err(e) => (None, None, Some(e.to_string())),
             }
@@ -159,16 +164,12 @@ impl<'a> Evaluator<'a> {
             .sim
             .as_ref()
             .map(|s| simulate_grasp(s, self.hand, &fk, &contacts, qm.max_penetration_mm, &self.params.sim));
-        // a world that cannot be built (a hand without DoFs) counts as not held
-        let hold = self.hold.as_ref().map(|h| {
-            hold_test(h, self.obj, self.hand, st, &self.params.hold).unwrap_or(HoldResult {
-                held: false,
-                held_strict: false,
-                displacement_m: [None; 6],
-                max_rotation_deg: 0.0,
-                pregrasp_depth_m: 0.0,
-            })
-        });
+        // the settings were checked in `new`; a test that still cannot run (a hand whose
+        // joints rapier refuses) is reported as not run (None), never as a failed hold
+        let hold = self
+            .hold
+            .as_ref()
+            .and_then(|h| hold_test(h, self.obj, self.hand, st, &self.params.hold).ok());
         GraspEval {
             penetration_depth_mm: qm.hand_in_object_mm,
             object_in_hand_mm: qm.object_in_hand_mm,

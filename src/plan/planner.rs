@@ -6,7 +6,7 @@
 //! frame ([`crate::optim::synthesize`], whole object) with the bin floor as the table plane
 //! and the surfaces of the bin walls and of the neighbours within reach as obstacles of the
 //! penetration term; each is run through
-//! the hold test ([`crate::eval::sim::simulate_grasp`]); a grasp's quality is
+//! the hold test ([`crate::sim::rigid::simulate_grasp`]); a grasp's quality is
 //! `hold (0/1) + 1/(1 + energy)`. A grasp is usable when, moved to the world by the object's
 //! pose, none of the hand's collision spheres penetrates the bin or an object still in the
 //! bin by more than `collision_tol` (exact signed distance).
@@ -21,13 +21,13 @@
 use crate::config::Config;
 use crate::energy::EnergyModel;
 use crate::error::Result;
-use crate::eval::sim::{SimObject, SimParams, simulate_grasp};
 use crate::hand::{HandModel, HandPose};
 use crate::math::V3;
 use crate::object::Object;
 use crate::object::parts;
 use crate::plan::graph::{Edge, Graph, severity};
 use crate::plan::scene::{Bin, ScenePose};
+use crate::sim::rigid::{SimObject, SimParams, simulate_grasp};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};

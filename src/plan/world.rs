@@ -1,7 +1,6 @@
 //! A scene in memory: its objects loaded (model, rigid body, hull area) at their poses,
 //! planning on it ([`plan_scene`]) and changing it (remove an object, let the rest settle).
 use crate::error::{Error, Result};
-use crate::eval::sim::{SimObject, SimParams};
 use crate::object::{Geometry, Object};
 use crate::plan::generate::{GtParams, body_pose, graph_from_render, insert_bin, rapier_pose, settle};
 use crate::plan::graph::Graph;
@@ -9,6 +8,7 @@ use crate::plan::perceive::{Observation, PerceiveParams, perceive};
 use crate::plan::planner::{GraspLibrary, Plan, PlanParams, WorldObject, best_grasp, order_removals};
 use crate::plan::render::{Placed, Render, read_png16, render};
 use crate::plan::scene::{ObjectCache, Scene, ScenePose};
+use crate::sim::rigid::{SimObject, SimParams};
 use parry3d_f64::math::Vector as PV;
 use rapier3d_f64::prelude::*;
 use serde::{Deserialize, Serialize};

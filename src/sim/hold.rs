@@ -333,9 +333,6 @@ fn build_hand(world: &mut PhysicsWorld, hand: &HandModel, pose: &HandPose, p: &H
         }
         carriers[j] = prev;
     }
-    if dof_joints.is_empty() {
-        return Err(Error::Geometry("hand has no DoF".into()));
-    }
     for l in &hand.links {
         let (shape, local) = match &l.shape {
             Shape::Capsule { a, b, radius } => (SharedShape::capsule(pv(a), pv(b), *radius), Pose::IDENTITY),
@@ -547,40 +544,64 @@ pub fn hold_test_all(
     grasps.par_iter().map(|st| hold_test(sim, obj, hand, st, p)).collect()
 }
 
-/// World positions of every hand joint after building the multibody at `pose` (for tests:
-/// they must equal [`HandModel::fk`]).
-pub fn multibody_joint_positions(hand: &HandModel, pose: &HandPose, p: &HoldParams) -> Result<(Vec<V3>, Vec<f64>)> {
+/// World position of the point `local` (joint frame) of every hand joint, and the DoF
+/// angles, after building the multibody at `pose` (for tests: they must equal
+/// [`HandModel::fk`]'s `point(j, local)` and the pose's joints).
+pub fn multibody_joint_points(
+    hand: &HandModel,
+    pose: &HandPose,
+    local: &V3,
+    p: &HoldParams,
+) -> Result<(Vec<V3>, Vec<f64>)> {
     let mut world = PhysicsWorld::new();
     let sh = build_hand(&mut world, hand, pose, p)?;
     let pos = sh
         .carriers
         .iter()
-        .map(|b| vp(world.bodies[*b].position().translation))
+        .map(|b| vp(*world.bodies[*b].position() * pv(local)))
         .collect();
     Ok((pos, sh.angles(&world)))
 }
 
-/// Print the object's position and the joint tracking error every 10 steps of one push
-/// direction (debugging aid for `examples/hold_debug.rs`).
-pub fn trace_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: [f64; 3], p: &HoldParams) {
-    let Ok((mut world, sh, body)) = world_at(obj, hand, &st.pregrasp, p) else {
-        return;
-    };
+/// One sample of [`trace_direction`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceRow {
+    /// Step index from the start at the pregrasp.
+    pub step: usize,
+    /// Object frame origin (m, object frame at rest).
+    pub object: V3,
+    /// Largest |θ − θ*| over the DoFs (rad; θ* the current motor target).
+    pub max_joint_error: f64,
+    /// Collider pairs hand–object in contact.
+    pub contact_pairs: usize,
+}
+
+/// The course of one push direction, sampled every 10 steps of the approach and squeeze and
+/// every 50 of the push (a debugging aid: `examples/hold_debug.rs` prints it).
+pub fn trace_direction(
+    obj: &HoldObject,
+    hand: &HandModel,
+    st: &StagePoses,
+    dir: [f64; 3],
+    p: &HoldParams,
+) -> Result<Vec<TraceRow>> {
+    let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
+    let mut rows = Vec::new();
     let mut step = 0;
-    let show = |world: &PhysicsWorld, step: usize, target: &[f64]| {
-        let pos = world.bodies[body].position().translation;
-        let q = sh.angles(world);
-        let err = q.iter().zip(target).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        let root = world.bodies[sh.roots[0]].position().translation;
-        let nc = world
+    let sample = |world: &PhysicsWorld, step: usize, target: &[f64]| TraceRow {
+        step,
+        object: vp(world.bodies[body].position().translation),
+        max_joint_error: sh
+            .angles(world)
+            .iter()
+            .zip(target)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max),
+        contact_pairs: world
             .narrow_phase
             .contact_pairs()
             .filter(|c| c.has_any_active_contact())
-            .count();
-        println!(
-            "{step:4} obj {:8.4} {:8.4} {:8.4}  max|q-q*| {err:.4}  root {:.4} {:.4} {:.4} contacts {nc}",
-            pos.x, pos.y, pos.z, root.x, root.y, root.z
-        );
+            .count(),
     };
     for (a, b, n) in [
         (&st.pregrasp, &st.grasp, p.approach_steps),
@@ -594,7 +615,7 @@ pub fn trace_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir:
             world.step();
             step += 1;
             if step % 10 == 0 {
-                show(&world, step, &q);
+                rows.push(sample(&world, step, &q));
             }
         }
     }
@@ -603,9 +624,10 @@ pub fn trace_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir:
         world.step();
         step += 1;
         if step % 50 == 0 {
-            show(&world, step, &st.squeeze.joints);
+            rows.push(sample(&world, step, &st.squeeze.joints));
         }
     }
+    Ok(rows)
 }
 
 #[cfg(test)]
@@ -732,12 +754,16 @@ mod tests {
                 joints: joints.clone(),
             };
             let fk = hand.fk(&pose);
-            let (pos, angles) = multibody_joint_positions(&hand, &pose, &HoldParams::default()).unwrap();
-            for (j, p) in pos.iter().enumerate() {
-                assert!((p - fk.pos[j]).norm() < 1e-9, "joint {j}: {p} vs {}", fk.pos[j]);
-            }
-            for (a, q) in angles.iter().zip(&joints) {
-                assert!((a - q).abs() < 1e-12);
+            // the joint origin and an off-axis point: positions and rotations of every joint
+            for local in [V3::zeros(), V3::new(0.01, -0.02, 0.03)] {
+                let (pos, angles) = multibody_joint_points(&hand, &pose, &local, &HoldParams::default()).unwrap();
+                for (j, p) in pos.iter().enumerate() {
+                    let want = fk.point(j, &local);
+                    assert!((p - want).norm() < 1e-9, "joint {j}: {p} vs {want}");
+                }
+                for (a, q) in angles.iter().zip(&joints) {
+                    assert!((a - q).abs() < 1e-12);
+                }
             }
         }
     }

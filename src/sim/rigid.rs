@@ -1,4 +1,4 @@
-//! Physics validation with rapier3d-f64.
+//! The rigid legacy tests with rapier3d-f64 (the articulated hold test is [`super::hold`]).
 //!
 //! The hand is static (fixed colliders: a capsule per phalanx, a rounded box for the palm,
 //! at the grasp pose); the object is one dynamic body whose collider is a convex
