@@ -9,7 +9,7 @@
 //! - [`planner`]: grasp library, scene-aware grasps, removal order.
 //! - [`world`]: a loaded scene, planning on it, removing objects.
 //! - [`execute`]: closed-loop execution in simulation.
-//! - [`bench`]: the benchmark over scene folders.
+//! - [`bench`](mod@bench): the benchmark over scene folders.
 //! - [`unobench`]: UNOBench's metrics and file formats.
 pub mod bench;
 pub mod execute;

@@ -30,7 +30,11 @@
 //! Differences from the MuJoCo reference (`experiments/mujoco/hold.py`), measured there: the
 //! wrist is kinematic (MuJoCo: a free joint welded to a mocap body, which yields ~0.03 mm per
 //! N), its targets move every step (MuJoCo: every 10 steps), contacts are rapier's (soft
-//! constraints with a 0.05 mm allowed error) on the exact mesh (MuJoCo: CoACD hulls).
+//! constraints; with [`HoldParams::length_unit`] 0.1 m a 0.5 mm allowed penetration and a 2 mm
+//! prediction distance) on the exact mesh (MuJoCo: CoACD hulls), no torsional friction.
+//! Agreement, grasp by grasp, on the YCB development objects: 85.9 % (the length unit was
+//! chosen there, `experiments/README.md`); on the YCB test objects 80.5 %, 28.4 % held in
+//! rapier against 36.5 % in MuJoCo.
 //!
 //! Deterministic: single-threaded stepping of fixed inputs; the six directions run in order.
 use crate::error::{Error, Result};
