@@ -350,15 +350,25 @@ mod tests {
         assert!(load_residual(&one, &c, 0.05, &p) > 0.9);
     }
 
-    #[test]
-    fn touch_brings_selected_contacts_to_the_surface_without_digging_in() {
+    /// `num` grasps of the demo mug's handle (seed 5) under `cfg`, with the object, hand and
+    /// energy model.
+    fn demo_handle_grasps(
+        num: usize,
+        cfg: crate::config::Config,
+    ) -> (Object, HandModel, crate::energy::EnergyModel, crate::optim::Synthesis) {
         let obj = crate::object::procedural::demo_object().unwrap();
         let hand = HandModel::default_hand();
         let req = crate::object::parts::resolve(&obj, &["handle".to_string()], &[], None).unwrap();
+        let m = crate::energy::EnergyModel::new(hand.clone(), &obj, &req, cfg).unwrap();
+        let syn = crate::optim::synthesize(&m, &obj, &req, num, 5, 0, &|_, _| {}).unwrap();
+        (obj, hand, m, syn)
+    }
+
+    #[test]
+    fn touch_brings_selected_contacts_to_the_surface_without_digging_in() {
         let mut cfg = crate::config::Config::default();
         cfg.stages.touch_iterations = 0;
-        let m = crate::energy::EnergyModel::new(hand.clone(), &obj, &req, cfg).unwrap();
-        let syn = crate::optim::synthesize(&m, &obj, &req, 3, 5, 0, &|_, _| {}).unwrap();
+        let (obj, hand, m, syn) = demo_handle_grasps(3, cfg);
         let ctx = crate::metrics::MetricContext::new(&hand, &obj);
         let gap = |pose: &HandPose, sel: &[usize]| -> f64 {
             let fk = hand.fk(pose);
@@ -397,11 +407,7 @@ mod tests {
 
     #[test]
     fn pregrasp_approach_is_clear_until_arrival() {
-        let obj = crate::object::procedural::demo_object().unwrap();
-        let hand = HandModel::default_hand();
-        let req = crate::object::parts::resolve(&obj, &["handle".to_string()], &[], None).unwrap();
-        let m = crate::energy::EnergyModel::new(hand.clone(), &obj, &req, crate::config::Config::default()).unwrap();
-        let syn = crate::optim::synthesize(&m, &obj, &req, 3, 5, 0, &|_, _| {}).unwrap();
+        let (obj, hand, _, syn) = demo_handle_grasps(3, crate::config::Config::default());
         let p = StageParams::default();
         let mut margins = Vec::new();
         for g in &syn.grasps {
@@ -446,11 +452,7 @@ mod tests {
     fn squeeze_presses_into_the_object() {
         // grasps from the optimizer on the demo mug's handle: the squeeze moves the contact
         // points inward on the whole (Σ −nᵢ·Δxᵢ > 0), the wrist stays, the pregrasp is clear
-        let obj = crate::object::procedural::demo_object().unwrap();
-        let hand = HandModel::default_hand();
-        let req = crate::object::parts::resolve(&obj, &["handle".to_string()], &[], None).unwrap();
-        let m = crate::energy::EnergyModel::new(hand.clone(), &obj, &req, crate::config::Config::default()).unwrap();
-        let syn = crate::optim::synthesize(&m, &obj, &req, 2, 5, 0, &|_, _| {}).unwrap();
+        let (_, hand, _, syn) = demo_handle_grasps(2, crate::config::Config::default());
         assert!(!syn.grasps.is_empty());
         for g in &syn.grasps {
             let st = g.stages.as_ref().unwrap();

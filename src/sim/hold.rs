@@ -451,11 +451,17 @@ pub fn penetration_depth(hand: &HandModel, pose: &HandPose, obj: &Object) -> f64
     (-crate::metrics::hand_clearance(hand, pose, obj)).max(0.0)
 }
 
-/// Run one push direction; returns (largest displacement m, largest rotation degrees). The
-/// push stops early once the object has moved `max_displacement` or turned
-/// `max_rotation_deg` (the direction has failed and the maximum can only grow).
-fn run_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: V3, p: &HoldParams) -> Result<(f64, f64)> {
-    let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
+/// Move the hand from the pregrasp to the grasp (`approach_steps`) and on to the squeeze
+/// (`squeeze_steps`): wrist translation and motor targets linearly, the wrist's rotation by
+/// slerp, one world step each; `each(world, step, targets)` after every step (steps from 1).
+fn drive_stages(
+    world: &mut PhysicsWorld,
+    sh: &SimHand,
+    st: &StagePoses,
+    p: &HoldParams,
+    mut each: impl FnMut(&PhysicsWorld, usize, &[f64]),
+) {
+    let mut step = 0;
     for (a, b, n) in [
         (&st.pregrasp, &st.grasp, p.approach_steps),
         (&st.grasp, &st.squeeze, p.squeeze_steps),
@@ -463,16 +469,21 @@ fn run_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: V3, p
         for k in 1..=n {
             let s = k as f64 / n as f64;
             let t = a.translation + (b.translation - a.translation) * s;
-            sh.drive(
-                &mut world,
-                &t,
-                &slerp(&a.rotation, &b.rotation, s),
-                &lerp(&a.joints, &b.joints, s),
-                p,
-            );
+            let q = lerp(&a.joints, &b.joints, s);
+            sh.drive(world, &t, &slerp(&a.rotation, &b.rotation, s), &q, p);
             world.step();
+            step += 1;
+            each(world, step, &q);
         }
     }
+}
+
+/// Run one push direction; returns (largest displacement m, largest rotation degrees). The
+/// push stops early once the object has moved `max_displacement` or turned
+/// `max_rotation_deg` (the direction has failed and the maximum can only grow).
+fn run_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: V3, p: &HoldParams) -> Result<(f64, f64)> {
+    let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
+    drive_stages(&mut world, &sh, st, p, |_, _, _| {});
     world.bodies[body].add_force(pv(&(dir * p.mass * p.accel)), true);
     let (mut worst_d, mut worst_a) = (0.0f64, 0.0f64);
     let mut k = 0;
@@ -534,20 +545,6 @@ pub fn hold_test(
     })
 }
 
-/// [`hold_test`] of many grasps in parallel (order kept; each test is single-threaded and
-/// deterministic, so the results do not depend on the thread count).
-pub fn hold_test_all(
-    sim: &HoldObject,
-    obj: &Object,
-    hand: &HandModel,
-    grasps: &[StagePoses],
-    p: &HoldParams,
-) -> Result<Vec<HoldResult>> {
-    use rayon::prelude::*;
-    p.validate()?;
-    grasps.par_iter().map(|st| hold_test(sim, obj, hand, st, p)).collect()
-}
-
 /// World position of the point `local` (joint frame) of every hand joint, and the DoF
 /// angles, after building the multibody at `pose` (for tests: they must equal
 /// [`HandModel::fk`]'s `point(j, local)` and the pose's joints).
@@ -591,7 +588,6 @@ pub fn trace_direction(
 ) -> Result<Vec<TraceRow>> {
     let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
     let mut rows = Vec::new();
-    let mut step = 0;
     let sample = |world: &PhysicsWorld, step: usize, target: &[f64]| TraceRow {
         step,
         object: vp(world.bodies[body].position().translation),
@@ -607,27 +603,17 @@ pub fn trace_direction(
             .filter(|c| c.has_any_active_contact())
             .count(),
     };
-    for (a, b, n) in [
-        (&st.pregrasp, &st.grasp, p.approach_steps),
-        (&st.grasp, &st.squeeze, p.squeeze_steps),
-    ] {
-        for k in 1..=n {
-            let s = k as f64 / n as f64;
-            let t = a.translation + (b.translation - a.translation) * s;
-            let q = lerp(&a.joints, &b.joints, s);
-            sh.drive(&mut world, &t, &slerp(&a.rotation, &b.rotation, s), &q, p);
-            world.step();
-            step += 1;
-            if step % 10 == 0 {
-                rows.push(sample(&world, step, &q));
-            }
+    drive_stages(&mut world, &sh, st, p, |w, step, q| {
+        if step.is_multiple_of(10) {
+            rows.push(sample(w, step, q));
         }
-    }
+    });
+    let mut step = p.approach_steps + p.squeeze_steps;
     world.bodies[body].add_force(Vector::new(dir[0], dir[1], dir[2]) * (p.mass * p.accel), true);
     for _ in 0..p.push_steps {
         world.step();
         step += 1;
-        if step % 50 == 0 {
+        if step.is_multiple_of(50) {
             rows.push(sample(&world, step, &st.squeeze.joints));
         }
     }
