@@ -168,6 +168,21 @@ pub struct AnnealParams {
     pub joint_scale: f64,
 }
 
+impl AnnealParams {
+    /// The last `k` iterations of this schedule as a schedule of its own (refinement of a
+    /// proposal): `k` iterations starting at step size `s₀ · decay^⌊(N − k)/step_period⌋` and
+    /// temperature `T₀ · decay^⌊(N − k)/temp_period⌋`, N = `iterations`. Periods are kept, so
+    /// the later decays fall where they fell in the whole schedule up to the phase shift.
+    pub fn tail(&self, k: usize) -> AnnealParams {
+        let skip = self.iterations.saturating_sub(k);
+        let mut p = self.clone();
+        p.iterations = k;
+        p.step_size *= self.step_decay.powi((skip / self.step_period.max(1)) as i32);
+        p.temperature *= self.temp_decay.powi((skip / self.temp_period.max(1)) as i32);
+        p
+    }
+}
+
 impl Default for AnnealParams {
     fn default() -> Self {
         AnnealParams {

@@ -65,10 +65,12 @@
 //! - [`plan`]: cluttered scenes, obstruction graphs from images, removal planning,
 //!   closed-loop execution, UNOBench metrics.
 pub mod config;
+pub mod dataset;
 pub mod energy;
 pub mod error;
 pub mod eval;
 pub mod hand;
+pub mod learn;
 pub mod math;
 pub mod metrics;
 pub mod object;

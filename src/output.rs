@@ -224,7 +224,24 @@ pub struct GraspFile {
     /// Present when `grasp --validate` hold-tested the grasps: only holding ones are listed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub validation: Option<Validation>,
+    /// Who gave the optimizer its initial poses (absent in files of older versions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub proposer: Option<ProposerRecord>,
     pub timing: Timing,
+}
+
+/// The proposer of a run: `hull` (the geometric initialization) or a learned model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProposerRecord {
+    /// `hull`, `cvae` or `diffusion`.
+    pub name: String,
+    /// The checkpoint (`bundled:<kind>` for the one built in).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// Annealing iterations per candidate (the tail of the schedule) when shortened.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refine_steps: Option<usize>,
 }
 
 fn arr(v: &crate::math::V3) -> [f64; 3] {
@@ -307,6 +324,7 @@ pub fn grasp_file(
             .map(|(i, g)| grasp_record(&model.hand, i, g))
             .collect(),
         validation: None,
+        proposer: None,
         timing,
     }
 }

@@ -486,3 +486,166 @@ fn cloud_with_uniform_outliers_still_delivers() {
     );
     assert!(!v["grasps"].as_array().unwrap().is_empty(), "no grasps delivered");
 }
+
+/// `dataset generate` keeps only holding grasps, resumes without redoing finished units,
+/// writes files Python reads with its standard library alone, refuses held-out objects;
+/// `train` writes a checkpoint, log and loss curve; `grasp --proposer FILE` uses it.
+#[test]
+#[cfg(feature = "learn")]
+fn dataset_train_and_propose() {
+    let d = tmp("dataset");
+    let sets = d.join("sets");
+    std::fs::create_dir_all(&sets).unwrap();
+    let set = sets.join("dev.txt");
+    std::fs::write(
+        &set,
+        format!("{}\n", repo("objects/ycb/010_potted_meat_can.stl").display()),
+    )
+    .unwrap();
+    // a held-out set beside it: its objects may not enter
+    std::fs::write(
+        sets.join("mine_test.txt"),
+        format!("{}\n", repo("objects/ycb/025_mug.stl").display()),
+    )
+    .unwrap();
+    let data = d.join("data");
+    let generate = |extra: &[&str]| {
+        let o = bin()
+            .args([
+                "dataset",
+                "generate",
+                "--per-object",
+                "2",
+                "--variants",
+                "1",
+                "--points",
+                "256",
+                "--seed",
+                "1",
+            ])
+            .arg("--set")
+            .arg(&set)
+            .arg("--out")
+            .arg(&data)
+            .args(extra)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(o.status.success(), "{err}");
+        err
+    };
+    let err = generate(&[]);
+    assert!(err.contains("1 generated now"), "{err}");
+    let unit = data.join("units/u00000.safetensors");
+    let first = std::fs::read(&unit).unwrap();
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(data.join("manifest.json")).unwrap()).unwrap();
+    let held = m["units"][0]["grasps"].as_u64().unwrap();
+    assert!(held >= 1, "no holding grasp: {m}");
+    assert!(m["units"][0]["tested"].as_u64().unwrap() >= held);
+    // resumed: the unit is read back, not generated again
+    let err = generate(&[]);
+    assert!(err.contains("0 generated now, 1 from an earlier run"), "{err}");
+    assert_eq!(std::fs::read(&unit).unwrap(), first);
+    // Python reads the unit with json + struct alone (no dexgrasp code, no safetensors package)
+    let py = "import json,struct,sys\nb=open(sys.argv[1],'rb').read()\nn=struct.unpack('<Q',b[:8])[0]\n\
+              h=json.loads(b[8:8+n])\nt=h['grasp_joints']\ns,e=t['data_offsets']\n\
+              v=struct.unpack('<%dd'%((e-s)//8),b[8+n+s:8+n+e])\n\
+              print(h['__metadata__']['format'],t['shape'][0],len(v),h['points']['shape'])";
+    let o = Command::new("python3")
+        .arg("-c")
+        .arg(py)
+        .arg(&unit)
+        .output()
+        .expect("python3 runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.starts_with(&format!("dexgrasp.dataset.unit/1 {held} {}", held * 21)),
+        "{out}"
+    );
+    assert!(out.contains("[256, 3]"), "{out}");
+    // a held-out object in the set: refused, nothing written
+    let bad = sets.join("bad.txt");
+    std::fs::write(&bad, format!("{}\n", repo("objects/ycb/025_mug.stl").display())).unwrap();
+    let bad_out = d.join("bad_out");
+    let o = bin()
+        .args(["dataset", "generate", "--set"])
+        .arg(&bad)
+        .arg("--out")
+        .arg(&bad_out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("held-out"), "{err}");
+    assert!(!bad_out.exists());
+    // train a small CVAE on it
+    let cfg = d.join("train.json");
+    std::fs::write(&cfg, r#"{"points": 64, "feature": 32, "hidden": 32, "latent": 8}"#).unwrap();
+    let ckpt = d.join("cvae.safetensors");
+    let o = bin()
+        .args(["train", "--model", "cvae", "--epochs", "2", "--seed", "1", "--data"])
+        .arg(&data)
+        .arg("--config")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&ckpt)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(ckpt.exists() && d.join("cvae.log.json").exists());
+    let png = std::fs::read(d.join("cvae.loss.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    // an unknown training key is rejected
+    std::fs::write(&cfg, r#"{"pionts": 64}"#).unwrap();
+    let o = bin()
+        .args(["train", "--model", "cvae", "--data"])
+        .arg(&data)
+        .arg("--config")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(d.join("x.safetensors"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("pionts"));
+    // grasp with it (raw proposals: a model trained for two epochs rarely gives valid
+    // grasps; refinement is tested in tests/learn.rs): the output says which proposer ran
+    let g = d.join("g.json");
+    let o = bin()
+        .args([
+            "grasp",
+            "--num",
+            "2",
+            "--seed",
+            "1",
+            "--refine-steps",
+            "0",
+            "--proposer",
+        ])
+        .arg(&ckpt)
+        .arg("--out")
+        .arg(&g)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&g).unwrap()).unwrap();
+    assert_eq!(v["proposer"]["name"], "cvae");
+    assert_eq!(v["proposer"]["refine_steps"], 0);
+    assert_eq!(v["grasps"].as_array().unwrap().len(), 2);
+    // a proposer file that is not a checkpoint: exit 2, named
+    let junk = d.join("junk.safetensors");
+    std::fs::write(&junk, b"not a checkpoint").unwrap();
+    expect_error(
+        &[
+            "grasp",
+            "--proposer",
+            junk.to_str().unwrap(),
+            "--out",
+            d.join("j.json").to_str().unwrap(),
+        ],
+        &d.join("j.json"),
+        "junk.safetensors",
+    );
+}

@@ -143,3 +143,44 @@ fn cloud_normals_are_consistently_outward() {
     // cloud sdf sign outside/inside the body wall
     assert!(o.sdf(&V3::new(0.0, 0.0, -0.01)) > 0.0);
 }
+
+/// The dataset's objects are development objects only: no entry of the dataset set file is
+/// (or is measured against) an object of a held-out set, and generation refuses a set that
+/// names one.
+#[test]
+fn dataset_set_holds_no_held_out_object() {
+    use dexgrasp::dataset::HeldOut;
+    use dexgrasp::eval::set::read_set;
+    let sets = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/sets");
+    let held = HeldOut::beside(&sets).unwrap();
+    assert!(held.files.len() >= 4, "held-out set files found: {:?}", held.files);
+    let dev = sets.join("dataset_dev.txt");
+    let entries = read_set(&dev).unwrap();
+    assert!(entries.len() >= 40);
+    held.check(&entries, &dev).unwrap();
+    // every held-out set's objects are caught, clouds through their gt= mesh too
+    for f in &held.files {
+        for e in read_set(f).unwrap() {
+            assert!(held.contains(&e), "{} of {}", e.name, f.display());
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("dexgrasp-heldout-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("mixed.txt");
+    let mug = sets.join("../../objects/ycb/025_mug.stl");
+    std::fs::write(&bad, format!("{}\n", mug.display())).unwrap();
+    let err = held.check(&read_set(&bad).unwrap(), &bad).unwrap_err().to_string();
+    assert!(err.contains("held-out"), "{err}");
+    let hand = dexgrasp::hand::HandModel::default_hand();
+    let r = dexgrasp::dataset::generate(
+        &bad,
+        &dir.join("out"),
+        &hand,
+        &dexgrasp::config::Config::default(),
+        &dexgrasp::dataset::GenerateParams::default(),
+        &held,
+        &|_, _| {},
+    );
+    assert!(r.is_err());
+    assert!(!dir.join("out").join("units").exists() || std::fs::read_dir(dir.join("out/units")).unwrap().count() == 0);
+}

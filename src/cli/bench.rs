@@ -27,6 +27,12 @@ pub struct BenchArgs {
     /// JSON overriding evaluation settings (voxel pitch, Q1 friction, physics constants).
     #[arg(long)]
     pub eval_config: Option<PathBuf>,
+    /// Initial poses: hull, cvae, diffusion (bundled) or a checkpoint file (see `grasp`).
+    #[arg(long, default_value = "hull")]
+    pub proposer: String,
+    /// Anneal only the last N iterations of the schedule; 0: raw starts, all evaluated.
+    #[arg(long)]
+    pub refine_steps: Option<usize>,
 }
 
 pub fn run(a: BenchArgs) -> Result<()> {
@@ -37,7 +43,12 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if a.no_physics {
         ev.physics = false;
     }
-    let s = dexgrasp::eval::bench::bench(&a.set, &a.out, a.num, a.seed, &cfg, &ev, &hand, &|d, t, n| {
+    let proposer = super::load_proposer(&a.proposer, &hand)?;
+    let init = dexgrasp::eval::bench::Initializer {
+        proposer: proposer.as_ref().map(|p| p.0.as_ref()),
+        refine_steps: a.refine_steps,
+    };
+    let s = dexgrasp::eval::bench::bench(&a.set, &a.out, a.num, a.seed, &cfg, &ev, &hand, &init, &|d, t, n| {
         if tty {
             eprint!("\rbench: {d}/{t} {n:<40}");
             if d == t {

@@ -58,6 +58,15 @@ pub struct GraspArgs {
     /// The mesh to hold-test against (needed for point clouds; default: the object itself).
     #[arg(long, requires = "validate")]
     pub validate_object: Option<PathBuf>,
+    /// Initial poses: hull (geometric initialization), cvae or diffusion (the bundled
+    /// checkpoints), or a checkpoint file written by `dexgrasp train`.
+    #[arg(long, default_value = "hull")]
+    pub proposer: String,
+    /// Anneal each candidate for only the last N iterations of the schedule (refinement of
+    /// proposals; default: the whole schedule). 0: the raw proposals, unrefined and
+    /// unfiltered (for evaluating a proposer).
+    #[arg(long)]
+    pub refine_steps: Option<usize>,
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {
@@ -111,31 +120,33 @@ pub fn run(a: GraspArgs) -> Result<()> {
     } else {
         None
     };
-    let held = std::sync::Mutex::new(std::collections::BTreeMap::new());
-    let test = |g: &dexgrasp::optim::GraspResult| -> bool {
-        let Some(sim) = &sim else { return true };
-        let st = dexgrasp::eval::bench::stage_poses(g);
-        match dexgrasp::sim::hold::hold_test(sim, vobj, &model.hand, &st, &hold_params) {
-            Ok(r) => {
-                let ok = r.held;
-                held.lock().expect("not poisoned").insert(g.candidate, r);
-                ok
-            }
-            // rapier refused the hand's joints: the grasp is not accepted
-            Err(_) => false,
-        }
+    let proposer = super::load_proposer(&a.proposer, &model.hand)?;
+    let opts = dexgrasp::optim::Options {
+        trace_first: trace,
+        proposer: proposer.as_ref().map(|p| p.0.as_ref()),
+        refine_steps: a.refine_steps,
+        ..dexgrasp::optim::Options::new(a.num, a.seed)
     };
-    let accept: Option<dexgrasp::optim::Accept> = if a.validate { Some(&test) } else { None };
-    let syn = dexgrasp::optim::synthesize_accepting(
-        &model,
-        &obj,
-        &req,
-        a.num,
-        a.seed,
-        trace,
-        &super::progress("grasp"),
-        accept,
-    )?;
+    let progress = super::progress("grasp");
+    let (syn, held) = match &sim {
+        Some(sim) => {
+            let v = dexgrasp::eval::validate::synthesize_validated(
+                &model,
+                &obj,
+                &req,
+                vobj,
+                sim,
+                &hold_params,
+                &opts,
+                &progress,
+            )?;
+            (v.synthesis, v.results)
+        }
+        None => (
+            dexgrasp::optim::synthesize_with(&model, &obj, &req, &opts, &progress)?,
+            Default::default(),
+        ),
+    };
     let optimize_s = t2.elapsed().as_secs_f64();
     if syn.grasps.is_empty() {
         if a.validate {
@@ -177,8 +188,19 @@ pub fn run(a: GraspArgs) -> Result<()> {
         threads: rayon::current_num_threads(),
     };
     let mut file = grasp_file(&obj, &model, &req, a.seed, a.num, &syn, timing);
+    file.proposer = Some(match &proposer {
+        Some((_, rec)) => dexgrasp::output::ProposerRecord {
+            refine_steps: a.refine_steps,
+            ..rec.clone()
+        },
+        None => dexgrasp::output::ProposerRecord {
+            name: "hull".into(),
+            source: None,
+            refine_steps: a.refine_steps,
+        },
+    });
     if a.validate {
-        let results = held.into_inner().expect("not poisoned");
+        let results = held;
         for (g, s) in file.grasps.iter_mut().zip(&syn.grasps) {
             g.hold = results.get(&s.candidate).cloned();
         }

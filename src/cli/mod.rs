@@ -1,11 +1,14 @@
 //! Command-line definitions (clap) and the thin glue to the library.
 mod bench;
+mod dataset;
 mod eval;
 mod grasp;
 mod hand;
 mod objects;
 mod plan;
 mod scene;
+#[cfg(feature = "learn")]
+mod train;
 mod view;
 mod viz;
 
@@ -56,6 +59,14 @@ enum Cmd {
         #[command(subcommand)]
         cmd: hand::HandCmd,
     },
+    /// Datasets of holding grasps for the learned proposers.
+    Dataset {
+        #[command(subcommand)]
+        cmd: dataset::DatasetCmd,
+    },
+    /// Train a learned proposer (CVAE or diffusion) on a dataset.
+    #[cfg(feature = "learn")]
+    Train(train::TrainArgs),
 }
 
 pub fn run() -> Result<()> {
@@ -76,6 +87,9 @@ pub fn run() -> Result<()> {
         Cmd::Plan(a) => plan::run(a),
         Cmd::PlanBench(a) => plan::run_bench_cmd(a),
         Cmd::Hand { cmd } => hand::run(cmd),
+        Cmd::Dataset { cmd } => dataset::run(cmd),
+        #[cfg(feature = "learn")]
+        Cmd::Train(a) => train::run(a),
     }
 }
 
@@ -152,5 +166,48 @@ pub fn progress(label: &'static str) -> impl Fn(usize, usize) + Sync {
                 eprintln!();
             }
         }
+    }
+}
+
+/// A proposer by name: `hull` (None: the geometric initialization), `cvae` / `diffusion`
+/// (the checkpoint built into the binary), or a checkpoint file (.safetensors).
+pub fn load_proposer(
+    name: &str,
+    hand: &dexgrasp::hand::HandModel,
+) -> Result<Option<(Box<dyn dexgrasp::learn::Proposer>, dexgrasp::output::ProposerRecord)>> {
+    if name == "hull" {
+        return Ok(None);
+    }
+    #[cfg(feature = "learn")]
+    {
+        use dexgrasp::learn::net::ModelKind;
+        use dexgrasp::learn::proposer::{LearnedProposer, bundled};
+        let (p, source) = match name {
+            "cvae" | "diffusion" => {
+                let kind = if name == "cvae" {
+                    ModelKind::Cvae
+                } else {
+                    ModelKind::Diffusion
+                };
+                let Some(bytes) = bundled(kind) else {
+                    anyhow::bail!("--proposer {name}: this build bundles no {name} checkpoint; give a checkpoint file");
+                };
+                let src = format!("bundled:{name}");
+                (LearnedProposer::from_bytes(bytes, std::path::Path::new(&src))?, src)
+            }
+            path => (LearnedProposer::load(std::path::Path::new(path))?, path.to_string()),
+        };
+        p.check_hand(hand)?;
+        let rec = dexgrasp::output::ProposerRecord {
+            name: dexgrasp::learn::Proposer::name(&p),
+            source: Some(source),
+            refine_steps: None,
+        };
+        Ok(Some((Box::new(p), rec)))
+    }
+    #[cfg(not(feature = "learn"))]
+    {
+        let _ = hand;
+        anyhow::bail!("--proposer {name}: this build has no learned proposers (feature `learn` off); use hull")
     }
 }

@@ -78,6 +78,23 @@ pub fn stage_poses(g: &crate::optim::GraspResult) -> crate::sim::hold::StagePose
     }
 }
 
+/// Where a bench's candidates start: the hull initialization (`proposer: None`) or a
+/// proposer, and how long each is annealed.
+#[derive(Clone, Copy, Default)]
+pub struct Initializer<'a> {
+    pub proposer: Option<&'a dyn crate::learn::Proposer>,
+    /// See [`crate::optim::Options::refine_steps`].
+    pub refine_steps: Option<usize>,
+}
+
+impl Initializer<'_> {
+    /// `hull`, or the proposer's name.
+    pub fn name(&self) -> String {
+        self.proposer.map(|p| p.name()).unwrap_or_else(|| "hull".into())
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 fn run_one(
     e: &SetEntry,
     index: usize,
@@ -86,6 +103,7 @@ fn run_one(
     cfg: &Config,
     eval: &EvalParams,
     hand: &HandModel,
+    init: &Initializer,
 ) -> ObjectResult {
     let t0 = Instant::now();
     let res = (|| -> Result<ObjectResult> {
@@ -93,7 +111,12 @@ fn run_one(
         let part: Vec<String> = e.part.iter().cloned().collect();
         let req = parts::resolve(&obj, &part, &[], None)?;
         let model = EnergyModel::new(hand.clone(), &obj, &req, cfg.clone())?;
-        let mut syn = crate::optim::synthesize(&model, &obj, &req, num, seed, 0, &|_, _| {})?;
+        let o = crate::optim::Options {
+            proposer: init.proposer,
+            refine_steps: init.refine_steps,
+            ..crate::optim::Options::new(num, seed)
+        };
+        let mut syn = crate::optim::synthesize_with(&model, &obj, &req, &o, &|_, _| {})?;
         let time_s = t0.elapsed().as_secs_f64();
         // metrics (and physics) against the ground-truth mesh when given
         let gobj = match &e.gt {
@@ -168,6 +191,7 @@ pub fn bench(
     cfg: &Config,
     eval: &EvalParams,
     hand: &HandModel,
+    init: &Initializer,
     progress: &dyn Fn(usize, usize, &str),
 ) -> Result<Summary> {
     if num == 0 {
@@ -177,6 +201,11 @@ pub fn bench(
     let key = {
         // FNV-1a over the settings' JSON
         let text = serde_json::to_string(&(num, seed, cfg, eval)).unwrap_or_default();
+        // the hull initialization keeps the keys of earlier runs
+        let text = match (init.proposer, init.refine_steps) {
+            (None, None) => text,
+            _ => format!("{text}|{}|{:?}", init.name(), init.refine_steps),
+        };
         let mut h: u64 = 0xcbf2_9ce4_8422_2325;
         for b in text.bytes() {
             h ^= b as u64;
@@ -196,7 +225,7 @@ pub fn bench(
         let r = match cached {
             Some(r) => r,
             None => {
-                let mut r = run_one(e, k, num, seed, cfg, eval, hand);
+                let mut r = run_one(e, k, num, seed, cfg, eval, hand, init);
                 r.key = key.clone();
                 write_atomic(&f, serde_json::to_string_pretty(&r).unwrap_or_default().as_bytes())?;
                 r
@@ -205,7 +234,9 @@ pub fn bench(
         progress(k + 1, entries.len(), &e.name);
         results.push(r);
     }
-    let summary = summarize_results(set, &results, num, seed, cfg, eval);
+    let mut summary = summarize_results(set, &results, num, seed, cfg, eval);
+    summary.proposer = Some(init.name());
+    summary.anneal_iterations = Some(init.refine_steps.unwrap_or(cfg.anneal.iterations));
     write_atomic(
         &out.join("summary.json"),
         serde_json::to_string_pretty(&summary).unwrap_or_default().as_bytes(),
@@ -256,6 +287,12 @@ pub struct Summary {
     pub diversity_mean_cluster_size: f64,
     pub joint_std_rad: f64,
     pub grasps_per_second: f64,
+    /// Who gave the starts (`hull`, `cvae`, `diffusion`) and the annealing iterations per
+    /// candidate (absent in summaries of older versions).
+    #[serde(default)]
+    pub proposer: Option<String>,
+    #[serde(default)]
+    pub anneal_iterations: Option<usize>,
     pub num_per_object: usize,
     pub seed: u64,
     pub config: Config,
@@ -329,6 +366,8 @@ fn summarize_results(
         diversity_mean_cluster_size: evals.iter().map(|e| e.diversity.mean_cluster_size).sum::<f64>() / en,
         joint_std_rad: evals.iter().map(|e| e.diversity.joint_std_rad).sum::<f64>() / en,
         grasps_per_second: n as f64 / time.max(1e-9),
+        proposer: None,
+        anneal_iterations: None,
         num_per_object: num,
         seed,
         config: cfg.clone(),
@@ -376,7 +415,7 @@ fn report_md(s: &Summary) -> String {
     let num = |v: Option<f64>| v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "n/a".into());
     format!(
         "# dexgrasp bench: {}\n\n{} objects ({} failed, {} without any valid grasp), {} grasps ({} per object \
-         requested, {:.1}% delivered), seed {}.\n\n\
+         requested, {:.1}% delivered), seed {}; starts: {}, {} annealing iterations per candidate.\n\n\
          | figure | value |\n|---|---|\n\
          | median max penetration (mm) | {:.2} |\n| mean max penetration (mm) | {:.2} |\n\
          | grasps with ≥ 3 digits in contact | {:.1}% |\n| grasps with ≥ 80% contacts on target | {:.1}% |\n\
@@ -398,6 +437,8 @@ fn report_md(s: &Summary) -> String {
         s.num_per_object,
         100.0 * s.delivered,
         s.seed,
+        s.proposer.as_deref().unwrap_or("hull"),
+        s.anneal_iterations.map(|n| n.to_string()).unwrap_or_else(|| "?".into()),
         s.penetration_mm_median,
         s.penetration_mm_mean,
         100.0 * s.share_3_fingers,

@@ -4,5 +4,6 @@ pub mod evaluate;
 pub mod metrics;
 pub mod plots;
 pub mod set;
+pub mod validate;
 /// The rigid legacy tests, kept here under their old path (they live in [`crate::sim::rigid`]).
 pub use crate::sim::rigid as sim;

@@ -14,6 +14,7 @@ use super::polish::polish;
 use crate::energy::{EnergyModel, Terms};
 use crate::error::{Error, Result};
 use crate::hand::HandPose;
+use crate::learn::Proposer;
 use crate::metrics::{Contact, MetricContext, QuickMetrics, quick_metrics};
 use crate::object::Object;
 use crate::object::parts::PartRequest;
@@ -105,14 +106,69 @@ pub fn run_candidate(
     i: usize,
     with_trace: bool,
 ) -> GraspResult {
+    run_candidate_from(
+        m,
+        obj,
+        req,
+        Start::Hull(hull),
+        slots,
+        mctx,
+        seed,
+        i,
+        with_trace,
+        &m.config.anneal,
+    )
+}
+
+/// Where a candidate starts.
+#[derive(Clone, Copy)]
+pub enum Start<'a> {
+    /// A random pose from the hull initialization ([`initial_pose`]) and random contacts.
+    Hull(&'a HullSampler),
+    /// A proposed pose; contacts: each digit's candidate nearest the object
+    /// ([`ContactSlots::nearest`]).
+    Pose(&'a HandPose),
+}
+
+/// Optimize one candidate from `start` with annealing schedule `schedule`.
+#[allow(clippy::too_many_arguments)]
+pub fn run_candidate_from(
+    m: &EnergyModel,
+    obj: &Object,
+    req: &PartRequest,
+    start: Start,
+    slots: &ContactSlots,
+    mctx: &MetricContext,
+    seed: u64,
+    i: usize,
+    with_trace: bool,
+    schedule: &crate::config::AnnealParams,
+) -> GraspResult {
     let mut rng = StdRng::seed_from_u64(candidate_seed(seed, i));
-    let pose0 = initial_pose(&m.hand, hull, &m.config.init, &mut rng);
-    let sel0 = slots.initial(&mut rng, m.config.init.finger_contacts);
+    let (pose0, sel0) = match start {
+        Start::Hull(hull) => {
+            let pose0 = initial_pose(&m.hand, hull, &m.config.init, &mut rng);
+            let sel0 = slots.initial(&mut rng, m.config.init.finger_contacts);
+            (pose0, sel0)
+        }
+        Start::Pose(p) => {
+            let mut p = p.clone();
+            m.hand.clamp(&mut p.joints);
+            let sel0 = slots.nearest(&m.hand, &m.hand.fk(&p), &m.sdf, m.config.init.finger_contacts);
+            (p, sel0)
+        }
+    };
     let mut trace = with_trace.then(Vec::new);
-    let a = anneal(m, slots, &pose0, sel0, &m.config.anneal, &mut rng, trace.as_mut());
-    let (mut q, mut energy, mut terms) = polish(m, &a.q, &a.r_ref, &a.contacts, a.energy);
+    let a = anneal(m, slots, &pose0, sel0, schedule, &mut rng, trace.as_mut());
+    // a zero-length schedule returns the start as it is (raw proposals): no polish, no touch
+    let raw = schedule.iterations == 0;
+    let (mut q, mut energy, mut terms) = if raw {
+        (a.q.clone(), a.energy, a.terms)
+    } else {
+        polish(m, &a.q, &a.r_ref, &a.contacts, a.energy)
+    };
     let st = &m.config.stages;
-    if st.touch_iterations > 0 {
+    if st.touch_iterations > 0 && !raw {
         let pose = HandPose::from_params(&q, &a.r_ref);
         let touched = super::stages::touch(
             &m.hand,
@@ -160,6 +216,39 @@ pub fn synthesize(
     synthesize_accepting(m, obj, req, num, seed, trace_first, progress, None)
 }
 
+/// Everything a synthesis run can be asked besides the model, object and request.
+#[derive(Clone, Copy)]
+pub struct Options<'a> {
+    /// Grasps wanted.
+    pub num: usize,
+    pub seed: u64,
+    /// Record the optimizer trace of the first `trace_first` candidates.
+    pub trace_first: usize,
+    /// Acceptance test ([`synthesize_accepting`]).
+    pub accept: Option<Accept<'a>>,
+    /// Initial poses from this proposer instead of the hull initialization.
+    pub proposer: Option<&'a dyn Proposer>,
+    /// Anneal only this many iterations: the last `k` of the configured schedule
+    /// ([`crate::config::AnnealParams::tail`]; refinement of proposals). `None`: the whole.
+    /// `Some(0)`: raw starts — exactly `num` candidates, no annealing, polish or touch, all
+    /// returned whether valid or not (in the usual order), for evaluating a proposer alone.
+    pub refine_steps: Option<usize>,
+}
+
+impl<'a> Options<'a> {
+    /// `num` grasps for `seed`, hull initialization, full schedule, no acceptance test.
+    pub fn new(num: usize, seed: u64) -> Options<'a> {
+        Options {
+            num,
+            seed,
+            trace_first: 0,
+            accept: None,
+            proposer: None,
+            refine_steps: None,
+        }
+    }
+}
+
 /// A test a finished candidate (valid, with its stages) must pass to count as holding, e.g.
 /// the articulated hold test (`grasp --validate`). It must be deterministic per candidate.
 pub type Accept<'a> = &'a (dyn Fn(&GraspResult) -> bool + Sync);
@@ -179,10 +268,34 @@ pub fn synthesize_accepting(
     progress: &(dyn Fn(usize, usize) + Sync),
     accept: Option<Accept>,
 ) -> Result<Synthesis> {
+    let o = Options {
+        trace_first,
+        accept,
+        ..Options::new(num, seed)
+    };
+    synthesize_with(m, obj, req, &o, progress)
+}
+
+/// The driver with all its [`Options`] (proposer, refinement length, acceptance test).
+pub fn synthesize_with(
+    m: &EnergyModel,
+    obj: &Object,
+    req: &PartRequest,
+    o: &Options,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Synthesis> {
+    let (num, seed, trace_first, accept) = (o.num, o.seed, o.trace_first, o.accept);
     if num == 0 {
         return Err(Error::Config("the number of grasps must be at least 1".into()));
     }
-    let hull = HullSampler::new(obj, req, m.config.init.hull_inflation)?;
+    let schedule = match o.refine_steps {
+        Some(k) => m.config.anneal.tail(k),
+        None => m.config.anneal.clone(),
+    };
+    let hull = match o.proposer {
+        None => Some(HullSampler::new(obj, req, m.config.init.hull_inflation)?),
+        Some(_) => None,
+    };
     let slots = ContactSlots::new(&m.hand);
     let mctx = MetricContext::new(&m.hand, obj);
     let max = num * m.config.validity.max_candidates_factor;
@@ -191,6 +304,9 @@ pub fn synthesize_accepting(
     let mut start = 0;
     let mut nvalid = 0;
     let mut nhold = 0;
+    // raw proposals (`refine_steps == Some(0)`): exactly `num` candidates, all returned
+    let raw = o.refine_steps == Some(0);
+    let max = if raw { num } else { max };
     while start < max && nhold < num {
         // first round: `num`; later rounds: the holding grasps still missing, scaled by the
         // holding yield so far
@@ -201,10 +317,18 @@ pub fn synthesize_accepting(
             (((num - nhold) as f64 / y) * 1.2).ceil() as usize
         };
         let end = (start + size.max(1)).min(max);
+        let proposals = match o.proposer {
+            Some(p) => p.propose(&m.hand, obj, req, seed, start, end - start)?,
+            None => Vec::new(),
+        };
         let round: Vec<GraspResult> = (start..end)
             .into_par_iter()
             .map(|i| {
-                let mut r = run_candidate(m, obj, req, &hull, &slots, &mctx, seed, i, i < trace_first);
+                let from = match &hull {
+                    Some(h) => Start::Hull(h),
+                    None => Start::Pose(&proposals[i - start]),
+                };
+                let mut r = run_candidate_from(m, obj, req, from, &slots, &mctx, seed, i, i < trace_first, &schedule);
                 if let (Some(test), true) = (accept, r.metrics.valid) {
                     r.stages = Some(build_stages(m, obj, &r));
                     r.accepted = Some(test(&r));
@@ -243,7 +367,7 @@ pub fn synthesize_accepting(
     }
     let mut valid: Vec<GraspResult> = all
         .iter()
-        .filter(|g| g.metrics.valid && (accept.is_none() || g.accepted == Some(true)))
+        .filter(|g| raw || (g.metrics.valid && (accept.is_none() || g.accepted == Some(true))))
         .cloned()
         .collect();
     // predicted to hold first, then by energy

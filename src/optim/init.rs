@@ -162,6 +162,32 @@ impl ContactSlots {
         }
         out
     }
+    /// Selection for a given pose: the thumb's candidate nearest the object surface (|SDF|),
+    /// then the `fingers_n` other digits whose nearest candidate is closest, each with that
+    /// candidate (ties: lower index).
+    pub fn nearest(
+        &self,
+        hand: &HandModel,
+        fk: &crate::hand::Fk,
+        sdf: &crate::object::grid::Grid,
+        fingers_n: usize,
+    ) -> Vec<usize> {
+        let best = |cands: &[usize]| -> (f64, usize) {
+            cands
+                .iter()
+                .map(|&c| {
+                    let cc = &hand.contacts[c];
+                    (sdf.eval(&fk.point(cc.joint, &cc.point)).0.abs(), c)
+                })
+                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+                .unwrap_or((f64::INFINITY, cands.first().copied().unwrap_or(0)))
+        };
+        let mut out = vec![best(&self.by_finger[0].1).1];
+        let mut others: Vec<(f64, usize)> = self.by_finger[1..].iter().map(|(_, c)| best(c)).collect();
+        others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        out.extend(others.iter().take(fingers_n).map(|x| x.1));
+        out
+    }
     /// Resample slot `s` of `sel`: thumb slot within the thumb; a finger slot on any finger
     /// not used by the other slots.
     pub fn resample(&self, hand: &HandModel, sel: &mut [usize], s: usize, rng: &mut StdRng) {

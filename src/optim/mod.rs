@@ -7,4 +7,4 @@ pub mod init;
 pub mod polish;
 pub mod stages;
 
-pub use driver::{Accept, GraspResult, Synthesis, synthesize, synthesize_accepting};
+pub use driver::{Accept, GraspResult, Options, Start, Synthesis, synthesize, synthesize_accepting, synthesize_with};

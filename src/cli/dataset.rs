@@ -1,0 +1,122 @@
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand};
+use dexgrasp::dataset::{GenerateParams, HeldOut, generate};
+use std::path::PathBuf;
+
+#[derive(Subcommand)]
+pub enum DatasetCmd {
+    /// Synthesize, hold-test and keep holding grasps (three stages) with the clouds the
+    /// learned proposers see, over random rotations and scales; sharded and resumable.
+    Generate(GenerateArgs),
+}
+
+#[derive(Args)]
+pub struct GenerateArgs {
+    /// Set file of development objects (experiments/sets/*.txt format).
+    #[arg(long)]
+    pub set: PathBuf,
+    /// Holding grasps per object (over all its variants).
+    #[arg(long, default_value_t = 16)]
+    pub per_object: usize,
+    /// Random rotations / scales / requests per object.
+    #[arg(long, default_value_t = 4)]
+    pub variants: usize,
+    /// Cloud points per unit.
+    #[arg(long, default_value_t = 1024)]
+    pub points: usize,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output folder (units/, manifest*.json).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Candidate budget per unit, × the grasps it asks for.
+    #[arg(long, default_value_t = 12)]
+    pub candidates_factor: usize,
+    /// This shard, K/N (units with index % N == K − 1).
+    #[arg(long, default_value = "1/1")]
+    pub shard: String,
+    /// Held-out set file whose objects must not appear (repeatable; every *_test.txt beside
+    /// the set file is always included).
+    #[arg(long)]
+    pub held_out: Vec<PathBuf>,
+    /// JSON file overriding any configuration value.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Hand model JSON (default: the embedded open hand).
+    #[arg(long)]
+    pub hand: Option<PathBuf>,
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let (k, n) = s
+        .split_once('/')
+        .with_context(|| format!("--shard {s}: expected K/N"))?;
+    let k: usize = k
+        .trim()
+        .parse()
+        .with_context(|| format!("--shard {s}: K is not a number"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .with_context(|| format!("--shard {s}: N is not a number"))?;
+    if n == 0 || k == 0 || k > n {
+        bail!("--shard {s}: need 1 ≤ K ≤ N");
+    }
+    Ok((k, n))
+}
+
+pub fn run(cmd: DatasetCmd) -> Result<()> {
+    match cmd {
+        DatasetCmd::Generate(a) => {
+            let config = super::load_config(a.config.as_deref())?;
+            let hand = super::load_hand(a.hand.as_deref())?;
+            let p = GenerateParams {
+                per_object: a.per_object,
+                variants: a.variants,
+                points: a.points,
+                seed: a.seed,
+                shard: parse_shard(&a.shard)?,
+                candidates_factor: a.candidates_factor,
+                ..GenerateParams::default()
+            };
+            let dir = a.set.parent().map(|d| {
+                if d.as_os_str().is_empty() {
+                    PathBuf::from(".")
+                } else {
+                    d.to_path_buf()
+                }
+            });
+            let mut held = HeldOut::beside(dir.as_deref().unwrap_or(std::path::Path::new(".")))?;
+            if !a.held_out.is_empty() {
+                let extra = HeldOut::from_files(&a.held_out)?;
+                let mut files = held.files.clone();
+                files.extend(extra.files);
+                held = HeldOut::from_files(&files)?;
+            }
+            let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+            let m = generate(&a.set, &a.out, &hand, &config, &p, &held, &|d, t| {
+                if tty {
+                    eprint!("\rdataset: {d}/{t} units");
+                    if d == t {
+                        eprintln!();
+                    }
+                }
+            })?;
+            for (u, why) in &m.failed {
+                eprintln!("warning: unit {u} failed: {why}");
+            }
+            let now = m.units.iter().filter(|u| u.generated_now).count();
+            eprintln!(
+                "{} units ({} generated now, {} from an earlier run, {} failed), {} holding grasps in {:.1} s -> {}",
+                m.units.len(),
+                now,
+                m.units.len() - now,
+                m.failed.len(),
+                m.total_grasps,
+                m.wall_s,
+                a.out.display()
+            );
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,457 @@
+//! Dataset generation for the learned proposers (`dexgrasp dataset generate`): holding grasps
+//! (all three stages) with the part-labelled cloud the models see, over random object
+//! rotations and scales as DexGraspNet does.
+//!
+//! ## Units
+//! A set file's objects × `variants`: unit `u` is object `u / variants`, variant
+//! `v = u % variants`, with its own seeded draw (SplitMix of the seed and `u`) of a rotation
+//! `R` (uniform on SO(3), a normalized 4-D Gaussian quaternion) and a scale `s ~ U[0.8, 1.2]`.
+//! The object is loaded at scale `s`, the request is the `v`-th of [`requests`], the driver
+//! runs with the articulated hold test as acceptance test
+//! ([`crate::eval::validate::synthesize_validated`]) until `ceil(per_object / variants)`
+//! grasps hold (or the candidate budget is spent), and the holding grasps and the cloud
+//! are written rotated by `R` ([`crate::learn::data`] documents the file).
+//!
+//! ## Shards, resuming, manifest
+//! `--shard K/N` takes the units with `u % N == K − 1`. Each unit is written atomically as
+//! `units/uNNNNN.safetensors`; a restarted run skips the units whose file reads back, so a
+//! killed run loses at most the units in flight. Each shard writes
+//! `manifest.json` (one shard) or `manifest.K-of-N.json`: the settings, and per unit its
+//! object, request, rotation, scale and counts.
+//!
+//! ## Held out
+//! [`HeldOut`] lists the objects of the held-out set files (every `*_test.txt` beside the
+//! set file, plus any given); generation refuses a set that names one of them (by
+//! canonical path, also through a cloud's `gt=` mesh).
+use crate::config::Config;
+use crate::energy::EnergyModel;
+use crate::error::{Error, Result};
+use crate::eval::set::{SetEntry, read_set};
+use crate::hand::HandModel;
+use crate::learn::data::{StagedGrasp, Unit, object_cloud, rotate_cloud, rotate_pose};
+use crate::math::M3;
+use crate::object::Object;
+use crate::object::parts::{PartRequest, resolve};
+use crate::optim::Options;
+use crate::optim::driver::candidate_seed;
+use crate::sim::hold::{HoldObject, HoldParams};
+use nalgebra::{Quaternion, UnitQuaternion};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// Manifest format tag.
+pub const MANIFEST_FORMAT: &str = "dexgrasp.dataset.manifest/1";
+
+/// Settings of a generation run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GenerateParams {
+    /// Holding grasps wanted per object (over all its variants).
+    pub per_object: usize,
+    /// Rotations / scales (and requests) per object.
+    pub variants: usize,
+    /// Cloud points per unit.
+    pub points: usize,
+    pub seed: u64,
+    /// Scale range `[lo, hi]` (uniform).
+    pub scale: [f64; 2],
+    /// This shard, `(k, n)` with 1 ≤ k ≤ n.
+    pub shard: (usize, usize),
+    /// Candidate budget per unit, × the grasps asked (replaces
+    /// `validity.max_candidates_factor`: the hold test rejects most candidates).
+    pub candidates_factor: usize,
+    /// The hold test the grasps must pass.
+    pub hold: HoldParams,
+}
+
+impl Default for GenerateParams {
+    fn default() -> Self {
+        GenerateParams {
+            per_object: 16,
+            variants: 4,
+            points: 1024,
+            seed: 1,
+            scale: [0.8, 1.2],
+            shard: (1, 1),
+            candidates_factor: 12,
+            hold: HoldParams::default(),
+        }
+    }
+}
+
+impl GenerateParams {
+    pub fn validate(&self) -> Result<()> {
+        let (k, n) = self.shard;
+        if n == 0 || k == 0 || k > n {
+            return Err(Error::Config(format!("shard {k}/{n}: need 1 ≤ K ≤ N")));
+        }
+        if self.per_object == 0 || self.variants == 0 || self.points < 16 || self.candidates_factor == 0 {
+            return Err(Error::Config(
+                "per_object, variants and candidates_factor must be ≥ 1 and points ≥ 16".into(),
+            ));
+        }
+        let [lo, hi] = self.scale;
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
+            return Err(Error::Config(format!("scale range [{lo}, {hi}] is not 0 < lo ≤ hi")));
+        }
+        self.hold.validate()
+    }
+    /// Holding grasps asked of each unit.
+    pub fn per_unit(&self) -> usize {
+        self.per_object.div_ceil(self.variants)
+    }
+}
+
+/// One unit's draw.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnitSpec {
+    pub index: usize,
+    /// The object as written in the set file.
+    pub object: String,
+    pub variant: usize,
+    /// Rotation object → unit frame, row-major.
+    pub rotation: [[f64; 3]; 3],
+    pub scale: f64,
+    pub target: Vec<String>,
+    pub avoid: Vec<String>,
+}
+
+/// The requests `(target, avoid)` an object's variants cycle through: each part as target
+/// (a one-part object: the whole object), then each part avoided — the form a prompt like
+/// "hand me the mug" takes (target empty, avoid the handle).
+pub fn requests(parts: &[String]) -> Vec<(Vec<String>, Vec<String>)> {
+    if parts.len() <= 1 {
+        return vec![(vec![], vec![])];
+    }
+    let mut out: Vec<(Vec<String>, Vec<String>)> = parts.iter().map(|p| (vec![p.clone()], vec![])).collect();
+    out.extend(parts.iter().map(|p| (vec![], vec![p.clone()])));
+    out
+}
+
+/// Uniform random rotation (normalized Gaussian quaternion).
+pub fn random_rotation(rng: &mut StdRng) -> M3 {
+    let mut q = [0.0f64; 4];
+    for x in &mut q {
+        *x = StandardNormal.sample(rng);
+    }
+    let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
+    *quat.to_rotation_matrix().matrix()
+}
+
+/// The draw of unit `index` (object `entry`, whose part list is `parts`).
+pub fn unit_spec(entry: &SetEntry, parts: &[String], index: usize, p: &GenerateParams) -> UnitSpec {
+    let mut rng = StdRng::seed_from_u64(candidate_seed(p.seed ^ 0x0DA7_A5E7, index));
+    let r = random_rotation(&mut rng);
+    let scale = rng.random_range(p.scale[0]..=p.scale[1]);
+    let variant = index % p.variants;
+    let reqs = requests(parts);
+    let (target, avoid) = reqs[variant % reqs.len()].clone();
+    UnitSpec {
+        index,
+        object: entry.name.clone(),
+        variant,
+        rotation: [
+            [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+            [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+            [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+        ],
+        scale,
+        target,
+        avoid,
+    }
+}
+
+/// Objects of held-out set files, by canonical path.
+#[derive(Debug, Clone, Default)]
+pub struct HeldOut {
+    paths: BTreeSet<PathBuf>,
+    /// The set files read.
+    pub files: Vec<PathBuf>,
+}
+
+fn canonical(p: &Path) -> PathBuf {
+    std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+impl HeldOut {
+    /// Read held-out set files.
+    pub fn from_files(files: &[PathBuf]) -> Result<HeldOut> {
+        let mut h = HeldOut::default();
+        for f in files {
+            for e in read_set(f)? {
+                h.paths.insert(canonical(&e.path));
+                if let Some(g) = &e.gt {
+                    h.paths.insert(canonical(g));
+                }
+            }
+            h.files.push(f.clone());
+        }
+        Ok(h)
+    }
+    /// Every `*_test.txt` in `dir`.
+    pub fn beside(dir: &Path) -> Result<HeldOut> {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map_err(|e| Error::io(dir, e))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.ends_with("_test.txt"))
+            })
+            .collect();
+        files.sort();
+        HeldOut::from_files(&files)
+    }
+    /// Whether a set entry is (or is measured against) a held-out object.
+    pub fn contains(&self, e: &SetEntry) -> bool {
+        self.paths.contains(&canonical(&e.path)) || e.gt.as_ref().is_some_and(|g| self.paths.contains(&canonical(g)))
+    }
+    /// Error naming the first held-out entry of `set`, if any.
+    pub fn check(&self, set: &[SetEntry], set_path: &Path) -> Result<()> {
+        match set.iter().find(|e| self.contains(e)) {
+            Some(e) => Err(Error::Config(format!(
+                "{}: '{}' is a held-out test object (listed in {}); it never enters a dataset",
+                set_path.display(),
+                e.name,
+                self.files
+                    .iter()
+                    .map(|f| f.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))),
+            None => Ok(()),
+        }
+    }
+}
+
+/// One unit's record in the manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnitRecord {
+    pub file: String,
+    pub spec: UnitSpec,
+    /// Holding grasps written.
+    pub grasps: usize,
+    pub tried: usize,
+    pub valid: usize,
+    /// Candidates put through the hold test.
+    pub tested: usize,
+    /// False when the file was found from an earlier run.
+    pub generated_now: bool,
+}
+
+/// A shard's manifest.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    pub format: String,
+    pub set: String,
+    pub params: GenerateParams,
+    pub config: Config,
+    pub hand: String,
+    pub dofs: Vec<String>,
+    pub held_out_sets: Vec<String>,
+    pub units: Vec<UnitRecord>,
+    /// Units that failed (object could not be loaded, no hull…), with the reason.
+    pub failed: Vec<(usize, String)>,
+    pub total_grasps: usize,
+    pub wall_s: f64,
+}
+
+/// Synthesize one unit (returns the unit and its counts `(tried, valid, tested)`).
+pub fn generate_unit(
+    entry: &SetEntry,
+    spec: &UnitSpec,
+    hand: &HandModel,
+    config: &Config,
+    p: &GenerateParams,
+) -> Result<(Unit, usize, usize, usize)> {
+    let obj = Object::load(&entry.path, spec.scale)?;
+    let req: PartRequest = resolve(&obj, &spec.target, &spec.avoid, None)?;
+    let mut config = config.clone();
+    config.validity.max_candidates_factor = p.candidates_factor;
+    let model = EnergyModel::new(hand.clone(), &obj, &req, config)?;
+    let sim = HoldObject::new(&obj, &p.hold)?;
+    let o = Options::new(p.per_unit(), candidate_seed(p.seed, spec.index));
+    let v = crate::eval::validate::synthesize_validated(&model, &obj, &req, &obj, &sim, &p.hold, &o, &|_, _| {})?;
+    let r = M3::from_fn(|i, j| spec.rotation[i][j]);
+    let cloud = rotate_cloud(&object_cloud(&obj, &req, p.points), &r);
+    let grasps = v
+        .synthesis
+        .grasps
+        .iter()
+        .map(|g| {
+            let st = crate::eval::bench::stage_poses(g);
+            StagedGrasp {
+                grasp: rotate_pose(&st.grasp, &r),
+                pregrasp: rotate_pose(&st.pregrasp, &r),
+                squeeze: rotate_pose(&st.squeeze, &r),
+            }
+        })
+        .collect::<Vec<_>>();
+    let mut metadata = BTreeMap::new();
+    metadata.insert("object".into(), entry.name.clone());
+    metadata.insert("source".into(), obj.source.display().to_string());
+    metadata.insert("parts".into(), js(&obj.parts));
+    metadata.insert("target".into(), js(&spec.target));
+    metadata.insert("avoid".into(), js(&spec.avoid));
+    metadata.insert("scale".into(), format!("{}", spec.scale));
+    metadata.insert("rotation".into(), js(&spec.rotation));
+    metadata.insert("hand".into(), hand.name.clone());
+    metadata.insert("unit".into(), spec.index.to_string());
+    metadata.insert("seed".into(), p.seed.to_string());
+    metadata.insert("tried".into(), v.synthesis.tried.to_string());
+    metadata.insert("valid".into(), v.synthesis.valid.to_string());
+    metadata.insert("held".into(), grasps.len().to_string());
+    let unit = Unit {
+        cloud,
+        grasps,
+        dofs: hand.dofs.iter().map(|d| d.name.clone()).collect(),
+        metadata,
+    };
+    Ok((unit, v.synthesis.tried, v.synthesis.valid, v.results.len()))
+}
+
+/// JSON of a value (for string metadata).
+fn js<T: Serialize>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_default()
+}
+
+/// The manifest file name of a shard.
+pub fn manifest_name(shard: (usize, usize)) -> String {
+    if shard.1 == 1 {
+        "manifest.json".into()
+    } else {
+        format!("manifest.{}-of-{}.json", shard.0, shard.1)
+    }
+}
+
+/// Generate (or resume) a shard of a dataset into `out`. Units run in parallel (rayon);
+/// each unit's content depends only on the seed and its index. `held_out` must not
+/// intersect the set. `progress(done, total)` after each unit.
+pub fn generate(
+    set_path: &Path,
+    out: &Path,
+    hand: &HandModel,
+    config: &Config,
+    p: &GenerateParams,
+    held_out: &HeldOut,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Manifest> {
+    use rayon::prelude::*;
+    p.validate()?;
+    let t0 = std::time::Instant::now();
+    let set = read_set(set_path)?;
+    held_out.check(&set, set_path)?;
+    let units_dir = out.join("units");
+    std::fs::create_dir_all(&units_dir).map_err(|e| Error::io(&units_dir, e))?;
+    let (k, n) = p.shard;
+    let total = set.len() * p.variants;
+    let mine: Vec<usize> = (0..total).filter(|u| u % n == k - 1).collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let results: Vec<(usize, std::result::Result<UnitRecord, String>)> = mine
+        .par_iter()
+        .map(|&u| {
+            let entry = &set[u / p.variants];
+            let file = format!("u{u:05}.safetensors");
+            let path = units_dir.join(&file);
+            let r = (|| -> Result<UnitRecord> {
+                // the part list decides the request: read it from the object (unscaled)
+                let parts = Object::load(&entry.path, 1.0)?.parts;
+                let spec = unit_spec(entry, &parts, u, p);
+                if let Ok(prev) = Unit::read(&path) {
+                    let count = |k: &str| prev.metadata.get(k).and_then(|v| v.parse().ok()).unwrap_or(0);
+                    return Ok(UnitRecord {
+                        file: format!("units/{file}"),
+                        spec,
+                        grasps: prev.grasps.len(),
+                        tried: count("tried"),
+                        valid: count("valid"),
+                        tested: count("tested"),
+                        generated_now: false,
+                    });
+                }
+                let (mut unit, tried, valid, tested) = generate_unit(entry, &spec, hand, config, p)?;
+                unit.metadata.insert("tested".into(), tested.to_string());
+                unit.write(&path)?;
+                Ok(UnitRecord {
+                    file: format!("units/{file}"),
+                    spec,
+                    grasps: unit.grasps.len(),
+                    tried,
+                    valid,
+                    tested,
+                    generated_now: true,
+                })
+            })();
+            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(d, mine.len());
+            (u, r.map_err(|e| e.to_string()))
+        })
+        .collect();
+    let mut units = Vec::new();
+    let mut failed = Vec::new();
+    for (u, r) in results {
+        match r {
+            Ok(rec) => units.push(rec),
+            Err(e) => failed.push((u, e)),
+        }
+    }
+    let manifest = Manifest {
+        format: MANIFEST_FORMAT.into(),
+        set: set_path.display().to_string(),
+        params: p.clone(),
+        config: config.clone(),
+        hand: hand.name.clone(),
+        dofs: hand.dofs.iter().map(|d| d.name.clone()).collect(),
+        held_out_sets: held_out.files.iter().map(|f| f.display().to_string()).collect(),
+        total_grasps: units.iter().map(|u| u.grasps).sum(),
+        units,
+        failed,
+        wall_s: t0.elapsed().as_secs_f64(),
+    };
+    let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Config(e.to_string()))?;
+    crate::output::write_atomic(&out.join(manifest_name(p.shard)), text.as_bytes())?;
+    Ok(manifest)
+}
+
+/// Every unit file of a dataset folder (`DIR/units/*.safetensors`), sorted by name.
+pub fn unit_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let units = dir.join("units");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(&units)
+        .map_err(|e| Error::io(&units, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "safetensors"))
+        .collect();
+    v.sort();
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn requests_cycle_parts_then_avoid_the_others() {
+        let r = requests(&["body".into(), "handle".into()]);
+        assert_eq!(r.len(), 4);
+        assert_eq!(r[1], (vec!["handle".to_string()], vec![]));
+        assert_eq!(r[2], (vec![], vec!["body".to_string()]));
+        assert_eq!(requests(&["object".into()]), vec![(vec![], vec![])]);
+    }
+
+    #[test]
+    fn random_rotations_are_rotations() {
+        let mut rng = StdRng::seed_from_u64(3);
+        for _ in 0..20 {
+            let r = random_rotation(&mut rng);
+            assert!((r.transpose() * r - M3::identity()).norm() < 1e-12);
+            assert!((r.determinant() - 1.0).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,466 @@
+//! Training of the CVAE and the diffusion model on dataset units (`dexgrasp train`).
+//!
+//! ## Batches
+//! Each epoch visits every grasp (the `grasp` stage) once in a seeded random order, in
+//! batches of `batch`. Each sample is augmented with a fresh uniform random rotation of its
+//! cloud and grasp (on top of the unit's own), and its cloud is a random `points`-subset of
+//! the unit's points; the grasp is coded relative to that subset's centroid
+//! ([`super::GraspCoding`]). All randomness (order, rotations, subsets, latent and diffusion
+//! noise, timesteps) comes from one `StdRng` seeded with `seed`; weights are initialized
+//! after `tch::manual_seed(seed)`; libtorch runs on `torch_threads` intra-op threads. So a
+//! seed and a thread setting give the same checkpoint bytes on CPU.
+//!
+//! ## Losses (per batch means; lengths in cm)
+//! - keypoints: `Σ_k ‖x̂_k − x_k‖²` over the joint origins and fingertips ([`super::fk`]);
+//! - params: `‖x̂ − x‖²` on the grasp vector (weight `w_param`);
+//! - penetration: `max(0, r_s − (y_s − q)·n_q)` for every penetration sphere `s` (centre
+//!   `y_s`, radius `r_s`) with `q`, `n_q` the nearest cloud point and its normal (`w_pen`);
+//! - contact: `max(0, d_tip − 0.5 cm)` with `d_tip` a fingertip's distance to the cloud
+//!   (`w_contact`);
+//! - CVAE: `+ β · KL`; diffusion: the noise loss `‖ε − ε̂‖²` plus `w_geometry` × the
+//!   geometric terms above on the implied clean sample `x̂₀`.
+use super::cvae::Cvae;
+use super::data::{Cloud, Unit};
+use super::fk::TchFk;
+use super::net::{Loaded, Model, ModelConfig, ModelKind, POINT_FEATURES, batch_clouds, cloud_features, decode_tensor};
+use super::{GraspCoding, centroid};
+use crate::dataset::random_rotation;
+use crate::error::{Error, Result};
+use crate::hand::{HandModel, HandPose};
+use crate::learn::data::{rotate_cloud, rotate_pose};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use tch::nn::{self, OptimizerConfig};
+use tch::{Device, Kind, Tensor};
+
+/// Training settings (all recorded in the checkpoint and the log).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainParams {
+    pub model: ModelKind,
+    pub epochs: usize,
+    pub batch: usize,
+    /// Adam learning rate.
+    pub lr: f64,
+    pub seed: u64,
+    /// Cloud points per sample.
+    pub points: usize,
+    pub torch_threads: i32,
+    /// Random rotation per sample.
+    pub augment_rotation: bool,
+    pub feature: i64,
+    pub hidden: i64,
+    pub latent: i64,
+    pub diffusion_steps: usize,
+    pub sampling_steps: usize,
+    pub beta_kl: f64,
+    pub w_param: f64,
+    pub w_pen: f64,
+    pub w_contact: f64,
+    /// Diffusion: weight of the geometric losses on `x̂₀`.
+    pub w_geometry: f64,
+}
+
+impl Default for TrainParams {
+    fn default() -> Self {
+        TrainParams {
+            model: ModelKind::Cvae,
+            epochs: 100,
+            batch: 64,
+            lr: 1e-3,
+            seed: 1,
+            points: 512,
+            torch_threads: 2,
+            augment_rotation: true,
+            feature: 256,
+            hidden: 256,
+            latent: 64,
+            diffusion_steps: 100,
+            sampling_steps: 10,
+            beta_kl: 0.01,
+            w_param: 1.0,
+            w_pen: 1.0,
+            w_contact: 0.1,
+            w_geometry: 0.01,
+        }
+    }
+}
+
+impl TrainParams {
+    pub fn validate(&self) -> Result<()> {
+        if self.epochs == 0 || self.batch == 0 || self.points < 16 || self.torch_threads < 1 {
+            return Err(Error::Config(
+                "epochs, batch ≥ 1, points ≥ 16, torch_threads ≥ 1".into(),
+            ));
+        }
+        if !(self.lr.is_finite() && self.lr > 0.0) {
+            return Err(Error::Config(format!("learning rate {} must be positive", self.lr)));
+        }
+        if self.diffusion_steps < 2 || self.sampling_steps == 0 || self.sampling_steps > self.diffusion_steps {
+            return Err(Error::Config(
+                "need diffusion_steps ≥ 2 and 1 ≤ sampling_steps ≤ diffusion_steps".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Grasps and their clouds, loaded from dataset folders.
+#[derive(Debug, Clone)]
+pub struct TrainData {
+    pub clouds: Vec<Cloud>,
+    /// (cloud index, grasp pose in that cloud's frame).
+    pub grasps: Vec<(usize, HandPose)>,
+    pub dofs: Vec<String>,
+    /// Objects the data came from (the units' `object` metadata).
+    pub objects: Vec<String>,
+    pub units: usize,
+}
+
+impl TrainData {
+    /// Every unit of the dataset folders (`DIR/units/*.safetensors`).
+    pub fn load(dirs: &[PathBuf]) -> Result<TrainData> {
+        let mut d = TrainData {
+            clouds: vec![],
+            grasps: vec![],
+            dofs: vec![],
+            objects: vec![],
+            units: 0,
+        };
+        for dir in dirs {
+            for f in crate::dataset::unit_files(dir)? {
+                let u = Unit::read(&f)?;
+                if d.dofs.is_empty() {
+                    d.dofs = u.dofs.clone();
+                } else if d.dofs != u.dofs {
+                    return Err(Error::malformed(
+                        "dataset unit",
+                        &f,
+                        "its DoFs differ from the other units'",
+                    ));
+                }
+                if u.grasps.is_empty() {
+                    continue;
+                }
+                let ci = d.clouds.len();
+                d.grasps.extend(u.grasps.iter().map(|g| (ci, g.grasp.clone())));
+                d.clouds.push(u.cloud);
+                let o = u.metadata.get("object").cloned().unwrap_or_default();
+                if !d.objects.contains(&o) {
+                    d.objects.push(o);
+                }
+                d.units += 1;
+            }
+        }
+        if d.grasps.is_empty() {
+            return Err(Error::Config(format!("no grasps in the dataset folders {dirs:?}")));
+        }
+        Ok(d)
+    }
+}
+
+/// One epoch's mean losses.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpochLog {
+    pub epoch: usize,
+    pub total: f64,
+    pub keypoints_cm2: f64,
+    pub params: f64,
+    pub penetration_cm: f64,
+    pub contact_cm: f64,
+    /// CVAE: KL; diffusion: the noise loss.
+    pub kl_or_noise: f64,
+    pub wall_s: f64,
+}
+
+/// A training run's record.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TrainLog {
+    pub params: TrainParams,
+    pub grasps: usize,
+    pub units: usize,
+    pub objects: Vec<String>,
+    pub epochs: Vec<EpochLog>,
+    pub wall_s: f64,
+}
+
+fn subset(rng: &mut StdRng, n: usize, k: usize) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..n).collect();
+    let k = k.min(n);
+    for i in 0..k {
+        let j = rng.random_range(i..n);
+        idx.swap(i, j);
+    }
+    idx.truncate(k);
+    idx
+}
+
+fn sub_cloud(c: &Cloud, idx: &[usize]) -> Cloud {
+    Cloud {
+        points: idx.iter().map(|&i| c.points[i]).collect(),
+        normals: idx.iter().map(|&i| c.normals[i]).collect(),
+        labels: idx.iter().map(|&i| c.labels[i]).collect(),
+        channel: idx.iter().map(|&i| c.channel[i]).collect(),
+    }
+}
+
+fn gaussian(rng: &mut StdRng, n: usize) -> Vec<f32> {
+    (0..n).map(|_| StandardNormal.sample(rng)).collect()
+}
+
+/// The geometric losses of grasp vectors `xh` against targets `x` (see module docs):
+/// (keypoints cm², penetration cm, contact cm).
+pub struct Geometry<'a> {
+    pub fk: &'a TchFk,
+    pub lo: Tensor,
+    pub hi: Tensor,
+    /// Sphere radii `[1, S]` (m).
+    pub radii: Tensor,
+}
+
+impl Geometry<'_> {
+    /// `points`, `normals`: `[B, P, 3]` in the cloud frame (metres).
+    pub fn losses(&self, xh: &Tensor, x: &Tensor, points: &Tensor, normals: &Tensor) -> (Tensor, Tensor, Tensor) {
+        let (r, t, th) = decode_tensor(xh, &self.lo, &self.hi);
+        let kh = self.fk.keypoints(&r, &t, &th);
+        let (r0, t0, th0) = decode_tensor(x, &self.lo, &self.hi);
+        let k0 = self.fk.keypoints(&r0, &t0, &th0).detach();
+        let s = self.fk.keypoints.skeleton as i64;
+        let n = kh.size()[1];
+        let kp = ((kh.narrow(1, 0, s) - k0.narrow(1, 0, s)) * 100.0)
+            .square()
+            .sum_dim_intlist([2].as_slice(), false, Kind::Float)
+            .mean(Kind::Float);
+        // penetration of the spheres
+        let sph = kh.narrow(1, s, n - s);
+        let d = Tensor::cdist(&sph, points, 2.0, None::<i64>);
+        let nn = d.argmin(2, false); // [B, S]
+        let idx = nn.unsqueeze(-1).expand([-1, -1, 3], false);
+        let q = points.gather(1, &idx, false);
+        let nq = normals.gather(1, &idx, false);
+        let signed = ((&sph - q) * nq).sum_dim_intlist([2].as_slice(), false, Kind::Float);
+        let pen = ((&self.radii - signed).relu() * 100.0).mean(Kind::Float);
+        // fingertips (after the joint origins in the skeleton)
+        let nj = self.fk.keypoints.joints as i64;
+        let tips = kh.narrow(1, nj, s - nj);
+        let dt = Tensor::cdist(&tips, points, 2.0, None::<i64>).amin([2].as_slice(), false);
+        let contact = ((dt - 0.005).relu() * 100.0).mean(Kind::Float);
+        (kp, pen, contact)
+    }
+}
+
+/// Train a model on `data` for `hand` (whose DoFs must be the data's).
+pub fn train(
+    data: &TrainData,
+    hand: &HandModel,
+    p: &TrainParams,
+    progress: &dyn Fn(&EpochLog),
+) -> Result<(Loaded, TrainLog)> {
+    p.validate()?;
+    let dofs: Vec<String> = hand.dofs.iter().map(|d| d.name.clone()).collect();
+    if dofs != data.dofs {
+        return Err(Error::Config(format!(
+            "the dataset's DoFs ({}) are not the hand's ({})",
+            data.dofs.len(),
+            dofs.len()
+        )));
+    }
+    let t0 = std::time::Instant::now();
+    tch::set_num_threads(p.torch_threads);
+    tch::manual_seed(p.seed as i64);
+    let device = Device::Cpu;
+    let coding = GraspCoding::new(hand);
+    let config = ModelConfig {
+        kind: p.model,
+        points: p.points,
+        feature: p.feature,
+        hidden: p.hidden,
+        latent: p.latent,
+        diffusion_steps: p.diffusion_steps,
+        sampling_steps: p.sampling_steps,
+        dofs,
+        lo: coding.lo.clone(),
+        hi: coding.hi.clone(),
+        hand: hand.name.clone(),
+    };
+    let vs = nn::VarStore::new(device);
+    let model = Model::new(&vs.root(), &config);
+    let mut opt = nn::Adam::default()
+        .build(&vs, p.lr)
+        .map_err(|e| Error::Config(format!("optimizer: {e}")))?;
+    let fk = TchFk::new(hand, device);
+    let geo = Geometry {
+        fk: &fk,
+        lo: Tensor::from_slice(&coding.lo.iter().map(|&x| x as f32).collect::<Vec<_>>()).view([1, -1]),
+        hi: Tensor::from_slice(&coding.hi.iter().map(|&x| x as f32).collect::<Vec<_>>()).view([1, -1]),
+        radii: Tensor::from_slice(&fk.keypoints.radii.iter().map(|&x| x as f32).collect::<Vec<_>>()).view([1, -1]),
+    };
+    let mut rng = StdRng::seed_from_u64(p.seed);
+    let g = config.grasp_dim();
+    let mut log = TrainLog {
+        params: p.clone(),
+        grasps: data.grasps.len(),
+        units: data.units,
+        objects: data.objects.clone(),
+        epochs: vec![],
+        wall_s: 0.0,
+    };
+    for epoch in 0..p.epochs {
+        let order = subset(&mut rng, data.grasps.len(), data.grasps.len());
+        let mut sums = [0.0f64; 6];
+        let mut nb = 0usize;
+        for chunk in order.chunks(p.batch) {
+            let b = chunk.len();
+            let mut feats = Vec::with_capacity(b);
+            let mut pts = Vec::with_capacity(b * p.points * 3);
+            let mut nrm = Vec::with_capacity(b * p.points * 3);
+            let mut xs = Vec::with_capacity(b * g as usize);
+            for &gi in chunk {
+                let (ci, pose) = &data.grasps[gi];
+                let c = &data.clouds[*ci];
+                let idx = subset(&mut rng, c.points.len(), p.points);
+                let mut cl = sub_cloud(c, &idx);
+                let mut pose = pose.clone();
+                if p.augment_rotation {
+                    let r = random_rotation(&mut rng);
+                    cl = rotate_cloud(&cl, &r);
+                    pose = rotate_pose(&pose, &r);
+                }
+                // pad a small cloud by repeating points
+                while cl.points.len() < p.points {
+                    let k = cl.points.len() % c.points.len().max(1);
+                    cl.points.push(cl.points[k]);
+                    cl.normals.push(cl.normals[k]);
+                    cl.labels.push(cl.labels[k]);
+                    cl.channel.push(cl.channel[k]);
+                }
+                let cen = centroid(&cl.points);
+                let (f, _) = cloud_features(&cl);
+                for (q, n) in cl.points.iter().zip(&cl.normals) {
+                    let q = q - cen;
+                    pts.extend_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+                    nrm.extend_from_slice(&[n.x as f32, n.y as f32, n.z as f32]);
+                }
+                feats.push(f);
+                xs.extend(coding.encode(&pose, &cen));
+            }
+            let clouds = batch_clouds(&feats, p.points, device);
+            let points = Tensor::from_slice(&pts).view([b as i64, p.points as i64, 3]);
+            let normals = Tensor::from_slice(&nrm).view([b as i64, p.points as i64, 3]);
+            let x = Tensor::from_slice(&xs).view([b as i64, g]);
+            let (total, parts) = match &model {
+                Model::Cvae(m) => {
+                    let eps = Tensor::from_slice(&gaussian(&mut rng, b * config.latent as usize))
+                        .view([b as i64, config.latent]);
+                    let (xh, mu, logvar) = m.forward_train(&clouds, &x, &eps);
+                    let (kp, pen, con) = geo.losses(&xh, &x, &points, &normals);
+                    let par = (&xh - &x).square().mean(Kind::Float);
+                    let kl = Cvae::kl(&mu, &logvar);
+                    let total = &kp + &par * p.w_param + &pen * p.w_pen + &con * p.w_contact + &kl * p.beta_kl;
+                    (total, [kp, par, pen, con, kl])
+                }
+                Model::Diffusion(m) => {
+                    let noise = Tensor::from_slice(&gaussian(&mut rng, b * g as usize)).view([b as i64, g]);
+                    let ts: Vec<usize> = (0..b).map(|_| rng.random_range(0..config.diffusion_steps)).collect();
+                    let (e, x0h) = m.forward_train(&clouds, &x, &noise, &ts);
+                    let noise_loss = (&e - &noise).square().mean(Kind::Float);
+                    let (kp, pen, con) = geo.losses(&x0h, &x, &points, &normals);
+                    let par = (&x0h - &x).square().mean(Kind::Float);
+                    let total = &noise_loss + (&kp + &pen * p.w_pen + &con * p.w_contact) * p.w_geometry;
+                    (total, [kp, par, pen, con, noise_loss])
+                }
+            };
+            opt.backward_step(&total);
+            sums[0] += total.double_value(&[]);
+            for (k, t) in parts.iter().enumerate() {
+                sums[k + 1] += t.double_value(&[]);
+            }
+            nb += 1;
+        }
+        let m = |k: usize| sums[k] / nb.max(1) as f64;
+        let e = EpochLog {
+            epoch,
+            total: m(0),
+            keypoints_cm2: m(1),
+            params: m(2),
+            penetration_cm: m(3),
+            contact_cm: m(4),
+            kl_or_noise: m(5),
+            wall_s: t0.elapsed().as_secs_f64(),
+        };
+        if !e.total.is_finite() {
+            return Err(Error::Config(format!(
+                "training diverged at epoch {epoch} (loss {})",
+                e.total
+            )));
+        }
+        progress(&e);
+        log.epochs.push(e);
+    }
+    log.wall_s = t0.elapsed().as_secs_f64();
+    let _ = POINT_FEATURES;
+    Ok((Loaded { config, model, vs }, log))
+}
+
+/// Plot the loss curves of a training log (total and its parts, log scale) as a PNG.
+pub fn plot_log(log: &TrainLog, path: &Path) -> Result<()> {
+    use plotters::prelude::*;
+    crate::eval::plots::font();
+    type Series = (&'static str, fn(&EpochLog) -> f64, RGBColor);
+    let series: [Series; 5] = [
+        ("total", |e| e.total, BLACK),
+        ("keypoints (cm²)", |e| e.keypoints_cm2, BLUE),
+        ("penetration (cm)", |e| e.penetration_cm, RED),
+        ("contact (cm)", |e| e.contact_cm, GREEN),
+        ("KL / noise", |e| e.kl_or_noise, MAGENTA),
+    ];
+    let tmp = path.with_extension("tmp.png");
+    {
+        let root = BitMapBackend::new(&tmp, (800, 500)).into_drawing_area();
+        let err = |e: &dyn std::fmt::Display| Error::Plot(format!("{}: {e}", path.display()));
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let vals: Vec<f64> = log
+            .epochs
+            .iter()
+            .flat_map(|e| series.iter().map(move |s| (s.1)(e)))
+            .filter(|v| *v > 0.0 && v.is_finite())
+            .collect();
+        let lo = vals.iter().copied().fold(f64::INFINITY, f64::min).max(1e-6);
+        let hi = vals.iter().copied().fold(0.0, f64::max).max(lo * 10.0);
+        let n = log.epochs.len().max(2);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(format!("{} training loss", log.params.model.name()), ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0usize..n, (lo..hi).log_scale())
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("epoch")
+            .y_desc("loss (batch mean)")
+            .draw()
+            .map_err(|e| err(&e))?;
+        for (name, f, color) in series {
+            chart
+                .draw_series(LineSeries::new(
+                    log.epochs.iter().map(|e| (e.epoch, f(e).max(lo))),
+                    color.stroke_width(2),
+                ))
+                .map_err(|e| err(&e))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| err(&e))?;
+        root.present().map_err(|e| err(&e))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+}

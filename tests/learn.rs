@@ -1,0 +1,151 @@
+//! The learned proposers: training is deterministic for a seed, checkpoints round-trip,
+//! proposals of a candidate do not depend on how candidates are batched, and a trained
+//! model drives the optimizer.
+#![cfg(feature = "learn")]
+use dexgrasp::hand::{HandModel, HandPose};
+use dexgrasp::learn::Proposer;
+use dexgrasp::learn::data::{Cloud, object_cloud};
+use dexgrasp::learn::net::{ModelKind, save_checkpoint};
+use dexgrasp::learn::proposer::LearnedProposer;
+use dexgrasp::learn::train::{TrainData, TrainParams, train};
+use dexgrasp::object::parts::resolve;
+use dexgrasp::object::procedural::demo_object;
+use rand::SeedableRng;
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("dexgrasp-learn-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A small training set: the demo mug's cloud with hull-initialization poses as "grasps"
+/// (the optimizer is not needed to test the learning machinery).
+fn tiny_data(hand: &HandModel) -> TrainData {
+    let obj = demo_object().unwrap();
+    let req = resolve(&obj, &["handle".to_string()], &[], None).unwrap();
+    let cloud: Cloud = object_cloud(&obj, &req, 128);
+    let hull = dexgrasp::optim::init::HullSampler::new(&obj, &req, 0.01).unwrap();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    let p = dexgrasp::config::InitParams::default();
+    let grasps: Vec<(usize, HandPose)> = (0..12)
+        .map(|_| (0, dexgrasp::optim::init::initial_pose(hand, &hull, &p, &mut rng)))
+        .collect();
+    TrainData {
+        clouds: vec![cloud],
+        grasps,
+        dofs: hand.dofs.iter().map(|d| d.name.clone()).collect(),
+        objects: vec!["mug_00".into()],
+        units: 1,
+    }
+}
+
+fn small(kind: ModelKind, seed: u64) -> TrainParams {
+    TrainParams {
+        model: kind,
+        epochs: 3,
+        batch: 4,
+        seed,
+        points: 64,
+        feature: 32,
+        hidden: 32,
+        latent: 8,
+        diffusion_steps: 20,
+        sampling_steps: 4,
+        ..TrainParams::default()
+    }
+}
+
+#[test]
+fn training_is_deterministic_and_proposals_are_per_candidate() {
+    let hand = HandModel::default_hand();
+    let data = tiny_data(&hand);
+    let d = tmp("det");
+    for kind in [ModelKind::Cvae, ModelKind::Diffusion] {
+        let bytes = |seed: u64, name: &str| -> Vec<u8> {
+            let (m, log) = train(&data, &hand, &small(kind, seed), &|_| {}).unwrap();
+            assert_eq!(log.epochs.len(), 3);
+            assert!(log.epochs.iter().all(|e| e.total.is_finite()));
+            let f = d.join(format!("{}_{name}.safetensors", kind.name()));
+            save_checkpoint(&f, &m.config, &m.vs, &Default::default()).unwrap();
+            std::fs::read(&f).unwrap()
+        };
+        let a = bytes(1, "a");
+        let b = bytes(1, "b");
+        let c = bytes(2, "c");
+        assert_eq!(a, b, "{}: same seed, same checkpoint bytes", kind.name());
+        assert_ne!(a, c, "{}: another seed, another model", kind.name());
+        // proposals: the same per candidate however the candidates are batched
+        let p = LearnedProposer::from_bytes(&a, std::path::Path::new("a")).unwrap();
+        assert_eq!(p.name(), kind.name());
+        let obj = demo_object().unwrap();
+        let req = resolve(&obj, &["handle".to_string()], &[], None).unwrap();
+        let all = p.propose(&hand, &obj, &req, 7, 0, 6).unwrap();
+        let tail = p.propose(&hand, &obj, &req, 7, 3, 3).unwrap();
+        assert_eq!(&all[3..], &tail[..]);
+        let other_seed = p.propose(&hand, &obj, &req, 8, 0, 6).unwrap();
+        assert_ne!(all, other_seed);
+        for q in &all {
+            assert!((q.rotation.transpose() * q.rotation - dexgrasp::math::M3::identity()).norm() < 1e-5);
+            assert!(
+                q.joints
+                    .iter()
+                    .zip(&hand.dofs)
+                    .all(|(x, dof)| *x >= dof.lo && *x <= dof.hi)
+            );
+            assert!(q.translation.iter().all(|x| x.is_finite()));
+        }
+        // a truncated checkpoint is an error, not a panic
+        assert!(LearnedProposer::from_bytes(&a[..a.len() / 2], std::path::Path::new("half")).is_err());
+    }
+}
+
+#[test]
+fn a_trained_model_drives_the_optimizer() {
+    let hand = HandModel::default_hand();
+    let data = tiny_data(&hand);
+    let (m, _) = train(&data, &hand, &small(ModelKind::Cvae, 1), &|_| {}).unwrap();
+    let d = tmp("drive");
+    let f = d.join("m.safetensors");
+    save_checkpoint(&f, &m.config, &m.vs, &Default::default()).unwrap();
+    let p = LearnedProposer::load(&f).unwrap();
+    let obj = demo_object().unwrap();
+    let req = resolve(&obj, &["handle".to_string()], &[], None).unwrap();
+    let model = dexgrasp::energy::EnergyModel::new(hand.clone(), &obj, &req, Default::default()).unwrap();
+    let o = dexgrasp::optim::Options {
+        proposer: Some(&p),
+        refine_steps: Some(0),
+        ..dexgrasp::optim::Options::new(4, 1)
+    };
+    let raw = dexgrasp::optim::synthesize_with(&model, &obj, &req, &o, &|_, _| {}).unwrap();
+    // raw starts: exactly the proposals, all returned
+    assert_eq!(raw.tried, 4);
+    assert_eq!(raw.grasps.len(), 4);
+    let props = p.propose(&hand, &obj, &req, 1, 0, 4).unwrap();
+    let mut by_cand: Vec<_> = raw.grasps.iter().map(|g| (g.candidate, g.pose.clone())).collect();
+    by_cand.sort_by_key(|x| x.0);
+    for ((_, got), want) in by_cand.iter().zip(&props) {
+        assert!((got.translation - want.translation).norm() < 1e-12);
+        assert!((got.rotation - want.rotation).norm() < 1e-9);
+    }
+    // refined: a shortened schedule runs and lowers the energy of its start
+    let o = dexgrasp::optim::Options {
+        refine_steps: Some(40),
+        ..o
+    };
+    let refined = dexgrasp::optim::synthesize_with(&model, &obj, &req, &o, &|_, _| {}).unwrap();
+    let e_raw: f64 = raw.grasps.iter().map(|g| g.energy).fold(f64::INFINITY, f64::min);
+    let e_ref: f64 = refined.grasps.iter().map(|g| g.energy).fold(f64::INFINITY, f64::min);
+    assert!(refined.grasps.is_empty() || e_ref < e_raw, "{e_ref} vs {e_raw}");
+}
+
+#[test]
+fn schedule_tail_is_the_end_of_the_schedule() {
+    let a = dexgrasp::config::AnnealParams::default();
+    let t = a.tail(80);
+    assert_eq!(t.iterations, 80);
+    let skip = a.iterations - 80;
+    let step = a.step_size * a.step_decay.powi((skip / a.step_period) as i32);
+    assert!((t.step_size - step).abs() < 1e-15);
+    assert!(t.temperature < a.temperature);
+    assert_eq!(a.tail(a.iterations), a);
+}
