@@ -64,6 +64,11 @@
 //! - [`eval`]: object sets, the field's metrics, `bench`.
 //! - [`plan`]: cluttered scenes, obstruction graphs from images, removal planning,
 //!   closed-loop execution, UNOBench metrics.
+//! - [`learn`]: learned proposers — the dataset format, the grasp vector, the [`learn::Proposer`]
+//!   interface; with feature `learn` (default; tch + libtorch) the PointNet encoder, the CVAE
+//!   and the diffusion model, training and the bundled checkpoints.
+//! - [`dataset`]: `dataset generate` — holding grasps (three stages) with their clouds over
+//!   random rotations and scales of the development objects; sharded, resumable.
 pub mod config;
 pub mod dataset;
 pub mod energy;

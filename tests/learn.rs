@@ -12,6 +12,10 @@ use dexgrasp::object::parts::resolve;
 use dexgrasp::object::procedural::demo_object;
 use rand::SeedableRng;
 
+/// libtorch's intra-op thread count is process-global (training sets it, proposing sets it to
+/// one for a while): the tests of this file run one at a time so each sees its own setting.
+static TORCH: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("dexgrasp-learn-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -57,6 +61,7 @@ fn small(kind: ModelKind, seed: u64) -> TrainParams {
 
 #[test]
 fn training_is_deterministic_and_proposals_are_per_candidate() {
+    let _torch = TORCH.lock().unwrap_or_else(|e| e.into_inner());
     let hand = HandModel::default_hand();
     let data = tiny_data(&hand);
     let d = tmp("det");
@@ -101,6 +106,7 @@ fn training_is_deterministic_and_proposals_are_per_candidate() {
 
 #[test]
 fn a_trained_model_drives_the_optimizer() {
+    let _torch = TORCH.lock().unwrap_or_else(|e| e.into_inner());
     let hand = HandModel::default_hand();
     let data = tiny_data(&hand);
     let (m, _) = train(&data, &hand, &small(ModelKind::Cvae, 1), &|_| {}).unwrap();

@@ -143,5 +143,5 @@ pub fn bundled(kind: ModelKind) -> Option<&'static [u8]> {
     }
 }
 
-const BUNDLED_CVAE: Option<&[u8]> = None;
-const BUNDLED_DIFFUSION: Option<&[u8]> = None;
+const BUNDLED_CVAE: Option<&[u8]> = Some(include_bytes!("../../models/cvae.safetensors"));
+const BUNDLED_DIFFUSION: Option<&[u8]> = Some(include_bytes!("../../models/diffusion.safetensors"));

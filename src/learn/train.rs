@@ -8,7 +8,9 @@
 //! ([`super::GraspCoding`]). All randomness (order, rotations, subsets, latent and diffusion
 //! noise, timesteps) comes from one `StdRng` seeded with `seed`; weights are initialized
 //! after `tch::manual_seed(seed)`; libtorch runs on `torch_threads` intra-op threads. So a
-//! seed and a thread setting give the same checkpoint bytes on CPU.
+//! seed and a thread setting give the same checkpoint bytes on CPU — as long as nothing else in
+//! the process changes libtorch's (process-global) thread count meanwhile, as a concurrent
+//! [`super::proposer::LearnedProposer::propose`] does.
 //!
 //! ## Losses (per batch means; lengths in cm)
 //! - keypoints: `Σ_k ‖x̂_k − x_k‖²` over the joint origins and fingertips ([`super::fk`]);
@@ -60,7 +62,9 @@ pub struct TrainParams {
     pub w_param: f64,
     pub w_pen: f64,
     pub w_contact: f64,
-    /// Diffusion: weight of the geometric losses on `x̂₀`.
+    /// Diffusion: weight of the geometric losses on `x̂₀` (default 0: at large t the implied
+    /// `x̂₀` is mostly noise and these terms swamped the noise loss — with 0.01 it stalled at
+    /// 1.16 over 150 epochs on the development dataset, barely below the 1.0 of predicting 0).
     pub w_geometry: f64,
 }
 
@@ -84,7 +88,7 @@ impl Default for TrainParams {
             w_param: 1.0,
             w_pen: 1.0,
             w_contact: 0.1,
-            w_geometry: 0.01,
+            w_geometry: 0.0,
         }
     }
 }

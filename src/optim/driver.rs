@@ -367,7 +367,11 @@ pub fn synthesize_with(
     }
     let mut valid: Vec<GraspResult> = all
         .iter()
-        .filter(|g| raw || (g.metrics.valid && (accept.is_none() || g.accepted == Some(true))))
+        .filter(|g| match accept {
+            // raw starts are all returned unless an acceptance test decides
+            None => raw || g.metrics.valid,
+            Some(_) => g.metrics.valid && g.accepted == Some(true),
+        })
         .cloned()
         .collect();
     // predicted to hold first, then by energy
