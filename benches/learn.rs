@@ -36,5 +36,10 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(learn, benches);
+// No HTML plots (criterion's plotting needs system fonts; see benches/grasp.rs).
+criterion_group! {
+    name = learn;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
 criterion_main!(learn);

@@ -48,7 +48,10 @@ impl Cvae {
     }
     /// Grasp vectors for clouds `[B,P,7]` and latents `[B,L]`.
     pub fn sample(&self, clouds: &Tensor, z: &Tensor) -> Tensor {
-        let f = self.enc.forward(clouds);
-        self.dec.forward(&Tensor::cat(&[&f, z], 1))
+        self.sample_from(&self.enc.forward(clouds), z)
+    }
+    /// Grasp vectors for cloud codes `f [B,F]` and latents `[B,L]`.
+    pub fn sample_from(&self, f: &Tensor, z: &Tensor) -> Tensor {
+        self.dec.forward(&Tensor::cat(&[f, z], 1))
     }
 }

@@ -90,7 +90,10 @@ impl Diffusion {
     }
     /// DDIM sampling from `x_T` (`[B,G]`).
     pub fn sample(&self, clouds: &Tensor, x_t: &Tensor) -> Tensor {
-        let f = self.enc.forward(clouds);
+        self.sample_from(&self.enc.forward(clouds), x_t)
+    }
+    /// DDIM sampling from `x_T` (`[B,G]`) for cloud codes `f [B,F]`.
+    pub fn sample_from(&self, f: &Tensor, x_t: &Tensor) -> Tensor {
         let b = x_t.size()[0] as usize;
         let t_max = self.alpha_bar.len() - 1;
         let s = self.sampling_steps.clamp(1, self.alpha_bar.len());
@@ -99,7 +102,7 @@ impl Diffusion {
             .collect();
         let mut x = x_t.shallow_clone();
         for (k, &t) in steps.iter().enumerate() {
-            let e = self.eps(&f, &x, &vec![t; b]);
+            let e = self.eps(f, &x, &vec![t; b]);
             let ab = self.alpha_bar[t];
             let x0 = ((&x - e.shallow_clone() * (1.0 - ab).sqrt()) / ab.sqrt()).clamp(-3.0, 3.0);
             x = match steps.get(k + 1) {

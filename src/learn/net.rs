@@ -183,9 +183,20 @@ impl Model {
     }
     /// Grasp vectors `[B,G]` for clouds `[B,P,7]` and noise `[B, noise_dim]`.
     pub fn sample(&self, clouds: &Tensor, noise: &Tensor) -> Tensor {
+        self.sample_from(&self.encode(clouds), noise)
+    }
+    /// The cloud code `[B, feature]` of clouds `[B,P,7]`.
+    pub fn encode(&self, clouds: &Tensor) -> Tensor {
         match self {
-            Model::Cvae(m) => m.sample(clouds, noise),
-            Model::Diffusion(m) => m.sample(clouds, noise),
+            Model::Cvae(m) => m.enc.forward(clouds),
+            Model::Diffusion(m) => m.enc.forward(clouds),
+        }
+    }
+    /// Grasp vectors `[B,G]` for cloud codes `[B, feature]` and noise `[B, noise_dim]`.
+    pub fn sample_from(&self, f: &Tensor, noise: &Tensor) -> Tensor {
+        match self {
+            Model::Cvae(m) => m.sample_from(f, noise),
+            Model::Diffusion(m) => m.sample_from(f, noise),
         }
     }
 }

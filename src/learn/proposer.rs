@@ -1,7 +1,8 @@
 //! The learned proposers: a checkpoint ([`super::net`]) answering [`super::Proposer`].
 //!
 //! For a request, the object's cloud ([`super::data::object_cloud`]: `points` farthest-point
-//! samples with the request's channel, object frame) is encoded once; candidate `i` starts
+//! samples with the request's channel, object frame) is encoded once (batch of one) and its
+//! code shared by every candidate; candidate `i` starts
 //! from its own noise (a Gaussian vector drawn from a `StdRng` seeded by
 //! `candidate_seed(seed ⊕ 0x5EED_1EA2, i)`); candidates are decoded in aligned batches of
 //! [`CHUNK`] (candidates `64c … 64c + 63`, whatever range was asked) with libtorch on one
@@ -100,9 +101,9 @@ impl Proposer for LearnedProposer {
         let threads = tch::get_num_threads();
         tch::set_num_threads(1);
         let mut flat: Vec<f32> = Vec::with_capacity((c1 - c0 + 1) * CHUNK * cfg.grasp_dim() as usize);
-        let clouds = batch_clouds(&[feat], p, Device::Cpu)
-            .expand([CHUNK as i64, p as i64, 7], false)
-            .contiguous();
+        // the cloud is the same for every candidate: encoded once (batch 1), its code repeated
+        let code = tch::no_grad(|| inner.model.encode(&batch_clouds(&[feat], p, Device::Cpu)));
+        let code = code.expand([CHUNK as i64, -1], false).contiguous();
         for c in c0..=c1 {
             let mut noise = Vec::with_capacity(CHUNK * dim);
             for i in c * CHUNK..(c + 1) * CHUNK {
@@ -111,7 +112,7 @@ impl Proposer for LearnedProposer {
             }
             let out = tch::no_grad(|| {
                 let z = Tensor::from_slice(&noise).view([CHUNK as i64, dim as i64]);
-                inner.model.sample(&clouds, &z)
+                inner.model.sample_from(&code, &z)
             });
             match Vec::<f32>::try_from(out.view([-1])) {
                 Ok(v) => flat.extend(v),
