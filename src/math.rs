@@ -62,6 +62,28 @@ pub fn orthonormalize(r: &M3) -> M3 {
     M3::from_columns(&[x, y, z])
 }
 
+/// RNG seed of candidate `i` (SplitMix64 of `seed` and `i`).
+pub fn candidate_seed(seed: u64, i: usize) -> u64 {
+    let mut z = seed
+        ^ (i as u64)
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(0x632B_E59B_D9B4_E019);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Uniform random rotation: a normalized 4-D Gaussian quaternion (the draw of the dataset
+/// units and of training augmentation; `plan::generate::random_rotation` is Shoemake's method).
+pub fn uniform_rotation(rng: &mut rand::rngs::StdRng) -> M3 {
+    let mut q = [0.0f64; 4];
+    for x in &mut q {
+        *x = rand_distr::Distribution::sample(&rand_distr::StandardNormal, rng);
+    }
+    let quat = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));
+    *quat.to_rotation_matrix().matrix()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

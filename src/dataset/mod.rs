@@ -5,7 +5,7 @@
 //! ## Units
 //! A set file's objects × `variants`: unit `u` is object `u / variants`, variant
 //! `v = u % variants`, with its own seeded draw (SplitMix of the seed and `u`) of a rotation
-//! `R` (uniform on SO(3), a normalized 4-D Gaussian quaternion) and a scale `s ~ U[0.8, 1.2]`.
+//! `R` (uniform on SO(3), [`crate::math::uniform_rotation`]) and a scale `s ~ U[0.8, 1.2]`.
 //! The object is loaded at scale `s`, the request is the `v`-th of [`requests`], the driver
 //! runs with the articulated hold test as acceptance test
 //! ([`crate::eval::validate::synthesize_validated`]) until `ceil(per_object / variants)`
@@ -29,16 +29,14 @@ use crate::error::{Error, Result};
 use crate::eval::set::{SetEntry, read_set};
 use crate::hand::HandModel;
 use crate::learn::data::{StagedGrasp, Unit, object_cloud, rotate_cloud, rotate_pose};
-use crate::math::M3;
+use crate::math::candidate_seed;
+use crate::math::{M3, uniform_rotation};
 use crate::object::Object;
 use crate::object::parts::{PartRequest, resolve};
 use crate::optim::Options;
-use crate::optim::driver::candidate_seed;
 use crate::sim::hold::{HoldObject, HoldParams};
-use nalgebra::{Quaternion, UnitQuaternion};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -133,20 +131,10 @@ pub fn requests(parts: &[String]) -> Vec<(Vec<String>, Vec<String>)> {
     out
 }
 
-/// Uniform random rotation (normalized Gaussian quaternion).
-pub fn random_rotation(rng: &mut StdRng) -> M3 {
-    let mut q = [0.0f64; 4];
-    for x in &mut q {
-        *x = StandardNormal.sample(rng);
-    }
-    let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
-    *quat.to_rotation_matrix().matrix()
-}
-
 /// The draw of unit `index` (object `entry`, whose part list is `parts`).
 pub fn unit_spec(entry: &SetEntry, parts: &[String], index: usize, p: &GenerateParams) -> UnitSpec {
     let mut rng = StdRng::seed_from_u64(candidate_seed(p.seed ^ 0x0DA7_A5E7, index));
-    let r = random_rotation(&mut rng);
+    let r = uniform_rotation(&mut rng);
     let scale = rng.random_range(p.scale[0]..=p.scale[1]);
     let variant = index % p.variants;
     let reqs = requests(parts);
@@ -420,17 +408,7 @@ pub fn generate(
     Ok(manifest)
 }
 
-/// Every unit file of a dataset folder (`DIR/units/*.safetensors`), sorted by name.
-pub fn unit_files(dir: &Path) -> Result<Vec<PathBuf>> {
-    let units = dir.join("units");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(&units)
-        .map_err(|e| Error::io(&units, e))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "safetensors"))
-        .collect();
-    v.sort();
-    Ok(v)
-}
+pub use crate::learn::data::unit_files;
 
 #[cfg(test)]
 mod tests {
@@ -449,7 +427,7 @@ mod tests {
     fn random_rotations_are_rotations() {
         let mut rng = StdRng::seed_from_u64(3);
         for _ in 0..20 {
-            let r = random_rotation(&mut rng);
+            let r = uniform_rotation(&mut rng);
             assert!((r.transpose() * r - M3::identity()).norm() < 1e-12);
             assert!((r.determinant() - 1.0).abs() < 1e-12);
         }

@@ -468,6 +468,18 @@ pub fn rotate_pose(p: &HandPose, r: &M3) -> HandPose {
     }
 }
 
+/// Every unit file of a dataset folder (`DIR/units/*.safetensors`), sorted by name.
+pub fn unit_files(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
+    let units = dir.join("units");
+    let mut v: Vec<std::path::PathBuf> = std::fs::read_dir(&units)
+        .map_err(|e| Error::io(&units, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "safetensors"))
+        .collect();
+    v.sort();
+    Ok(v)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -17,9 +17,9 @@ use super::net::{Loaded, ModelKind, batch_clouds, cloud_features, load_checkpoin
 use super::{GraspCoding, Proposer};
 use crate::error::{Error, Result};
 use crate::hand::{HandModel, HandPose};
+use crate::math::candidate_seed;
 use crate::object::Object;
 use crate::object::parts::PartRequest;
-use crate::optim::driver::candidate_seed;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use rand_distr::{Distribution, StandardNormal};

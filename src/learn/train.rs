@@ -26,10 +26,10 @@ use super::data::{Cloud, Unit};
 use super::fk::TchFk;
 use super::net::{Loaded, Model, ModelConfig, ModelKind, POINT_FEATURES, batch_clouds, cloud_features, decode_tensor};
 use super::{GraspCoding, centroid};
-use crate::dataset::random_rotation;
 use crate::error::{Error, Result};
 use crate::hand::{HandModel, HandPose};
 use crate::learn::data::{rotate_cloud, rotate_pose};
+use crate::math::uniform_rotation;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
@@ -135,7 +135,7 @@ impl TrainData {
             units: 0,
         };
         for dir in dirs {
-            for f in crate::dataset::unit_files(dir)? {
+            for f in super::data::unit_files(dir)? {
                 let u = Unit::read(&f)?;
                 if d.dofs.is_empty() {
                     d.dofs = u.dofs.clone();
@@ -329,7 +329,7 @@ pub fn train(
                 let mut cl = sub_cloud(c, &idx);
                 let mut pose = pose.clone();
                 if p.augment_rotation {
-                    let r = random_rotation(&mut rng);
+                    let r = uniform_rotation(&mut rng);
                     cl = rotate_cloud(&cl, &r);
                     pose = rotate_pose(&pose, &r);
                 }

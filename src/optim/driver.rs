@@ -82,16 +82,7 @@ fn build_stages(m: &EnergyModel, obj: &Object, g: &GraspResult) -> super::stages
     )
 }
 
-/// RNG seed of candidate `i` (SplitMix64 of `seed` and `i`).
-pub fn candidate_seed(seed: u64, i: usize) -> u64 {
-    let mut z = seed
-        ^ (i as u64)
-            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            .wrapping_add(0x632B_E59B_D9B4_E019);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+pub use crate::math::candidate_seed;
 
 /// Optimize one candidate.
 #[allow(clippy::too_many_arguments)]
