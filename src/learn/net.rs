@@ -12,7 +12,6 @@
 use super::data::Cloud;
 use super::{GraspCoding, centroid};
 use crate::error::{Error, Result};
-use crate::hand::HandPose;
 use crate::math::V3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -269,13 +268,4 @@ pub fn load_checkpoint(bytes: &[u8], path: &Path, device: Device) -> Result<(Loa
         Ok(())
     })?;
     Ok((Loaded { config, model, vs }, meta))
-}
-
-/// Encode poses (given in the cloud's frame) to grasp vectors, row-major `[B, 9 + D]`.
-pub fn encode_poses(coding: &GraspCoding, poses: &[HandPose], centroids: &[V3]) -> Vec<f32> {
-    poses
-        .iter()
-        .zip(centroids)
-        .flat_map(|(p, c)| coding.encode(p, c))
-        .collect()
 }

@@ -24,7 +24,7 @@
 use super::cvae::Cvae;
 use super::data::{Cloud, Unit};
 use super::fk::TchFk;
-use super::net::{Loaded, Model, ModelConfig, ModelKind, POINT_FEATURES, batch_clouds, cloud_features, decode_tensor};
+use super::net::{Loaded, Model, ModelConfig, ModelKind, batch_clouds, cloud_features, decode_tensor};
 use super::{GraspCoding, centroid};
 use crate::error::{Error, Result};
 use crate::hand::{HandModel, HandPose};
@@ -405,7 +405,6 @@ pub fn train(
         log.epochs.push(e);
     }
     log.wall_s = t0.elapsed().as_secs_f64();
-    let _ = POINT_FEATURES;
     Ok((Loaded { config, model, vs }, log))
 }
 
