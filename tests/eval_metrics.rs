@@ -142,18 +142,21 @@ fn bench_resumes_without_redoing_objects() {
     let out = d.join("run");
     let hand = HandModel::default_hand();
     let cfg = dexgrasp::config::Config::default();
-    let s1 = dexgrasp::eval::bench::bench(
-        &set,
-        &out,
-        2,
-        1,
-        &cfg,
-        &params(),
-        &hand,
-        &Default::default(),
-        &|_, _, _| {},
-    )
-    .unwrap();
+    let run = || {
+        dexgrasp::eval::bench::bench(
+            &set,
+            &out,
+            2,
+            1,
+            &cfg,
+            &params(),
+            &hand,
+            &Default::default(),
+            &|_, _, _| {},
+        )
+        .unwrap()
+    };
+    let s1 = run();
     assert_eq!(s1.objects, 2);
     for f in [
         "summary.json",
@@ -170,18 +173,7 @@ fn bench_resumes_without_redoing_objects() {
     v["time_s"] = serde_json::json!(123.0);
     std::fs::write(&f0, v.to_string()).unwrap();
     std::fs::remove_file(out.join("objects/0001.json")).unwrap(); // as if killed before object 1
-    let s2 = dexgrasp::eval::bench::bench(
-        &set,
-        &out,
-        2,
-        1,
-        &cfg,
-        &params(),
-        &hand,
-        &Default::default(),
-        &|_, _, _| {},
-    )
-    .unwrap();
+    let s2 = run();
     let r0: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&f0).unwrap()).unwrap();
     assert_eq!(r0["time_s"], 123.0);
     assert!(out.join("objects/0001.json").exists());

@@ -79,20 +79,13 @@ pub fn run(cmd: DatasetCmd) -> Result<()> {
                 candidates_factor: a.candidates_factor,
                 ..GenerateParams::default()
             };
-            let dir = a.set.parent().map(|d| {
-                if d.as_os_str().is_empty() {
-                    PathBuf::from(".")
-                } else {
-                    d.to_path_buf()
-                }
-            });
-            let mut held = HeldOut::beside(dir.as_deref().unwrap_or(std::path::Path::new(".")))?;
-            if !a.held_out.is_empty() {
-                let extra = HeldOut::from_files(&a.held_out)?;
-                let mut files = held.files.clone();
-                files.extend(extra.files);
-                held = HeldOut::from_files(&files)?;
-            }
+            let dir = match a.set.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                _ => PathBuf::from("."),
+            };
+            let mut files = HeldOut::test_sets_in(&dir)?;
+            files.extend(a.held_out.iter().cloned());
+            let held = HeldOut::from_files(&files)?;
             let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
             let m = generate(&a.set, &a.out, &hand, &config, &p, &held, &|d, t| {
                 if tty {

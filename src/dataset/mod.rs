@@ -183,6 +183,10 @@ impl HeldOut {
     }
     /// Every `*_test.txt` in `dir`.
     pub fn beside(dir: &Path) -> Result<HeldOut> {
+        HeldOut::from_files(&Self::test_sets_in(dir)?)
+    }
+    /// The `*_test.txt` files of `dir`, sorted.
+    pub fn test_sets_in(dir: &Path) -> Result<Vec<PathBuf>> {
         let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
             .map_err(|e| Error::io(dir, e))?
             .filter_map(|e| e.ok().map(|e| e.path()))
@@ -193,7 +197,7 @@ impl HeldOut {
             })
             .collect();
         files.sort();
-        HeldOut::from_files(&files)
+        Ok(files)
     }
     /// Whether a set entry is (or is measured against) a held-out object.
     pub fn contains(&self, e: &SetEntry) -> bool {
@@ -341,6 +345,11 @@ pub fn generate(
     let (k, n) = p.shard;
     let total = set.len() * p.variants;
     let mine: Vec<usize> = (0..total).filter(|u| u % n == k - 1).collect();
+    // the part list decides each unit's request: read once per object (unscaled)
+    let parts: Vec<std::result::Result<Vec<String>, String>> = set
+        .par_iter()
+        .map(|e| Object::load(&e.path, 1.0).map(|o| o.parts).map_err(|e| e.to_string()))
+        .collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<(usize, std::result::Result<UnitRecord, String>)> = mine
         .par_iter()
@@ -348,10 +357,8 @@ pub fn generate(
             let entry = &set[u / p.variants];
             let file = format!("u{u:05}.safetensors");
             let path = units_dir.join(&file);
-            let r = (|| -> Result<UnitRecord> {
-                // the part list decides the request: read it from the object (unscaled)
-                let parts = Object::load(&entry.path, 1.0)?.parts;
-                let spec = unit_spec(entry, &parts, u, p);
+            let r = (|| -> std::result::Result<UnitRecord, String> {
+                let spec = unit_spec(entry, parts[u / p.variants].as_ref()?, u, p);
                 if let Ok(prev) = Unit::read(&path) {
                     let count = |k: &str| prev.metadata.get(k).and_then(|v| v.parse().ok()).unwrap_or(0);
                     return Ok(UnitRecord {
@@ -364,9 +371,10 @@ pub fn generate(
                         generated_now: false,
                     });
                 }
-                let (mut unit, tried, valid, tested) = generate_unit(entry, &spec, hand, config, p)?;
+                let (mut unit, tried, valid, tested) =
+                    generate_unit(entry, &spec, hand, config, p).map_err(|e| e.to_string())?;
                 unit.metadata.insert("tested".into(), tested.to_string());
-                unit.write(&path)?;
+                unit.write(&path).map_err(|e| e.to_string())?;
                 Ok(UnitRecord {
                     file: format!("units/{file}"),
                     spec,
@@ -379,7 +387,7 @@ pub fn generate(
             })();
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(d, mine.len());
-            (u, r.map_err(|e| e.to_string()))
+            (u, r)
         })
         .collect();
     let mut units = Vec::new();

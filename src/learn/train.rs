@@ -21,11 +21,11 @@
 //!   (`w_contact`);
 //! - CVAE: `+ β · KL`; diffusion: the noise loss `‖ε − ε̂‖²` plus `w_geometry` × the
 //!   geometric terms above on the implied clean sample `x̂₀`.
+use super::GraspCoding;
 use super::cvae::Cvae;
 use super::data::{Cloud, Unit};
 use super::fk::TchFk;
 use super::net::{Loaded, Model, ModelConfig, ModelKind, batch_clouds, cloud_features, decode_tensor};
-use super::{GraspCoding, centroid};
 use crate::error::{Error, Result};
 use crate::hand::{HandModel, HandPose};
 use crate::learn::data::{rotate_cloud, rotate_pose};
@@ -341,8 +341,7 @@ pub fn train(
                     cl.labels.push(cl.labels[k]);
                     cl.channel.push(cl.channel[k]);
                 }
-                let cen = centroid(&cl.points);
-                let (f, _) = cloud_features(&cl);
+                let (f, cen) = cloud_features(&cl);
                 for (q, n) in cl.points.iter().zip(&cl.normals) {
                     let q = q - cen;
                     pts.extend_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
