@@ -30,8 +30,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t = std::time::Instant::now();
     for r in trace_direction(&sim, &hand, &st, dexgrasp::math::SIGNED_AXES[dir], &p)? {
         println!(
-            "{:4}  object {:8.4} {:8.4} {:8.4}  max|q - q*| {:.4}  contact pairs {}",
-            r.step, r.object.x, r.object.y, r.object.z, r.max_joint_error, r.contact_pairs
+            "{:4}  object {:8.4} {:8.4} {:8.4}  rot {:6.2}°  max|q - q*| {:.4}  contact pairs {:2}  force {:6.2} N",
+            r.step,
+            r.object.x,
+            r.object.y,
+            r.object.z,
+            r.rotation_deg,
+            r.max_joint_error,
+            r.contact_pairs,
+            r.contact_force
         );
     }
     println!("{:.2} s", t.elapsed().as_secs_f64());

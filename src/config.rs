@@ -264,7 +264,9 @@ pub struct StageParams {
     /// Friction coefficient of the squeeze forces; half the hold test's 0.6 as a margin.
     pub mu: f64,
     /// Normal force per contact (N) of the squeeze; the hold test pulls a 0.1 kg object with
-    /// 1 N and μ 0.6, so several contacts of 3 N carry it by friction with a margin.
+    /// 1 N and μ 0.6, so several contacts of a few N carry it by friction with a margin.
+    /// 5 N from a sweep on the YCB development objects (2 / 3 / 5 / 8 / 12 N held
+    /// 69.5 / 71.9 / 78.1 / 78.1 / 70.3 %, `experiments/README.md`).
     pub normal_force: f64,
     /// The load of the stages' load check (N): the hold test's 0.1 kg × 10 m/s².
     pub load: f64,
@@ -297,7 +299,7 @@ impl Default for StageParams {
     fn default() -> Self {
         StageParams {
             mu: 0.3,
-            normal_force: 3.0,
+            normal_force: 5.0,
             load: 1.0,
             kp: 5.0,
             backoff_m: vec![0.01, 0.02, 0.03, 0.045, 0.0],

@@ -227,16 +227,23 @@ pub fn build(
     let mut tau = nalgebra::DVector::<f64>::zeros(nd);
     let mut rows = Vec::new();
     let mut rhs = Vec::new();
+    let mut gaps = Vec::new();
     for (c, f) in contacts.iter().zip(&forces) {
         let j = hand.links[c.link].joint;
         let jac = hand.point_jacobian(&fk, j, &v(c.point));
         let jt = jac.columns(6, nd);
         tau += jt.transpose() * nalgebra::Vector3::new(f.x, f.y, f.z);
-        let gap = (c.distance_mm * 1e-3).max(0.0);
+        gaps.push((c.distance_mm * 1e-3).max(0.0));
         rows.push(v(c.normal).transpose() * jt);
-        rhs.push(-gap);
     }
-    let sq = limited_dls(hand, &grasp.joints, &rows, &rhs, &tau.map(|t| t / p.kp));
+    // the force motion s = K⁻¹ Jᵀ f moves each contact by nᵢᵀJᵢ s along its normal (into the
+    // object: that is the press); the gap-closing motion comes on top of it, so each row
+    // asks for nᵢᵀJᵢ s − gapᵢ (asking for −gapᵢ alone would project the press out again)
+    let s = tau.map(|t| t / p.kp);
+    for (r, g) in rows.iter().zip(&gaps) {
+        rhs.push((r * &s)[0] - g);
+    }
+    let sq = limited_dls(hand, &grasp.joints, &rows, &rhs, &s);
     let squeeze = HandPose {
         translation: grasp.translation,
         rotation: grasp.rotation,
@@ -323,7 +330,10 @@ mod tests {
 
     #[test]
     fn load_residual_sees_friction_and_one_sided_contacts() {
-        let p = StageParams::default();
+        let p = StageParams {
+            normal_force: 3.0,
+            ..StageParams::default()
+        };
         let c = V3::zeros();
         // an antipodal pinch: loads along the pinch axis by the normals, across it by friction
         // (2 × μ 0.3 × 3 N = 1.8 N > 1 N)
@@ -336,10 +346,7 @@ mod tests {
         let r = load_residual(&pinch, &c, 0.05, &p);
         assert!(r < 0.05, "{r}");
         // too little friction for the cross loads at about the wanted normal force
-        let weak = StageParams {
-            mu: 0.05,
-            ..StageParams::default()
-        };
+        let weak = StageParams { mu: 0.05, ..p.clone() };
         let rw = load_residual(&pinch, &c, 0.05, &weak);
         assert!(rw > 1.5 * r, "{rw} vs {r}");
         // both contacts on one side cannot hold the load that pushes the object away from them
@@ -459,15 +466,33 @@ mod tests {
             assert_eq!(st.squeeze.translation, g.pose.translation);
             let fk0 = hand.fk(&g.pose);
             let fk1 = hand.fk(&st.squeeze);
-            let mut inward = 0.0;
+            let nd = hand.ndof();
+            // the force motion s = K⁻¹ Σ Jᵢᵀ fᵢ and how far it alone moves the contacts inward
+            let mut tau = nalgebra::DVector::<f64>::zeros(nd);
+            for (c, f) in g.contacts.iter().zip(&st.forces) {
+                let x = V3::new(c.point[0], c.point[1], c.point[2]);
+                let jac = hand.point_jacobian(&fk0, hand.links[c.link].joint, &x);
+                tau += jac.columns(6, nd).transpose() * nalgebra::Vector3::new(f.x, f.y, f.z);
+            }
+            let s = tau / StageParams::default().kp;
+            let (mut inward, mut press) = (0.0, 0.0);
             for c in &g.contacts {
                 let j = hand.links[c.link].joint;
                 let x = V3::new(c.point[0], c.point[1], c.point[2]);
+                let n = V3::new(c.normal[0], c.normal[1], c.normal[2]);
                 let local = fk0.rot[j].transpose() * (x - fk0.pos[j]);
                 let moved = fk1.point(j, &local) - x;
-                inward -= moved.dot(&V3::new(c.normal[0], c.normal[1], c.normal[2]));
+                inward -= moved.dot(&n);
+                let jac = hand.point_jacobian(&fk0, j, &x);
+                press -= (n.transpose() * jac.columns(6, nd) * &s)[0];
             }
-            assert!(inward > 0.0, "squeeze moves the contacts outward: {inward}");
+            assert!(press > 1e-4, "the contact forces press by only {press} m");
+            // the gap closing comes on top of the press and must not undo it (it once did: the
+            // squeeze then pressed with a tenth of the force and grasps slipped)
+            assert!(
+                inward > 0.8 * press,
+                "squeeze moves the contacts inward by {inward} m, the forces alone by {press} m"
+            );
             assert!(
                 st.pregrasp_clearance > -0.01,
                 "pregrasp penetrates {}",

@@ -571,10 +571,14 @@ pub struct TraceRow {
     pub step: usize,
     /// Object frame origin (m, object frame at rest).
     pub object: V3,
+    /// Object rotation from rest (degrees).
+    pub rotation_deg: f64,
     /// Largest |θ − θ*| over the DoFs (rad; θ* the current motor target).
     pub max_joint_error: f64,
     /// Collider pairs hand–object in contact.
     pub contact_pairs: usize,
+    /// Σ over those pairs of |total contact force| (N): each link's push on the object.
+    pub contact_force: f64,
 }
 
 /// The course of one push direction, sampled every 10 steps of the approach and squeeze and
@@ -591,6 +595,7 @@ pub fn trace_direction(
     let sample = |world: &PhysicsWorld, step: usize, target: &[f64]| TraceRow {
         step,
         object: vp(world.bodies[body].position().translation),
+        rotation_deg: (2.0 * world.bodies[body].position().rotation.w.abs().min(1.0).acos()).to_degrees(),
         max_joint_error: sh
             .angles(world)
             .iter()
@@ -602,6 +607,12 @@ pub fn trace_direction(
             .contact_pairs()
             .filter(|c| c.has_any_active_contact())
             .count(),
+        contact_force: world
+            .narrow_phase
+            .contact_pairs()
+            .map(|c| c.total_impulse_magnitude())
+            .sum::<f64>()
+            / p.dt,
     };
     drive_stages(&mut world, &sh, st, p, |w, step, q| {
         if step.is_multiple_of(10) {
