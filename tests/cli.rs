@@ -127,7 +127,9 @@ fn validate_keeps_grasps_that_hold_and_eval_agrees() {
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let g = v["grasps"].as_array().unwrap();
     let val = &v["validation"];
-    assert_eq!(val["held"].as_u64().unwrap() as usize, g.len());
+    // candidates are tested a batch at a time, so more than `num` may hold; the best `num` are written
+    let held = val["held"].as_u64().unwrap() as usize;
+    assert_eq!(g.len(), held.min(2));
     assert!(val["tested"].as_u64().unwrap() >= val["held"].as_u64().unwrap());
     for x in g {
         assert_eq!(x["hold"]["held"], true);

@@ -195,6 +195,50 @@ def stage(rec):
     return (np.array(rec["wrist"]["translation"], float), quat(rec["wrist"]["rotation"]), dict(rec["joints"]))
 
 
+def test_file(work):
+    """The protocol on every grasp of one grasps file; returns the per-grasp records."""
+    gpath, src, hand, cache, threshold = work
+    gf = json.load(open(gpath))
+    pieces = []
+    for f in mesh_files(src):
+        pieces += convex_pieces(f, cache, threshold)
+    model = build_model(hand, pieces)
+    tester = Tester(model, gf["hand"]["dof_names"])
+    out = []
+    for g in gf["grasps"]:
+        st = (stage(g["pregrasp"]), stage(g), stage(g["squeeze"]))
+        runs = [tester.run(st, dr) for dr in DIRS]
+        depth = runs[0][2]
+        disp = max(r[0] for r in runs)
+        ang = max(r[1] for r in runs)
+        ok_pre = depth <= 0.01
+        out.append(
+            {
+                "file": gpath,
+                "object": gf["object"]["name"],
+                "rank": g["rank"],
+                "held": bool(ok_pre and disp < 0.05 and ang < 15.0),
+                "held_2cm": bool(ok_pre and disp < 0.02 and ang < 15.0),
+                "max_displacement_m": disp,
+                "max_rotation_deg": ang,
+                "pregrasp_depth_m": depth,
+                "per_direction_m": [r[0] for r in runs],
+            }
+        )
+    return out
+
+
+def report(sub):
+    """Print one file's line and pass its records on."""
+    if sub:
+        print(
+            f"{sub[0]['object']}: {sum(r['held'] for r in sub)}/{len(sub)} held "
+            f"({sum(r['held_2cm'] for r in sub)} at 2 cm)",
+            flush=True,
+        )
+    return sub
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("hand")
@@ -208,8 +252,9 @@ def main():
         help="CoACD concavity threshold (0.05 leaves hulls up to ~6 mm outside YCB surfaces; 0.02 about 2 mm)",
     )
     ap.add_argument("--cache", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), ".cache"))
+    ap.add_argument("--jobs", type=int, default=1, help="grasp files tested in parallel (one process each)")
     a = ap.parse_args()
-    results = []
+    work = []
     for gpath in a.grasps:
         gf = json.load(open(gpath))
         if not gf.get("schema", "").startswith("dexgrasp.grasps/") or gf["schema"] < "dexgrasp.grasps/2":
@@ -217,37 +262,18 @@ def main():
         src = a.object or gf["object"]["source"]
         if not os.path.exists(src):
             sys.exit(f"{gpath}: object source {src!r} not found; pass --object")
-        pieces = []
-        for f in mesh_files(src):
-            pieces += convex_pieces(f, a.cache, a.coacd_threshold)
-        model = build_model(a.hand, pieces)
-        tester = Tester(model, gf["hand"]["dof_names"])
-        for g in gf["grasps"]:
-            st = (stage(g["pregrasp"]), stage(g), stage(g["squeeze"]))
-            runs = [tester.run(st, dr) for dr in DIRS]
-            depth = runs[0][2]
-            disp = max(r[0] for r in runs)
-            ang = max(r[1] for r in runs)
-            ok_pre = depth <= 0.01
-            results.append(
-                {
-                    "file": gpath,
-                    "object": gf["object"]["name"],
-                    "rank": g["rank"],
-                    "held": bool(ok_pre and disp < 0.05 and ang < 15.0),
-                    "held_2cm": bool(ok_pre and disp < 0.02 and ang < 15.0),
-                    "max_displacement_m": disp,
-                    "max_rotation_deg": ang,
-                    "pregrasp_depth_m": depth,
-                    "per_direction_m": [r[0] for r in runs],
-                }
-            )
-        sub = [r for r in results if r["file"] == gpath]
-        print(
-            f"{gf['object']['name']}: {sum(r['held'] for r in sub)}/{len(sub)} held "
-            f"({sum(r['held_2cm'] for r in sub)} at 2 cm)",
-            flush=True,
-        )
+        work.append((gpath, src, a.hand, a.cache, a.coacd_threshold))
+    results = []
+    if a.jobs > 1:
+        import multiprocessing
+
+        with multiprocessing.Pool(a.jobs) as pool:
+            per_file = pool.imap(test_file, work)
+            for sub in per_file:
+                results += report(sub)
+    else:
+        for w in work:
+            results += report(test_file(w))
     n = len(results)
     held = sum(r["held"] for r in results)
     held2 = sum(r["held_2cm"] for r in results)
