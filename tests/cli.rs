@@ -231,6 +231,29 @@ fn bad_inputs_fail_cleanly() {
     )
     .unwrap();
     expect_error(&["grasp", empty.to_str().unwrap(), "--out", o], &out, "empty");
+    // too few points (an XYZ file), all points on one line (a PCD), a truncated binary PCD
+    let few = d.join("few.xyz");
+    let mut text = String::new();
+    for i in 0..99 {
+        text += &format!("{} {} {}\n", (i % 10) as f64 * 0.01, (i / 10) as f64 * 0.01, 0.0);
+    }
+    std::fs::write(&few, text).unwrap();
+    expect_error(&["grasp", few.to_str().unwrap(), "--out", o], &out, "at least 100");
+    let line = d.join("line.pcd");
+    let mut text = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 200\nHEIGHT 1\nPOINTS 200\nDATA ascii\n".to_string();
+    for i in 0..200 {
+        let t = i as f64 * 0.0005;
+        text += &format!("{} {} {}\n", t, 2.0 * t, -t);
+    }
+    std::fs::write(&line, text).unwrap();
+    expect_error(&["grasp", line.to_str().unwrap(), "--out", o], &out, "one line");
+    let short = d.join("short.pcd");
+    std::fs::write(
+        &short,
+        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 500\nHEIGHT 1\nPOINTS 500\nDATA binary\n\0\0\0\0",
+    )
+    .unwrap();
+    expect_error(&["grasp", short.to_str().unwrap(), "--out", o], &out, "need 6000 bytes");
     // unsupported extension
     let txt = d.join("x.txt");
     std::fs::write(&txt, "hello").unwrap();

@@ -184,3 +184,45 @@ fn dataset_set_holds_no_held_out_object() {
     assert!(r.is_err());
     assert!(!dir.join("out").join("units").exists() || std::fs::read_dir(dir.join("out/units")).unwrap().count() == 0);
 }
+
+#[test]
+fn a_cloud_reads_the_same_from_ply_pcd_and_xyz() {
+    // the committed labelled mug cloud, rewritten as a binary PCD (f64 x y z, i32 label, one
+    // NaN pixel as an organized cloud has) and as XYZ (no labels): the same points, parts and
+    // labels come back
+    let src = repo("objects/clouds/mug_04.ply");
+    let raw = dexgrasp::object::io::read_cloud(&src).unwrap();
+    let labels = raw.labels.clone().unwrap();
+    let d = std::env::temp_dir().join(format!("dexgrasp_pcd_lib_{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let n = raw.points.len() + 1;
+    let mut pcd = format!(
+        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 8 8 8 4\nTYPE F F F I\nCOUNT 1 1 1 1\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA binary\n"
+    )
+    .into_bytes();
+    let mut xyz = String::new();
+    for (p, l) in raw.points.iter().zip(&labels).chain([(&V3::new(f64::NAN, 0.0, 0.0), &0i64)]) {
+        for c in p.iter() {
+            pcd.extend_from_slice(&c.to_le_bytes());
+        }
+        pcd.extend_from_slice(&(*l as i32).to_le_bytes());
+        if p.x.is_finite() {
+            xyz += &format!("{:e} {:e} {:e}\n", p.x, p.y, p.z);
+        }
+    }
+    std::fs::write(d.join("mug_04.pcd"), pcd).unwrap();
+    std::fs::write(d.join("mug_04.xyz"), xyz).unwrap();
+    std::fs::copy(repo("objects/clouds/mug_04.parts.json"), d.join("mug_04.parts.json")).unwrap();
+    let a = Object::load(&src, 1.0).unwrap();
+    let b = Object::load(&d.join("mug_04.pcd"), 1.0).unwrap();
+    assert_eq!(a.parts, b.parts);
+    assert_eq!(a.samples.len(), b.samples.len());
+    for (x, y) in a.samples.iter().zip(&b.samples) {
+        assert_eq!(x.0, y.0);
+        assert_eq!(x.2, y.2);
+    }
+    assert!(b.warnings.iter().any(|w| w.contains("dropped 1 point")), "{:?}", b.warnings);
+    let c = Object::load(&d.join("mug_04.xyz"), 1.0).unwrap();
+    assert_eq!(c.samples.len(), a.samples.len());
+    assert!(c.samples.iter().zip(&a.samples).all(|(x, y)| x.0 == y.0));
+}

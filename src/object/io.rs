@@ -1,5 +1,5 @@
 //! Readers for OBJ, STL (ASCII and binary), PLY (ASCII and binary little/big endian)
-//! and NumPy `.npy` arrays. Readers return raw data; checks happen in [`super::Object`].
+//! and NumPy `.npy` arrays; PCD and XYZ clouds in [`super::pcd`]. Readers return raw data; checks happen in [`super::Object`].
 use crate::error::{Error, Result};
 use crate::math::V3;
 use std::collections::HashMap;
@@ -18,6 +18,9 @@ pub struct RawCloud {
     pub points: Vec<V3>,
     pub normals: Option<Vec<V3>>,
     pub labels: Option<Vec<i64>>,
+    /// Points the reader dropped because a coordinate was not finite (an organized PCD's
+    /// pixels without a measurement); 0 for formats that keep them (they are then an error).
+    pub non_finite_dropped: usize,
 }
 
 fn read(path: &Path) -> Result<Vec<u8>> {
@@ -47,15 +50,15 @@ pub enum RawObject {
     Cloud(RawCloud),
 }
 
-/// Read a mesh or a point cloud, parsing the file once: `.npy` and PLY files without faces
-/// are clouds; everything else goes to [`read_mesh`].
+/// Read a mesh or a point cloud, parsing the file once: `.npy`, `.pcd`, `.xyz` and PLY files
+/// without faces are clouds; everything else goes to [`read_mesh`].
 pub fn read_object(path: &Path) -> Result<RawObject> {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_lowercase())
         .unwrap_or_default();
     match ext.as_str() {
-        "npy" => Ok(RawObject::Cloud(read_cloud(path)?)),
+        "npy" | "pcd" | "xyz" => Ok(RawObject::Cloud(read_cloud(path)?)),
         "ply" => {
             let ply = read_ply(path)?;
             if ply.faces.is_empty() {
@@ -226,6 +229,7 @@ impl Ply {
             points,
             normals,
             labels,
+            non_finite_dropped: 0,
         })
     }
 
@@ -395,7 +399,8 @@ pub fn read_ply(path: &Path) -> Result<Ply> {
                     }
                     Prop::List(name, ct, it) => {
                         let n = next_val(*ct, &mut pos)? as usize;
-                        let mut idx = Vec::with_capacity(n);
+                        // a count read from the file: no allocation beyond the bytes there are
+                        let mut idx = Vec::with_capacity(n.min(data.len()));
                         for _ in 0..n {
                             idx.push(next_val(*it, &mut pos)?);
                         }
@@ -419,8 +424,9 @@ pub fn read_ply(path: &Path) -> Result<Ply> {
     Ok(ply)
 }
 
-/// Read a point cloud: PLY (x, y, z, optional nx, ny, nz, optional integer `label`) or
-/// `.npy` (N×3 positions or N×4 positions + label, float32/float64/int).
+/// Read a point cloud: PLY (x, y, z, optional nx, ny, nz, optional integer `label`),
+/// `.npy` (N×3 positions or N×4 positions + label, float32/float64/int), PCD or XYZ
+/// ([`super::pcd`]).
 pub fn read_cloud(path: &Path) -> Result<RawCloud> {
     let ext = path
         .extension()
@@ -428,6 +434,8 @@ pub fn read_cloud(path: &Path) -> Result<RawCloud> {
         .unwrap_or_default();
     match ext.as_str() {
         "ply" => read_ply(path)?.into_cloud(path),
+        "pcd" => super::pcd::read_pcd(path),
+        "xyz" => super::pcd::read_xyz(path),
         "npy" => {
             let (shape, vals) = read_npy(path)?;
             if shape.len() != 2 || !(shape[1] == 3 || shape[1] == 4) {
@@ -446,11 +454,12 @@ pub fn read_cloud(path: &Path) -> Result<RawCloud> {
                 points,
                 normals: None,
                 labels,
+                non_finite_dropped: 0,
             })
         }
         _ => Err(Error::Unsupported {
             path: path.into(),
-            msg: "point cloud must be .ply or .npy".into(),
+            msg: "point cloud must be .ply, .npy, .pcd or .xyz".into(),
         }),
     }
 }

@@ -17,6 +17,7 @@ pub mod io;
 pub mod kdtree;
 pub mod mesh;
 pub mod parts;
+pub mod pcd;
 pub mod procedural;
 pub mod sample;
 
@@ -135,6 +136,33 @@ fn check_size(pts: &[V3]) -> Result<(V3, V3)> {
         });
     }
     Ok((lo, hi))
+}
+
+/// Fewest points a cloud may have (after isolated points are removed): fewer cannot carry
+/// normals, distances and a hand's contacts.
+pub const MIN_CLOUD_POINTS: usize = 100;
+
+/// A cloud whose points all lie on one line (spread across the line below 10⁻³ of the spread
+/// along it: the square root of the covariance's middle over its largest eigenvalue) has no
+/// surface to grasp.
+fn check_not_collinear(pts: &[V3], path: &Path) -> Result<()> {
+    let mean = pts.iter().sum::<V3>() / pts.len() as f64;
+    let cov = pts.iter().fold(nalgebra::Matrix3::zeros(), |c, p| c + (p - mean) * (p - mean).transpose());
+    let ev = nalgebra::SymmetricEigen::try_new(cov, f64::EPSILON, cloud::EIGEN_MAX_SWEEPS)
+        .map(|e| {
+            let mut v: Vec<f64> = e.eigenvalues.iter().map(|x| x.max(0.0)).collect();
+            v.sort_by(f64::total_cmp);
+            v
+        })
+        .unwrap_or_else(|| vec![0.0; 3]);
+    if ev[2] <= 0.0 || (ev[1] / ev[2]).sqrt() < 1e-3 {
+        return Err(Error::Geometry(format!(
+            "{}: all {} points lie on one line (or one point); a cloud needs a surface",
+            path.display(),
+            pts.len()
+        )));
+    }
+    Ok(())
 }
 
 impl Object {
@@ -369,9 +397,9 @@ impl Object {
         if raw.points.is_empty() {
             return Err(Error::Geometry(format!("{}: point cloud is empty", path.display())));
         }
-        if raw.points.len() < 16 {
+        if raw.points.len() < MIN_CLOUD_POINTS {
             return Err(Error::Geometry(format!(
-                "{}: point cloud has {} points; at least 16 are needed",
+                "{}: point cloud has {} points; at least {MIN_CLOUD_POINTS} are needed",
                 path.display(),
                 raw.points.len()
             )));
@@ -382,9 +410,16 @@ impl Object {
         if let Some(n) = &raw.normals {
             check_finite(n, path)?;
         }
+        check_not_collinear(&pts, path)?;
+        let mut warnings = Vec::new();
+        if raw.non_finite_dropped > 0 {
+            warnings.push(format!(
+                "dropped {} point(s) without a finite position (pixels without a measurement)",
+                raw.non_finite_dropped
+            ));
+        }
         // isolated samples (a depth camera's stray points) go before anything is estimated
         let (isolated, radius) = cloud::isolated_points(&pts);
-        let mut warnings = Vec::new();
         if !isolated.is_empty() {
             let mut keep = vec![true; pts.len()];
             isolated.iter().for_each(|&i| keep[i] = false);
@@ -401,9 +436,9 @@ impl Object {
                 cloud::OUTLIER_NEIGHBOURS,
                 radius * 1e3
             ));
-            if pts.len() < 16 {
+            if pts.len() < MIN_CLOUD_POINTS {
                 return Err(Error::Geometry(format!(
-                    "{}: point cloud has {} points after removing isolated ones; at least 16 are needed",
+                    "{}: point cloud has {} points after removing isolated ones; at least {MIN_CLOUD_POINTS} are needed",
                     path.display(),
                     pts.len()
                 )));
