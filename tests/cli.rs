@@ -240,7 +240,9 @@ fn bad_inputs_fail_cleanly() {
     std::fs::write(&few, text).unwrap();
     expect_error(&["grasp", few.to_str().unwrap(), "--out", o], &out, "at least 100");
     let line = d.join("line.pcd");
-    let mut text = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 200\nHEIGHT 1\nPOINTS 200\nDATA ascii\n".to_string();
+    let mut text =
+        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 200\nHEIGHT 1\nPOINTS 200\nDATA ascii\n"
+            .to_string();
     for i in 0..200 {
         let t = i as f64 * 0.0005;
         text += &format!("{} {} {}\n", t, 2.0 * t, -t);
@@ -254,6 +256,58 @@ fn bad_inputs_fail_cleanly() {
     )
     .unwrap();
     expect_error(&["grasp", short.to_str().unwrap(), "--out", o], &out, "need 6000 bytes");
+    // depth images: a size that disagrees with the intrinsics, an empty mask, all-zero depth
+    let png16 = |path: &Path, w: u32, h: u32, v: u16| {
+        let mut bytes = Vec::new();
+        let mut enc = png::Encoder::new(&mut bytes, w, h);
+        enc.set_color(png::ColorType::Grayscale);
+        enc.set_depth(png::BitDepth::Sixteen);
+        let px: Vec<u8> = (0..w * h).flat_map(|_| v.to_be_bytes()).collect();
+        enc.write_header().unwrap().write_image_data(&px).unwrap();
+        std::fs::write(path, bytes).unwrap();
+    };
+    let (depth, zero, mask) = (d.join("depth.png"), d.join("zero.png"), d.join("mask.png"));
+    png16(&depth, 32, 24, 500);
+    png16(&zero, 32, 24, 0);
+    png16(&mask, 32, 24, 3);
+    let k = d.join("k.json");
+    std::fs::write(
+        &k,
+        r#"{"width": 32, "height": 24, "fx": 30, "fy": 30, "cx": 15.5, "cy": 11.5}"#,
+    )
+    .unwrap();
+    let k_wrong = d.join("k_wrong.json");
+    std::fs::write(
+        &k_wrong,
+        r#"{"width": 64, "height": 48, "fx": 30, "fy": 30, "cx": 32, "cy": 24}"#,
+    )
+    .unwrap();
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let depth_err = |extra: &[String], needle: &str| {
+        let mut args = vec!["grasp".to_string(), "--out".into(), o.into()];
+        args.extend_from_slice(extra);
+        let refs: Vec<&str> = args.iter().map(|x| x.as_str()).collect();
+        expect_error(&refs, &out, needle);
+    };
+    depth_err(
+        &["--depth".into(), s(&depth), "--intrinsics".into(), s(&k_wrong)],
+        "64 × 48",
+    );
+    depth_err(
+        &[
+            "--depth".into(),
+            s(&depth),
+            "--intrinsics".into(),
+            s(&k),
+            "--mask".into(),
+            s(&mask),
+            "--mask-id".into(),
+            "4".into(),
+        ],
+        "selects nothing",
+    );
+    depth_err(&["--depth".into(), s(&zero), "--intrinsics".into(), s(&k)], "all zero");
+    depth_err(&["--depth".into(), s(&depth)], "needs --intrinsics");
     // unsupported extension
     let txt = d.join("x.txt");
     std::fs::write(&txt, "hello").unwrap();

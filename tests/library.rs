@@ -201,7 +201,12 @@ fn a_cloud_reads_the_same_from_ply_pcd_and_xyz() {
     )
     .into_bytes();
     let mut xyz = String::new();
-    for (p, l) in raw.points.iter().zip(&labels).chain([(&V3::new(f64::NAN, 0.0, 0.0), &0i64)]) {
+    for (p, l) in raw
+        .points
+        .iter()
+        .zip(&labels)
+        .chain([(&V3::new(f64::NAN, 0.0, 0.0), &0i64)])
+    {
         for c in p.iter() {
             pcd.extend_from_slice(&c.to_le_bytes());
         }
@@ -221,7 +226,11 @@ fn a_cloud_reads_the_same_from_ply_pcd_and_xyz() {
         assert_eq!(x.0, y.0);
         assert_eq!(x.2, y.2);
     }
-    assert!(b.warnings.iter().any(|w| w.contains("dropped 1 point")), "{:?}", b.warnings);
+    assert!(
+        b.warnings.iter().any(|w| w.contains("dropped 1 point")),
+        "{:?}",
+        b.warnings
+    );
     let c = Object::load(&d.join("mug_04.xyz"), 1.0).unwrap();
     assert_eq!(c.samples.len(), a.samples.len());
     assert!(c.samples.iter().zip(&a.samples).all(|(x, y)| x.0 == y.0));

@@ -67,6 +67,8 @@ pub struct GraspArgs {
     /// unfiltered (for evaluating a proposer).
     #[arg(long)]
     pub refine_steps: Option<usize>,
+    #[command(flatten)]
+    pub depth: super::DepthArgs,
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {
@@ -82,12 +84,16 @@ pub fn run(a: GraspArgs) -> Result<()> {
         config.energy.table = Some([t[0], t[1], t[2], t[3]]);
     }
     let hand = super::load_hand(a.hand.as_deref())?;
-    let obj = super::load_object(a.object.as_deref(), a.scale)?;
+    let obj = match a.depth.input(a.object.is_some())? {
+        Some(d) => dexgrasp::object::Object::from_depth(&d, a.scale)?,
+        None => super::load_object(a.object.as_deref(), a.scale)?,
+    };
     for w in &obj.warnings {
         eprintln!("warning: {w}");
     }
     let mut part = a.part.clone();
-    if a.object.is_none() && part.is_empty() && a.avoid.is_empty() && a.prompt.is_none() {
+    let demo = a.object.is_none() && a.depth.depth.is_none();
+    if demo && part.is_empty() && a.avoid.is_empty() && a.prompt.is_none() {
         part.push("handle".into());
     }
     let req = parts::resolve(&obj, &part, &a.avoid, a.prompt.as_deref())?;

@@ -109,6 +109,58 @@ pub fn load_config(path: Option<&std::path::Path>) -> Result<dexgrasp::config::C
     })
 }
 
+/// A depth image as the object (`dexgrasp::object::depth`: 16-bit PNG, OpenCV intrinsics).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct DepthArgs {
+    /// Depth image (16-bit grey PNG, depth_scale m per unit, 0 = none) as the object, instead
+    /// of OBJECT; needs --intrinsics.
+    #[arg(long)]
+    pub depth: Option<std::path::PathBuf>,
+    /// OpenCV pinhole intrinsics JSON {width, height, fx, fy, cx, cy[, depth_scale (0.001)]}.
+    #[arg(long)]
+    pub intrinsics: Option<std::path::PathBuf>,
+    /// Instance mask (8- or 16-bit grey PNG of the depth image's size): the object's pixels.
+    #[arg(long)]
+    pub mask: Option<std::path::PathBuf>,
+    /// The mask value of the object (default: every non-zero pixel).
+    #[arg(long)]
+    pub mask_id: Option<u16>,
+    /// Camera → object frame JSON {translation, rotation (row-major)}; default: the camera frame.
+    #[arg(long)]
+    pub camera_pose: Option<std::path::PathBuf>,
+}
+
+impl DepthArgs {
+    /// The depth input, if --depth was given; errors for flags that need --depth or for
+    /// --depth beside an OBJECT.
+    pub fn input(&self, has_object: bool) -> Result<Option<dexgrasp::object::depth::DepthInput>> {
+        let Some(depth) = &self.depth else {
+            if self.intrinsics.is_some() || self.mask.is_some() || self.mask_id.is_some() || self.camera_pose.is_some()
+            {
+                anyhow::bail!("--intrinsics, --mask, --mask-id and --camera-pose need --depth");
+            }
+            return Ok(None);
+        };
+        if has_object {
+            anyhow::bail!("give either OBJECT or --depth, not both");
+        }
+        if self.mask_id.is_some() && self.mask.is_none() {
+            anyhow::bail!("--mask-id needs --mask");
+        }
+        let intrinsics = self
+            .intrinsics
+            .clone()
+            .ok_or_else(|| anyhow::anyhow!("--depth needs --intrinsics (OpenCV pinhole JSON)"))?;
+        Ok(Some(dexgrasp::object::depth::DepthInput {
+            depth: depth.clone(),
+            intrinsics,
+            mask: self.mask.clone(),
+            mask_id: self.mask_id,
+            camera_pose: self.camera_pose.clone(),
+        }))
+    }
+}
+
 /// The object from a path (scaled), or the embedded demo mug.
 pub fn load_object(path: Option<&std::path::Path>, scale: f64) -> Result<dexgrasp::object::Object> {
     Ok(match path {

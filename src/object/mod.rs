@@ -12,6 +12,7 @@
 //!   `label`) or `.npy` (N×3, or N×4 with the label last); sidecar `<stem>.parts.json`
 //!   `{"labels": {"0": "body", "1": "handle"}}` names the labels.
 pub mod cloud;
+pub mod depth;
 pub mod grid;
 pub mod io;
 pub mod kdtree;
@@ -147,7 +148,9 @@ pub const MIN_CLOUD_POINTS: usize = 100;
 /// surface to grasp.
 fn check_not_collinear(pts: &[V3], path: &Path) -> Result<()> {
     let mean = pts.iter().sum::<V3>() / pts.len() as f64;
-    let cov = pts.iter().fold(nalgebra::Matrix3::zeros(), |c, p| c + (p - mean) * (p - mean).transpose());
+    let cov = pts.iter().fold(nalgebra::Matrix3::zeros(), |c, p| {
+        c + (p - mean) * (p - mean).transpose()
+    });
     let ev = nalgebra::SymmetricEigen::try_new(cov, f64::EPSILON, cloud::EIGEN_MAX_SWEEPS)
         .map(|e| {
             let mut v: Vec<f64> = e.eigenvalues.iter().map(|x| x.max(0.0)).collect();
@@ -166,6 +169,22 @@ fn check_not_collinear(pts: &[V3], path: &Path) -> Result<()> {
 }
 
 impl Object {
+    /// A point-cloud object from a depth image ([`depth`]: OpenCV pinhole back-projection,
+    /// normals facing the camera), coordinates multiplied by `scale`; named after the depth
+    /// file, one part `object`. Then the same checks and outlier removal as a cloud file.
+    pub fn from_depth(input: &depth::DepthInput, scale: f64) -> Result<Object> {
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(Error::Config(format!("scale must be a positive number, got {scale}")));
+        }
+        let (raw, _camera) = depth::depth_cloud(input)?;
+        let name = input
+            .depth
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "object".into());
+        Self::load_cloud(&input.depth, raw, scale, name)
+    }
+
     /// Load an object from a mesh file, a part folder or a point cloud, multiplying all
     /// coordinates by `scale`. See the module docs for formats.
     pub fn load(path: &Path, scale: f64) -> Result<Object> {

@@ -77,7 +77,10 @@ pub fn read_pcd(path: &Path) -> Result<RawCloud> {
         let rest: Vec<&str> = t.collect();
         let nums = |what: &str| -> Result<Vec<usize>> {
             rest.iter()
-                .map(|s| s.parse::<usize>().map_err(|_| bad(format!("{what}: {s:?} is not a count"))))
+                .map(|s| {
+                    s.parse::<usize>()
+                        .map_err(|_| bad(format!("{what}: {s:?} is not a count")))
+                })
                 .collect()
         };
         let one = |what: &str| -> Result<usize> {
@@ -176,7 +179,10 @@ pub fn read_pcd(path: &Path) -> Result<RawCloud> {
             let per_point: usize = fields.iter().map(|f| f.count).sum();
             // each element is at least 2 bytes ("0 "), so n is bounded by the body's size
             if n > body.len() / 2 + 1 {
-                return Err(bad(format!("POINTS {n} cannot fit in {} bytes of ASCII data", body.len())));
+                return Err(bad(format!(
+                    "POINTS {n} cannot fit in {} bytes of ASCII data",
+                    body.len()
+                )));
             }
             let mut toks = text.split_whitespace();
             for p in 0..n {
@@ -199,7 +205,9 @@ pub fn read_pcd(path: &Path) -> Result<RawCloud> {
             }
         }
         "binary" => {
-            let need = n.checked_mul(record).ok_or_else(|| bad("POINTS × record size overflows".into()))?;
+            let need = n
+                .checked_mul(record)
+                .ok_or_else(|| bad("POINTS × record size overflows".into()))?;
             if body.len() < need {
                 return Err(bad(format!(
                     "POINTS {n} × {record} bytes need {need} bytes of binary data, the file has {}",
@@ -222,7 +230,9 @@ pub fn read_pcd(path: &Path) -> Result<RawCloud> {
             }
             let csize = u32::from_le_bytes(body[0..4].try_into().expect("4 bytes")) as usize;
             let usize_ = u32::from_le_bytes(body[4..8].try_into().expect("4 bytes")) as usize;
-            let need = n.checked_mul(record).ok_or_else(|| bad("POINTS × record size overflows".into()))?;
+            let need = n
+                .checked_mul(record)
+                .ok_or_else(|| bad("POINTS × record size overflows".into()))?;
             if usize_ != need {
                 return Err(bad(format!(
                     "uncompressed size {usize_} is not POINTS {n} × {record} bytes"
@@ -245,7 +255,11 @@ pub fn read_pcd(path: &Path) -> Result<RawCloud> {
                 off += n * f.bytes();
             }
         }
-        other => return Err(bad(format!("DATA {other:?}: expected ascii, binary or binary_compressed"))),
+        other => {
+            return Err(bad(format!(
+                "DATA {other:?}: expected ascii, binary or binary_compressed"
+            )));
+        }
     }
     let mut cloud = RawCloud::default();
     let mut normals = Vec::new();
@@ -351,7 +365,12 @@ pub fn read_xyz(path: &Path) -> Result<RawCloud> {
             )));
         }
         if *width.get_or_insert(v.len()) != v.len() {
-            return Err(bad(format!("line {}: {} numbers, earlier lines {}", ln + 1, v.len(), width.unwrap_or(0))));
+            return Err(bad(format!(
+                "line {}: {} numbers, earlier lines {}",
+                ln + 1,
+                v.len(),
+                width.unwrap_or(0)
+            )));
         }
         cloud.points.push(V3::new(v[0], v[1], v[2]));
         if v.len() == 6 {
@@ -378,7 +397,12 @@ mod tests {
 
     #[test]
     fn ascii_binary_and_compressed_read_the_same_points() {
-        let pts = [[0.0f32, 0.1, 0.2], [1.0, -1.0, 0.5], [f32::NAN, 0.0, 0.0], [0.25, 0.5, 0.75]];
+        let pts = [
+            [0.0f32, 0.1, 0.2],
+            [1.0, -1.0, 0.5],
+            [f32::NAN, 0.0, 0.0],
+            [0.25, 0.5, 0.75],
+        ];
         let labels = [3u8, 4, 5, 6];
         let rgb = [7.0f32; 4];
         let fields = "FIELDS x y z rgb label\nSIZE 4 4 4 4 1\nTYPE F F F F U\nCOUNT 1 1 1 1 1\n";
@@ -426,7 +450,10 @@ mod tests {
         let input = [2u8, b'a', b'b', b'c', (4 << 5) as u8, 2];
         assert_eq!(lzf_decompress(&input, 9).unwrap(), b"abcabcabc");
         assert!(lzf_decompress(&input, 8).is_err(), "writes past the stated size");
-        assert!(lzf_decompress(&[(1 << 5) as u8, 0], 3).is_err(), "refers before the start");
+        assert!(
+            lzf_decompress(&[(1 << 5) as u8, 0], 3).is_err(),
+            "refers before the start"
+        );
         assert!(lzf_decompress(&[5u8, 1, 2], 6).is_err(), "literal run past the end");
     }
 
@@ -434,17 +461,41 @@ mod tests {
     fn bad_pcd_headers_and_sizes_are_errors() {
         let ok_fields = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
         let cases = [
-            (format!("{HEADER}{ok_fields}WIDTH 1000000\nHEIGHT 1\nPOINTS 1000000\nDATA binary\n"), "need"),
-            (format!("{HEADER}{ok_fields}WIDTH 3\nHEIGHT 2\nPOINTS 5\nDATA ascii\n"), "WIDTH"),
-            (format!("{HEADER}FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n0 0\n"), "x, y and z"),
-            (format!("{HEADER}{ok_fields}WIDTH 1\nPOINTS 1\nBOGUS 3\nDATA ascii\n0 0 0\n"), "unknown header"),
-            (format!("{HEADER}FIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n0 0 0\n"), "SIZE 3"),
-            (format!("{HEADER}{ok_fields}WIDTH 2\nPOINTS 2\nDATA ascii\n0 0 0\n1 1\n"), "data ends"),
-            (format!("{HEADER}{ok_fields}WIDTH 1\nPOINTS 1\nDATA binary_compressed\n\x05\0\0\0\x0c\0\0\0"), "compressed size"),
+            (
+                format!("{HEADER}{ok_fields}WIDTH 1000000\nHEIGHT 1\nPOINTS 1000000\nDATA binary\n"),
+                "need",
+            ),
+            (
+                format!("{HEADER}{ok_fields}WIDTH 3\nHEIGHT 2\nPOINTS 5\nDATA ascii\n"),
+                "WIDTH",
+            ),
+            (
+                format!("{HEADER}FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n0 0\n"),
+                "x, y and z",
+            ),
+            (
+                format!("{HEADER}{ok_fields}WIDTH 1\nPOINTS 1\nBOGUS 3\nDATA ascii\n0 0 0\n"),
+                "unknown header",
+            ),
+            (
+                format!("{HEADER}FIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n0 0 0\n"),
+                "SIZE 3",
+            ),
+            (
+                format!("{HEADER}{ok_fields}WIDTH 2\nPOINTS 2\nDATA ascii\n0 0 0\n1 1\n"),
+                "data ends",
+            ),
+            (
+                format!("{HEADER}{ok_fields}WIDTH 1\nPOINTS 1\nDATA binary_compressed\n\x05\0\0\0\x0c\0\0\0"),
+                "compressed size",
+            ),
             (format!("{HEADER}{ok_fields}WIDTH 1\nPOINTS 1\n"), "no DATA"),
         ];
         for (i, (text, want)) in cases.iter().enumerate() {
-            let e = read_pcd(&tmp(&format!("bad{i}.pcd"), text.as_bytes())).err().unwrap().to_string();
+            let e = read_pcd(&tmp(&format!("bad{i}.pcd"), text.as_bytes()))
+                .err()
+                .unwrap()
+                .to_string();
             assert!(e.contains(want) && e.contains(&format!("bad{i}.pcd")), "case {i}: {e}");
         }
     }
@@ -457,7 +508,11 @@ mod tests {
         assert!(c.normals.is_none());
         let c = read_xyz(&tmp("n.xyz", b"0 0 0 0 0 1\n1 0 0 0 0 1\n")).unwrap();
         assert_eq!(c.normals.unwrap()[1], V3::z());
-        for (name, text) in [("r.xyz", "0 0 0\n1 0 0 0 0 1\n"), ("s.xyz", "0 0\n"), ("t.xyz", "0 0 x\n")] {
+        for (name, text) in [
+            ("r.xyz", "0 0 0\n1 0 0 0 0 1\n"),
+            ("s.xyz", "0 0\n"),
+            ("t.xyz", "0 0 x\n"),
+        ] {
             let e = read_xyz(&tmp(name, text.as_bytes())).err().unwrap().to_string();
             assert!(e.contains(name) && e.contains("line"), "{e}");
         }

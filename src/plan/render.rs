@@ -249,27 +249,18 @@ pub fn write_mask(path: &Path, w: u32, h: u32, mask: &[bool]) -> Result<()> {
     crate::output::write_atomic(path, &encode(w, h, Grey::Eight(&d))?)
 }
 
-/// Read a 16-bit grey PNG: (width, height, values).
+/// Read a 16-bit grey PNG: (width, height, values) ([`crate::object::depth::read_png_grey`]
+/// with the bit depth checked).
 pub fn read_png16(path: &Path) -> Result<(u32, u32, Vec<u16>)> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let bad = |m: String| Error::malformed("16-bit PNG", path, m);
-    let mut dec = png::Decoder::new(std::io::BufReader::new(file))
-        .read_info()
-        .map_err(|e| bad(e.to_string()))?;
-    let info = dec.info().clone();
-    if info.color_type != png::ColorType::Grayscale || info.bit_depth != png::BitDepth::Sixteen {
-        return Err(bad(format!(
-            "expected 16-bit greyscale, found {:?} {:?}",
-            info.color_type, info.bit_depth
-        )));
+    let (w, h, v, bits) = crate::object::depth::read_png_grey(path)?;
+    if bits != 16 {
+        return Err(Error::malformed(
+            "16-bit PNG",
+            path,
+            format!("expected 16-bit greyscale, found {bits}-bit"),
+        ));
     }
-    let mut buf = vec![0u8; dec.output_buffer_size().ok_or_else(|| bad("image too large".into()))?];
-    let frame = dec.next_frame(&mut buf).map_err(|e| bad(e.to_string()))?;
-    let data = buf[..frame.buffer_size()]
-        .chunks_exact(2)
-        .map(|c| u16::from_be_bytes([c[0], c[1]]))
-        .collect();
-    Ok((info.width, info.height, data))
+    Ok((w, h, v))
 }
 
 #[cfg(test)]
