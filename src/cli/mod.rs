@@ -33,7 +33,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Cmd {
     /// Synthesize grasps for one object.
-    Grasp(grasp::GraspArgs),
+    Grasp(Box<grasp::GraspArgs>),
     /// Object tools: info, generate the procedural library, sample a labelled cloud.
     Objects {
         #[command(subcommand)]
@@ -78,7 +78,7 @@ pub fn run() -> Result<()> {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global()?;
     }
     match cli.cmd {
-        Cmd::Grasp(a) => grasp::run(a),
+        Cmd::Grasp(a) => grasp::run(*a),
         Cmd::Objects { cmd } => objects::run(cmd),
         Cmd::Bench(a) => bench::run(a),
         Cmd::Eval(a) => eval::run(a),

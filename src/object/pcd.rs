@@ -265,18 +265,19 @@ pub fn read_pcd(path: &Path) -> Result<RawCloud> {
     let mut normals = Vec::new();
     let mut labels = Vec::new();
     let mut dropped = 0;
+    let at = |field: usize, p: usize| values[field][p];
     for p in 0..n {
-        let x = V3::new(values[ix][p], values[iy][p], values[iz][p]);
+        let x = V3::new(at(ix, p), at(iy, p), at(iz, p));
         if !x.iter().all(|c| c.is_finite()) {
             dropped += 1;
             continue;
         }
         cloud.points.push(x);
         if let Some([a, b2, c]) = normal_cols {
-            normals.push(V3::new(values[a][p], values[b2][p], values[c][p]));
+            normals.push(V3::new(at(a, p), at(b2, p), at(c, p)));
         }
         if let Some(l) = label_col {
-            let v = values[l][p];
+            let v = at(l, p);
             if !(v.is_finite() && v.fract() == 0.0) {
                 return Err(bad(format!("point {p}: label {v} is not a whole number")));
             }
