@@ -235,3 +235,61 @@ fn a_cloud_reads_the_same_from_ply_pcd_and_xyz() {
     assert_eq!(c.samples.len(), a.samples.len());
     assert!(c.samples.iter().zip(&a.samples).all(|(x, y)| x.0 == y.0));
 }
+
+#[test]
+fn a_rendered_depth_view_lands_on_the_mesh() {
+    // render a development object from one view, write it as a camera would (OpenCV
+    // intrinsics, camera pose), read it back as a cloud: the points lie on the mesh
+    use dexgrasp::object::depth::{CameraPose, DepthInput, Intrinsics};
+    use dexgrasp::plan::render;
+    let obj = Object::load(&repo("objects/ycb/013_apple.stl"), 1.0).unwrap();
+    let base = dexgrasp::plan::scene::Camera {
+        width: 160,
+        height: 120,
+        fx: 150.0,
+        fy: 150.0,
+        cx: 80.0,
+        cy: 60.0,
+        ..Default::default()
+    };
+    let cam = render::look_at_camera(&obj, 0.45, 0.3, 0.5, &base);
+    let depth = render::render_object(&cam, &obj);
+    let d = std::env::temp_dir().join(format!("dexgrasp_view_{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    render::write_png16(&d.join("depth.png"), 160, 120, &depth).unwrap();
+    let quantiles = |half_pixel: f64| {
+        let k = Intrinsics {
+            width: 160,
+            height: 120,
+            fx: 150.0,
+            fy: 150.0,
+            cx: 80.0 - half_pixel,
+            cy: 60.0 - half_pixel,
+            depth_scale: 0.001,
+        };
+        std::fs::write(d.join("k.json"), serde_json::to_string(&k).unwrap()).unwrap();
+        let pose = CameraPose {
+            translation: cam.position,
+            rotation: cam.rotation,
+        };
+        std::fs::write(d.join("pose.json"), serde_json::to_string(&pose).unwrap()).unwrap();
+        let input = DepthInput {
+            depth: d.join("depth.png"),
+            intrinsics: d.join("k.json"),
+            camera_pose: Some(d.join("pose.json")),
+            ..DepthInput::default()
+        };
+        let (cloud, at) = dexgrasp::object::depth::depth_cloud(&input).unwrap();
+        assert!((at - V3::from(cam.position)).norm() < 1e-12);
+        assert!(cloud.points.len() > 500, "{} points", cloud.points.len());
+        let mut e: Vec<f64> = cloud.points.iter().map(|p| obj.sdf(p).abs()).collect();
+        e.sort_by(f64::total_cmp);
+        (e[e.len() / 2], e[e.len() * 95 / 100])
+    };
+    let (median, p95) = quantiles(0.5);
+    assert!(median < 4e-4 && p95 < 1e-3, "median {median} m, p95 {p95} m");
+    // the renderer's pixel-centre convention taken for OpenCV's (half a pixel off) lands off
+    let (_, p95_off) = quantiles(0.0);
+    eprintln!("distance to the mesh: median {median} m, p95 {p95} m; half a pixel off: p95 {p95_off} m");
+    assert!(p95_off > 2.0 * p95, "{p95_off} vs {p95}");
+}

@@ -193,6 +193,75 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
     r
 }
 
+/// One object alone in front of `camera` (object frame = world frame): camera-frame depth
+/// (mm, 0 = no return) of every pixel's first hit, as [`render`] computes it without a bin.
+pub fn render_object(camera: &Camera, obj: &Object) -> Vec<u16> {
+    let o = camera.origin();
+    let pose = ScenePose::new(&crate::math::M3::identity(), &V3::zeros());
+    (0..camera.height)
+        .into_par_iter()
+        .flat_map_iter(|v| {
+            let pose = &pose;
+            (0..camera.width).map(move |u| {
+                let (d, kz) = camera.ray(u, v);
+                cast(obj, pose, &o, &d).map_or(0, |t| (t * kz * 1000.0).round().clamp(1.0, 65535.0) as u16)
+            })
+        })
+        .collect()
+}
+
+/// A one-view capture of an object (`dexgrasp objects render`): the camera at `distance` m
+/// from the object's bounding-box centre, at azimuth `az` (about +z from +x) and elevation
+/// `el` (rad), looking at the centre (OpenCV axes: x right, y down, z forward; world up +z,
+/// or +y when looking straight down or up).
+pub fn look_at_camera(obj: &Object, distance: f64, az: f64, el: f64, base: &Camera) -> Camera {
+    let c = (obj.bbox.0 + obj.bbox.1) / 2.0;
+    let pos = c + V3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin()) * distance;
+    let z = (c - pos).normalize();
+    let up = if z.cross(&V3::z()).norm() < 1e-6 {
+        V3::y()
+    } else {
+        V3::z()
+    };
+    let x = z.cross(&up).normalize();
+    let y = z.cross(&x);
+    let r = crate::math::M3::from_columns(&[x, y, z]);
+    Camera {
+        position: [pos.x, pos.y, pos.z],
+        rotation: std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)])),
+        ..base.clone()
+    }
+}
+
+/// A depth camera's faults on a rendered depth image (mm, 0 = no return), seeded: every pixel
+/// with a return is dropped (set to 0) with probability `dropout`, else replaced with
+/// probability `outliers` by a depth uniform within 5 cm of the image's returns (a flying
+/// pixel), else perturbed by Gaussian noise of `sigma_mm`.
+pub fn degrade(depth: &mut [u16], sigma_mm: f64, outliers: f64, dropout: f64, seed: u64) {
+    use rand::{RngExt, SeedableRng};
+    use rand_distr::{Distribution, Normal};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let (lo, hi) = depth
+        .iter()
+        .filter(|&&d| d > 0)
+        .fold((u16::MAX, 0u16), |(a, b), &d| (a.min(d), b.max(d)));
+    if hi == 0 {
+        return;
+    }
+    let noise = Normal::new(0.0, sigma_mm.max(0.0)).expect("finite σ");
+    for d in depth.iter_mut().filter(|d| **d > 0) {
+        let r: f64 = rng.random();
+        let z = if r < dropout {
+            0.0
+        } else if r < dropout + outliers {
+            rng.random_range((lo as f64 - 50.0).max(1.0)..hi as f64 + 50.0)
+        } else {
+            *d as f64 + noise.sample(&mut rng)
+        };
+        *d = z.round().clamp(0.0, 65535.0) as u16;
+    }
+}
+
 /// Call `f(i, j)` for every pair of 4-neighbour pixels of a row-major `w × h` image, each
 /// pair once (right and lower neighbour of every pixel), in row order.
 pub fn for_each_neighbour_pair(w: usize, h: usize, mut f: impl FnMut(usize, usize)) {
