@@ -70,6 +70,10 @@ pub enum ObjectsCmd {
         dropout: f64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Also write the view as a labelled cloud, view.ply (object frame, normals facing the
+        /// camera, each point labelled with the part of the nearest mesh surface) + sidecar.
+        #[arg(long)]
+        cloud: bool,
     },
 }
 
@@ -117,6 +121,7 @@ pub fn run(cmd: ObjectsCmd) -> Result<()> {
             outliers,
             dropout,
             seed,
+            cloud,
         } => {
             use dexgrasp::plan::render;
             let ok = distance.is_finite()
@@ -179,6 +184,19 @@ pub fn run(cmd: ObjectsCmd) -> Result<()> {
                 &out.join("camera_pose.json"),
                 serde_json::to_string_pretty(&pose)?.as_bytes(),
             )?;
+            if cloud {
+                let input = dexgrasp::object::depth::DepthInput {
+                    depth: out.join("depth.png"),
+                    intrinsics: out.join("intrinsics.json"),
+                    mask: Some(out.join("mask.png")),
+                    mask_id: None,
+                    camera_pose: Some(out.join("camera_pose.json")),
+                };
+                let (raw, _) = dexgrasp::object::depth::depth_cloud(&input)?;
+                let labels: Vec<i64> = raw.points.iter().map(|p| o.closest(p).part as i64).collect();
+                let normals = raw.normals.as_deref();
+                dexgrasp::object::write_labelled_cloud(&o.parts, &out.join("view.ply"), &raw.points, normals, &labels)?;
+            }
             eprintln!(
                 "wrote {} of {} pixels on the object to {}",
                 depth.iter().filter(|&&d| d > 0).count(),

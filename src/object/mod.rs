@@ -683,25 +683,26 @@ pub fn sample_cloud(
     if pts.is_empty() {
         return Err(Error::Geometry("no surface point is visible from that view".into()));
     }
-    if normals {
-        io::write_cloud_ply(out, &pts, &nrm, &lab)?;
-    } else {
-        io::write_cloud_ply_no_normals(out, &pts, &lab)?;
+    write_labelled_cloud(&obj.parts, out, &pts, normals.then_some(&nrm[..]), &lab)?;
+    Ok(pts.len())
+}
+
+/// Write a labelled cloud as ASCII PLY (x, y, z, optional normals, `label` = index into
+/// `parts`) and its `<stem>.parts.json` sidecar naming the labels, both atomically.
+pub fn write_labelled_cloud(parts: &[String], out: &Path, pts: &[V3], normals: Option<&[V3]>, labels: &[i64]) -> Result<()> {
+    match normals {
+        Some(n) => io::write_cloud_ply(out, pts, n, labels)?,
+        None => io::write_cloud_ply_no_normals(out, pts, labels)?,
     }
     let stem = out
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_default();
-    let labels: std::collections::BTreeMap<String, String> = obj
-        .parts
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (i.to_string(), p.clone()))
-        .collect();
-    let side = serde_json::json!({ "labels": labels });
+    let names: std::collections::BTreeMap<String, String> =
+        parts.iter().enumerate().map(|(i, p)| (i.to_string(), p.clone())).collect();
+    let side = serde_json::json!({ "labels": names });
     crate::output::write_atomic(
         &out.with_file_name(format!("{stem}.parts.json")),
         serde_json::to_string_pretty(&side).unwrap_or_default().as_bytes(),
-    )?;
-    Ok(pts.len())
+    )
 }
