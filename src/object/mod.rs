@@ -689,7 +689,13 @@ pub fn sample_cloud(
 
 /// Write a labelled cloud as ASCII PLY (x, y, z, optional normals, `label` = index into
 /// `parts`) and its `<stem>.parts.json` sidecar naming the labels, both atomically.
-pub fn write_labelled_cloud(parts: &[String], out: &Path, pts: &[V3], normals: Option<&[V3]>, labels: &[i64]) -> Result<()> {
+pub fn write_labelled_cloud(
+    parts: &[String],
+    out: &Path,
+    pts: &[V3],
+    normals: Option<&[V3]>,
+    labels: &[i64],
+) -> Result<()> {
     match normals {
         Some(n) => io::write_cloud_ply(out, pts, n, labels)?,
         None => io::write_cloud_ply_no_normals(out, pts, labels)?,
@@ -698,8 +704,11 @@ pub fn write_labelled_cloud(parts: &[String], out: &Path, pts: &[V3], normals: O
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_default();
-    let names: std::collections::BTreeMap<String, String> =
-        parts.iter().enumerate().map(|(i, p)| (i.to_string(), p.clone())).collect();
+    let names: std::collections::BTreeMap<String, String> = parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (i.to_string(), p.clone()))
+        .collect();
     let side = serde_json::json!({ "labels": names });
     crate::output::write_atomic(
         &out.with_file_name(format!("{stem}.parts.json")),
