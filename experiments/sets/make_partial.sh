@@ -18,7 +18,7 @@ while read -r path part; do
   name=ycb_$(basename "${path%.*}")
   "$bin" objects render "$here/$path" --out "$root/objects/views/$name" --distance 0.45 --azimuth 30 \
     --elevation 30 --noise-mm 1 --outliers 0.02 --dropout 0.01 --seed 1 --cloud
-  echo "../../objects/views/$name/view.ply ${part:+$part }gt=$path" >> "$tmp"
+  echo "../../objects/views/$name/view.ply ${part:--} gt=$path" >> "$tmp"
 done < "$here/ycb_test.txt"
 mv "$tmp" "$set_out"
 echo "wrote $set_out"
