@@ -308,6 +308,22 @@ fn bad_inputs_fail_cleanly() {
     );
     depth_err(&["--depth".into(), s(&zero), "--intrinsics".into(), s(&k)], "all zero");
     depth_err(&["--depth".into(), s(&depth)], "needs --intrinsics");
+    // a capture with an impossible setting writes nothing
+    let view = d.join("view");
+    let apple = repo("objects/ycb/013_apple.stl");
+    expect_error(
+        &[
+            "objects",
+            "render",
+            apple.to_str().unwrap(),
+            "--out",
+            view.to_str().unwrap(),
+            "--dropout",
+            "2",
+        ],
+        &view,
+        "dropout shares",
+    );
     // unsupported extension
     let txt = d.join("x.txt");
     std::fs::write(&txt, "hello").unwrap();

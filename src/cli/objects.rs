@@ -123,83 +123,23 @@ pub fn run(cmd: ObjectsCmd) -> Result<()> {
             seed,
             cloud,
         } => {
-            use dexgrasp::plan::render;
-            let ok = distance.is_finite()
-                && distance > 0.0
-                && (1..=4096).contains(&width)
-                && (1..=4096).contains(&height)
-                && focal.is_finite()
-                && focal > 0.0
-                && [azimuth, elevation, noise_mm].iter().all(|x| x.is_finite())
-                && noise_mm >= 0.0
-                && (0.0..=1.0).contains(&outliers)
-                && (0.0..=1.0).contains(&dropout)
-                && outliers + dropout <= 1.0;
-            if !ok {
-                anyhow::bail!(
-                    "objects render: distance and focal must be positive, the size 1–4096 px, noise ≥ 0, outliers and dropout shares in [0, 1]"
-                );
-            }
             let o = Object::load(&object, 1.0)?;
-            let base = dexgrasp::plan::scene::Camera {
+            let p = dexgrasp::plan::render::CaptureParams {
+                distance,
+                azimuth_deg: azimuth,
+                elevation_deg: elevation,
                 width,
                 height,
-                fx: focal,
-                fy: focal,
-                cx: width as f64 / 2.0,
-                cy: height as f64 / 2.0,
-                ..Default::default()
+                focal,
+                noise_mm,
+                outliers,
+                dropout,
+                seed,
+                cloud,
             };
-            let cam = render::look_at_camera(&o, distance, azimuth.to_radians(), elevation.to_radians(), &base);
-            let clean = render::render_object(&cam, &o);
-            if clean.iter().all(|&d| d == 0) {
-                anyhow::bail!("objects render: the object is not in view of the camera");
-            }
-            let mut depth = clean.clone();
-            render::degrade(&mut depth, noise_mm, outliers, dropout, seed);
-            std::fs::create_dir_all(&out)?;
-            // the renderer's rays pass through pixel centres at u + 0.5; OpenCV puts pixel
-            // centres at integer coordinates, so its principal point is half a pixel less
-            let k = dexgrasp::object::depth::Intrinsics {
-                width,
-                height,
-                fx: focal,
-                fy: focal,
-                cx: base.cx - 0.5,
-                cy: base.cy - 0.5,
-                depth_scale: 0.001,
-            };
-            let pose = dexgrasp::object::depth::CameraPose {
-                translation: cam.position,
-                rotation: cam.rotation,
-            };
-            let mask: Vec<bool> = clean.iter().map(|&d| d > 0).collect();
-            render::write_png16(&out.join("depth.png"), width, height, &depth)?;
-            render::write_mask(&out.join("mask.png"), width, height, &mask)?;
-            dexgrasp::output::write_atomic(
-                &out.join("intrinsics.json"),
-                serde_json::to_string_pretty(&k)?.as_bytes(),
-            )?;
-            dexgrasp::output::write_atomic(
-                &out.join("camera_pose.json"),
-                serde_json::to_string_pretty(&pose)?.as_bytes(),
-            )?;
-            if cloud {
-                let input = dexgrasp::object::depth::DepthInput {
-                    depth: out.join("depth.png"),
-                    intrinsics: out.join("intrinsics.json"),
-                    mask: Some(out.join("mask.png")),
-                    mask_id: None,
-                    camera_pose: Some(out.join("camera_pose.json")),
-                };
-                let (raw, _) = dexgrasp::object::depth::depth_cloud(&input)?;
-                let labels: Vec<i64> = raw.points.iter().map(|p| o.closest(p).part as i64).collect();
-                let normals = raw.normals.as_deref();
-                dexgrasp::object::write_labelled_cloud(&o.parts, &out.join("view.ply"), &raw.points, normals, &labels)?;
-            }
+            let n = dexgrasp::plan::render::write_capture(&o, &p, &out)?;
             eprintln!(
-                "wrote {} of {} pixels on the object to {}",
-                depth.iter().filter(|&&d| d > 0).count(),
+                "wrote {n} of {} pixels on the object to {}",
                 width * height,
                 out.display()
             );

@@ -262,6 +262,119 @@ pub fn degrade(depth: &mut [u16], sigma_mm: f64, outliers: f64, dropout: f64, se
     }
 }
 
+/// Settings of a one-view capture ([`write_capture`], `dexgrasp objects render`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaptureParams {
+    /// Camera distance from the object's bounding-box centre (m).
+    pub distance: f64,
+    /// Azimuth about +z from +x and elevation above the xy plane (degrees).
+    pub azimuth_deg: f64,
+    pub elevation_deg: f64,
+    /// Image size and focal length (pixels).
+    pub width: u32,
+    pub height: u32,
+    pub focal: f64,
+    /// [`degrade`]'s σ (mm), flying-pixel and dropout shares, and seed.
+    pub noise_mm: f64,
+    pub outliers: f64,
+    pub dropout: f64,
+    pub seed: u64,
+    /// Also write the view as a labelled cloud `view.ply` (object frame, camera-facing
+    /// normals, each point labelled with the part of the nearest mesh surface) + sidecar.
+    pub cloud: bool,
+}
+
+/// Render one view of `obj` ([`look_at_camera`], [`render_object`], [`degrade`]) and write it
+/// into `out` as a depth camera would: `depth.png` (16-bit, mm), `mask.png` (the object's
+/// pixels before dropout), `intrinsics.json` (OpenCV: the renderer's rays pass through pixel
+/// centres at u + 0.5, OpenCV puts pixel centres at integer coordinates, so its principal
+/// point is half a pixel less) and `camera_pose.json` (camera → object frame), each
+/// atomically. Returns the pixels with a depth.
+pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usize> {
+    use crate::object::depth::{CameraPose, DepthInput, Intrinsics};
+    let ok = p.distance.is_finite()
+        && p.distance > 0.0
+        && (1..=4096).contains(&p.width)
+        && (1..=4096).contains(&p.height)
+        && p.focal.is_finite()
+        && p.focal > 0.0
+        && [p.azimuth_deg, p.elevation_deg, p.noise_mm]
+            .iter()
+            .all(|x| x.is_finite())
+        && p.noise_mm >= 0.0
+        && (0.0..=1.0).contains(&p.outliers)
+        && (0.0..=1.0).contains(&p.dropout)
+        && p.outliers + p.dropout <= 1.0;
+    if !ok {
+        return Err(Error::Config(
+            "capture: distance and focal must be positive, the size 1–4096 px, noise ≥ 0, outlier and dropout shares in [0, 1]"
+                .into(),
+        ));
+    }
+    let base = Camera {
+        width: p.width,
+        height: p.height,
+        fx: p.focal,
+        fy: p.focal,
+        cx: p.width as f64 / 2.0,
+        cy: p.height as f64 / 2.0,
+        ..Default::default()
+    };
+    let cam = look_at_camera(
+        obj,
+        p.distance,
+        p.azimuth_deg.to_radians(),
+        p.elevation_deg.to_radians(),
+        &base,
+    );
+    let clean = render_object(&cam, obj);
+    if clean.iter().all(|&d| d == 0) {
+        return Err(Error::Config("capture: the object is not in view of the camera".into()));
+    }
+    let mut depth = clean.clone();
+    degrade(&mut depth, p.noise_mm, p.outliers, p.dropout, p.seed);
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let k = Intrinsics {
+        width: p.width,
+        height: p.height,
+        fx: p.focal,
+        fy: p.focal,
+        cx: base.cx - 0.5,
+        cy: base.cy - 0.5,
+        depth_scale: 0.001,
+    };
+    let pose = CameraPose {
+        translation: cam.position,
+        rotation: cam.rotation,
+    };
+    let mask: Vec<bool> = clean.iter().map(|&d| d > 0).collect();
+    write_png16(&out.join("depth.png"), p.width, p.height, &depth)?;
+    write_mask(&out.join("mask.png"), p.width, p.height, &mask)?;
+    let k_json = serde_json::to_string_pretty(&k).map_err(|e| Error::Config(e.to_string()))?;
+    let pose_json = serde_json::to_string_pretty(&pose).map_err(|e| Error::Config(e.to_string()))?;
+    crate::output::write_atomic(&out.join("intrinsics.json"), k_json.as_bytes())?;
+    crate::output::write_atomic(&out.join("camera_pose.json"), pose_json.as_bytes())?;
+    if p.cloud {
+        let input = DepthInput {
+            depth: out.join("depth.png"),
+            intrinsics: out.join("intrinsics.json"),
+            mask: Some(out.join("mask.png")),
+            mask_id: None,
+            camera_pose: Some(out.join("camera_pose.json")),
+        };
+        let (raw, _) = crate::object::depth::depth_cloud(&input)?;
+        let labels: Vec<i64> = raw.points.iter().map(|q| obj.closest(q).part as i64).collect();
+        crate::object::write_labelled_cloud(
+            &obj.parts,
+            &out.join("view.ply"),
+            &raw.points,
+            raw.normals.as_deref(),
+            &labels,
+        )?;
+    }
+    Ok(depth.iter().filter(|&&d| d > 0).count())
+}
+
 /// Call `f(i, j)` for every pair of 4-neighbour pixels of a row-major `w × h` image, each
 /// pair once (right and lower neighbour of every pixel), in row order.
 pub fn for_each_neighbour_pair(w: usize, h: usize, mut f: impl FnMut(usize, usize)) {
