@@ -47,6 +47,9 @@
 //!   `validity.max_candidates_factor × num` candidates; truncated-normal joint sampling ([`optim::init`]) at most 65 draws.
 //! - k-NN / nearest queries ([`object::kdtree`]): each node visited at most once.
 //! - Cloud sampling ([`object::sample_cloud`]): at most 50 tries per requested point.
+//! - PCD / XYZ / depth input ([`object::pcd`], [`object::depth`]): one pass over the data;
+//!   counts from a header are checked against the bytes present before use; LZF decompression
+//!   consumes at least one input byte per step and stops at the header's output size.
 //! - Physics ([`sim`], [`plan`]): fixed step counts from the protocol settings.
 //! - K-means ([`eval::metrics::kmeans`]): `iters` Lloyd rounds; Hungarian matching
 //!   ([`plan::unobench::hungarian`]): at most n + 1 passes per row; cycle removal in obstruction
@@ -54,7 +57,7 @@
 //!
 //! ## Layout
 //! - [`hand`]: hand model (data file), forward kinematics, Jacobians, MANO export, posed meshes.
-//! - [`object`]: mesh / cloud loading, exact signed distance, sampled distance grids, parts,
+//! - [`object`]: mesh / cloud loading (PLY, NPY, PCD, XYZ, depth images), exact signed distance, sampled distance grids, parts,
 //!   procedural objects, part requests and prompts.
 //! - [`energy`]: one file per energy term, each with value and exact gradient.
 //! - [`optim`]: initialization, annealing, quasi-Newton polish, the batch driver.
