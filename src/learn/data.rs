@@ -17,8 +17,8 @@
 //! |---|---|---|---|
 //! | `points` | F32 | [P, 3] | surface points (unit frame, m), farthest-point sampled |
 //! | `normals` | F32 | [P, 3] | outward unit normals |
-//! | `labels` | I32 | [P] | part index (into the `parts` metadata list) |
-//! | `channel` | F32 | [P] | +1 on requested parts, −1 on avoided parts, 0 elsewhere |
+//! | `labels` | I32 | \[P\] | part index (into the `parts` metadata list) |
+//! | `channel` | F32 | \[P\] | +1 on requested parts, −1 on avoided parts, 0 elsewhere |
 //! | `{stage}_translation` | F64 | [G, 3] | wrist joint position (unit frame, m) |
 //! | `{stage}_rotation` | F64 | [G, 3, 3] | row-major, canonical hand frame → unit frame |
 //! | `{stage}_joints` | F64 | [G, D] | joint angles (rad), in `dofs` order |

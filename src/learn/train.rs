@@ -10,7 +10,7 @@
 //! after `tch::manual_seed(seed)`; libtorch runs on `torch_threads` intra-op threads. So a
 //! seed and a thread setting give the same checkpoint bytes on CPU — as long as nothing else in
 //! the process changes libtorch's (process-global) thread count meanwhile, as a concurrent
-//! [`super::proposer::LearnedProposer::propose`] does.
+//! `LearnedProposer::propose` (its `crate::learn::Proposer` impl) does.
 //!
 //! ## Losses (per batch means; lengths in cm)
 //! - keypoints: `Σ_k ‖x̂_k − x_k‖²` over the joint origins and fingertips ([`super::fk`]);
