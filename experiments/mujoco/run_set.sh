@@ -12,14 +12,17 @@ here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
 hand=$("$bin" hand export --format mjcf --out "$out")
 files=()
+names=()
 while read -r path part; do
   [[ -z "$path" || "$path" == \#* ]] && continue
   obj=$(realpath "$(dirname "$set_file")/$path")
   name=$(basename "${obj%.*}")
+  names+=("\"$name\"")
   args=(grasp "$obj" --num "$num" --seed "$seed" --out "$out/$name.json")
   [[ -n "${part:-}" ]] && args+=(--part "$part")
   args+=("${extra[@]}")
   /usr/bin/time -f "$name: %e s" "$bin" "${args[@]}" 2>&1 | grep -E "grasps \(|validate:|: [0-9.]+ s$" || true
   [[ -f "$out/$name.json" ]] && files+=("$out/$name.json")
 done < "$set_file"
+(IFS=,; echo "{\"num\": $num, \"objects\": [${names[*]}]}") > "$out/requests.json"
 python3 "$here/hold.py" "$hand" "${files[@]}" --jobs "${JOBS:-$(nproc)}" --out "$out/mujoco_hold.json"

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Issue 9's figures for one run_set.sh folder: MuJoCo hold rate (5 cm and 2 cm), delivered,
 median max penetration at the grasp, grasps with >= 3 digits and >= 80 % of contacts on the
-part, and the hold rate split by dexgrasp's own load check (metrics.holds).
+part, and the hold rate split by dexgrasp's own load check (metrics.holds). Delivered counts every
+request of the run (run_set.sh writes them to OUT/requests.json: an object that wrote no grasps
+file still asked for NUM); without that file, only the objects that wrote a file.
 
     python3 experiments/mujoco/summarize.py OUT [--markdown]
 """
@@ -15,12 +17,16 @@ from statistics import median
 def main():
     out = sys.argv[1]
     hold = json.load(open(os.path.join(out, "mujoco_hold.json")))
-    res = {(r["file"], r["rank"]): r for r in hold["grasps"]}
+    # keyed by file name: hold.py records the paths it was given (absolute or relative)
+    res = {(os.path.basename(r["file"]), r["rank"]): r for r in hold["grasps"]}
     req = got = 0
     pens, good, split = [], 0, {True: [0, 0], False: [0, 0]}
     per_object = []
+    requests = None
+    if os.path.exists(os.path.join(out, "requests.json")):
+        requests = json.load(open(os.path.join(out, "requests.json")))
     for f in sorted(glob.glob(os.path.join(out, "*.json"))):
-        if f.endswith("mujoco_hold.json"):
+        if f.endswith(("mujoco_hold.json", "requests.json")):
             continue
         g = json.load(open(f))
         req += g["num_requested"]
@@ -30,11 +36,17 @@ def main():
             m = gr["metrics"]
             pens.append(m["max_penetration_mm"])
             good += m["fingers_in_contact"] >= 3 and m["target_share"] >= 0.8
-            r = res[(f, gr["rank"])] if (f, gr["rank"]) in res else res[(os.path.relpath(f), gr["rank"])]
+            r = res[(os.path.basename(f), gr["rank"])]
             split[m["holds"]][0] += 1
             split[m["holds"]][1] += r["held"]
             held += r["held"]
         per_object.append((g["object"]["name"], len(g["grasps"]), g["num_requested"], held))
+    if requests is not None:
+        written = {name for name, _, _, _ in per_object}
+        for name in requests["objects"]:
+            if name not in written:
+                per_object.append((name, 0, requests["num"], 0))
+        req = requests["num"] * len(requests["objects"])
     s = hold["summary"]
     n = max(got, 1)
     fig = {
