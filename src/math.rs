@@ -62,6 +62,26 @@ pub fn orthonormalize(r: &M3) -> M3 {
     M3::from_columns(&[x, y, z])
 }
 
+/// A 3 × 3 matrix from row-major arrays (as our JSON formats store rotations).
+pub fn from_rows(r: &[[f64; 3]; 3]) -> M3 {
+    M3::new(
+        r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+    )
+}
+
+/// The row-major arrays of a 3 × 3 matrix ([`from_rows`]'s inverse).
+pub fn to_rows(r: &M3) -> [[f64; 3]; 3] {
+    [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]])
+}
+
+/// Whether `r` is a rotation read from a file: finite, `‖RᵀR − I‖ < 10⁻⁶` and
+/// `|det R − 1| < 10⁻⁶`.
+pub fn is_rotation(r: &M3) -> bool {
+    r.iter().all(|x| x.is_finite())
+        && (r.transpose() * r - M3::identity()).norm() < 1e-6
+        && (r.determinant() - 1.0).abs() < 1e-6
+}
+
 /// RNG seed of candidate `i` (SplitMix64 of `seed` and `i`).
 pub fn candidate_seed(seed: u64, i: usize) -> u64 {
     let mut z = seed

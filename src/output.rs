@@ -138,7 +138,7 @@ impl StageRecord {
         StageRecord {
             wrist: StageWrist {
                 translation: arr(&p.translation),
-                rotation: rows(&p.rotation),
+                rotation: crate::math::to_rows(&p.rotation),
             },
             joints: joint_map(hand, &p.joints),
         }
@@ -147,10 +147,6 @@ impl StageRecord {
     pub fn pose(&self, hand: &HandModel) -> crate::hand::HandPose {
         pose_from(hand, &self.wrist.translation, &self.wrist.rotation, &self.joints)
     }
-}
-
-fn rows(r: &crate::math::M3) -> [[f64; 3]; 3] {
-    [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]])
 }
 
 fn joint_map(hand: &HandModel, q: &[f64]) -> BTreeMap<String, f64> {
@@ -165,9 +161,7 @@ fn pose_from(
 ) -> crate::hand::HandPose {
     crate::hand::HandPose {
         translation: crate::math::V3::new(t[0], t[1], t[2]),
-        rotation: crate::math::M3::new(
-            r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
-        ),
+        rotation: crate::math::from_rows(r),
         joints: hand
             .dofs
             .iter()
@@ -259,7 +253,7 @@ pub fn grasp_record(hand: &HandModel, rank: usize, g: &GraspResult) -> GraspReco
         energy_terms: g.terms,
         wrist: WristRecord {
             translation: arr(&g.pose.translation),
-            rotation: rows(r),
+            rotation: crate::math::to_rows(r),
             axis_angle: arr(&crate::math::log_so3(r)),
         },
         joints: joint_map(hand, &g.pose.joints),

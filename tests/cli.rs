@@ -258,13 +258,7 @@ fn bad_inputs_fail_cleanly() {
     expect_error(&["grasp", short.to_str().unwrap(), "--out", o], &out, "need 6000 bytes");
     // depth images: a size that disagrees with the intrinsics, an empty mask, all-zero depth
     let png16 = |path: &Path, w: u32, h: u32, v: u16| {
-        let mut bytes = Vec::new();
-        let mut enc = png::Encoder::new(&mut bytes, w, h);
-        enc.set_color(png::ColorType::Grayscale);
-        enc.set_depth(png::BitDepth::Sixteen);
-        let px: Vec<u8> = (0..w * h).flat_map(|_| v.to_be_bytes()).collect();
-        enc.write_header().unwrap().write_image_data(&px).unwrap();
-        std::fs::write(path, bytes).unwrap();
+        dexgrasp::plan::render::write_png16(path, w, h, &vec![v; (w * h) as usize]).unwrap();
     };
     let (depth, zero, mask) = (d.join("depth.png"), d.join("zero.png"), d.join("mask.png"));
     png16(&depth, 32, 24, 500);

@@ -30,7 +30,7 @@ use crate::eval::set::{SetEntry, read_set};
 use crate::hand::HandModel;
 use crate::learn::data::{StagedGrasp, Unit, object_cloud, rotate_cloud, rotate_pose};
 use crate::math::candidate_seed;
-use crate::math::{M3, uniform_rotation};
+use crate::math::uniform_rotation;
 use crate::object::Object;
 use crate::object::parts::{PartRequest, resolve};
 use crate::optim::Options;
@@ -271,7 +271,7 @@ pub fn generate_unit(
     let sim = HoldObject::new(&obj, &p.hold)?;
     let o = Options::new(p.per_unit(), candidate_seed(p.seed, spec.index));
     let v = crate::eval::validate::synthesize_validated(&model, &obj, &req, &obj, &sim, &p.hold, &o, &|_, _| {})?;
-    let r = M3::from_fn(|i, j| spec.rotation[i][j]);
+    let r = crate::math::from_rows(&spec.rotation);
     let cloud = rotate_cloud(&object_cloud(&obj, &req, p.points), &r);
     let grasps = v
         .synthesis
@@ -436,7 +436,7 @@ mod tests {
         let mut rng = StdRng::seed_from_u64(3);
         for _ in 0..20 {
             let r = uniform_rotation(&mut rng);
-            assert!((r.transpose() * r - M3::identity()).norm() < 1e-12);
+            assert!((r.transpose() * r - crate::math::M3::identity()).norm() < 1e-12);
             assert!((r.determinant() - 1.0).abs() < 1e-12);
         }
     }

@@ -120,23 +120,32 @@ pub fn plane_normal(cov: &nalgebra::Matrix3<f64>) -> V3 {
     }
 }
 
+/// Points (the sample itself included) whose covariance gives a sample's PCA normal.
+pub const NORMAL_NEIGHBOURS: usize = 12;
+
+/// Unoriented PCA normal ([`plane_normal`]) of the points of `pts` that `nb` (k-NN results:
+/// index, squared distance) names.
+pub fn pca_normal(pts: &[V3], nb: &[(usize, f64)]) -> V3 {
+    let mean = nb.iter().map(|e| pts[e.0]).sum::<V3>() / nb.len() as f64;
+    let mut cov = nalgebra::Matrix3::<f64>::zeros();
+    for e in nb {
+        let d = pts[e.0] - mean;
+        cov += d * d.transpose();
+    }
+    plane_normal(&cov)
+}
+
 /// Estimate oriented normals (see module docs).
 pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     let n = pts.len();
-    let k = 12.min(n);
+    let k = NORMAL_NEIGHBOURS.min(n);
     let centroid = pts.iter().sum::<V3>() / n.max(1) as f64;
     use rayon::prelude::*;
     let est: Vec<(V3, Vec<usize>)> = pts
         .par_iter()
         .map(|p| {
             let nb = tree.knn(p, k);
-            let mean = nb.iter().map(|e| pts[e.0]).sum::<V3>() / nb.len() as f64;
-            let mut cov = nalgebra::Matrix3::<f64>::zeros();
-            for e in &nb {
-                let d = pts[e.0] - mean;
-                cov += d * d.transpose();
-            }
-            let nv = plane_normal(&cov);
+            let nv = pca_normal(pts, &nb);
             (nv, nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect::<Vec<_>>())
         })
         .collect();

@@ -29,8 +29,7 @@ use crate::math::{M3, V3};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Neighbours of the PCA normal of a depth pixel's point.
-pub const NORMAL_NEIGHBOURS: usize = 12;
+pub use super::cloud::NORMAL_NEIGHBOURS;
 
 /// OpenCV pinhole intrinsics of a depth image.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -71,6 +70,33 @@ pub struct DepthInput {
     pub mask: Option<PathBuf>,
     pub mask_id: Option<u16>,
     pub camera_pose: Option<PathBuf>,
+}
+
+/// Grey pixels to encode as PNG, row-major.
+pub enum Grey<'a> {
+    Sixteen(&'a [u16]),
+    Eight(&'a [u8]),
+}
+
+/// Encode a grey PNG (8 or 16 bit; [`read_png_grey`] reads it back).
+pub fn encode_grey(w: u32, h: u32, data: Grey) -> std::result::Result<Vec<u8>, png::EncodingError> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Grayscale);
+        let bytes: Vec<u8> = match data {
+            Grey::Sixteen(d) => {
+                enc.set_depth(png::BitDepth::Sixteen);
+                d.iter().flat_map(|x| x.to_be_bytes()).collect()
+            }
+            Grey::Eight(d) => {
+                enc.set_depth(png::BitDepth::Eight);
+                d.to_vec()
+            }
+        };
+        enc.write_header()?.write_image_data(&bytes)?;
+    }
+    Ok(out)
 }
 
 /// A grey PNG (8 or 16 bit) as values: (width, height, values).
@@ -167,11 +193,9 @@ pub fn depth_cloud(input: &DepthInput) -> Result<(RawCloud, V3)> {
         None => (M3::identity(), V3::zeros()),
         Some(pp) => {
             let p: CameraPose = read_json(pp, "camera pose")?;
-            let r = M3::from_fn(|i, j| p.rotation[i][j]);
+            let r = crate::math::from_rows(&p.rotation);
             let t = V3::from(p.translation);
-            let ok = r.iter().chain(t.iter()).all(|x| x.is_finite())
-                && (r.transpose() * r - M3::identity()).norm() < 1e-6
-                && (r.determinant() - 1.0).abs() < 1e-6;
+            let ok = t.iter().all(|x| x.is_finite()) && crate::math::is_rotation(&r);
             if !ok {
                 return Err(Error::malformed(
                     "camera pose",
@@ -222,13 +246,7 @@ pub fn camera_facing_normals(points: &[V3], camera: &V3) -> Vec<V3> {
     points
         .par_iter()
         .map(|p| {
-            let nb = tree.knn(p, k);
-            let mean = nb.iter().map(|e| points[e.0]).sum::<V3>() / nb.len() as f64;
-            let cov = nb.iter().fold(nalgebra::Matrix3::zeros(), |c, e| {
-                let d = points[e.0] - mean;
-                c + d * d.transpose()
-            });
-            let n = super::cloud::plane_normal(&cov);
+            let n = super::cloud::pca_normal(points, &tree.knn(p, k));
             if n.dot(&(camera - p)) < 0.0 { -n } else { n }
         })
         .collect()
@@ -245,20 +263,9 @@ mod tests {
     }
 
     fn png(path: &Path, w: u32, h: u32, v: &[u16], sixteen: bool) {
-        let mut out = Vec::new();
-        {
-            let mut enc = png::Encoder::new(&mut out, w, h);
-            enc.set_color(png::ColorType::Grayscale);
-            let bytes: Vec<u8> = if sixteen {
-                enc.set_depth(png::BitDepth::Sixteen);
-                v.iter().flat_map(|x| x.to_be_bytes()).collect()
-            } else {
-                enc.set_depth(png::BitDepth::Eight);
-                v.iter().map(|&x| x as u8).collect()
-            };
-            enc.write_header().unwrap().write_image_data(&bytes).unwrap();
-        }
-        std::fs::write(path, out).unwrap();
+        let eight: Vec<u8> = v.iter().map(|&x| x as u8).collect();
+        let data = if sixteen { Grey::Sixteen(v) } else { Grey::Eight(&eight) };
+        std::fs::write(path, encode_grey(w, h, data).unwrap()).unwrap();
     }
 
     /// A 40 × 30 image of a plane 0.5 m in front of the camera tilted about y, with a 10 × 10

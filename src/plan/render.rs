@@ -4,6 +4,7 @@
 //! covers from the camera (both hit, the other nearer).
 use crate::error::{Error, Result};
 use crate::math::V3;
+use crate::object::depth::Grey;
 use crate::object::{Geometry, Object};
 use crate::plan::scene::{Bin, Camera, ScenePose};
 use parry3d_f64::math::Vector as PV;
@@ -228,7 +229,7 @@ pub fn look_at_camera(obj: &Object, distance: f64, az: f64, el: f64, base: &Came
     let r = crate::math::M3::from_columns(&[x, y, z]);
     Camera {
         position: [pos.x, pos.y, pos.z],
-        rotation: std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)])),
+        rotation: crate::math::to_rows(&r),
         ..base.clone()
     }
 }
@@ -392,32 +393,9 @@ pub fn for_each_neighbour_pair(w: usize, h: usize, mut f: impl FnMut(usize, usiz
 }
 
 /// Pixels of a grey image.
-enum Grey<'a> {
-    Sixteen(&'a [u16]),
-    Eight(&'a [u8]),
-}
-
-/// Encode a grey PNG.
+/// Encode a grey PNG ([`crate::object::depth::encode_grey`]).
 fn encode(w: u32, h: u32, data: Grey) -> Result<Vec<u8>> {
-    let mut out = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut out, w, h);
-        enc.set_color(png::ColorType::Grayscale);
-        let bytes: Vec<u8> = match data {
-            Grey::Sixteen(d) => {
-                enc.set_depth(png::BitDepth::Sixteen);
-                d.iter().flat_map(|x| x.to_be_bytes()).collect()
-            }
-            Grey::Eight(d) => {
-                enc.set_depth(png::BitDepth::Eight);
-                d.to_vec()
-            }
-        };
-        let mut wr = enc.write_header().map_err(|e| Error::Scene(format!("png: {e}")))?;
-        wr.write_image_data(&bytes)
-            .map_err(|e| Error::Scene(format!("png: {e}")))?;
-    }
-    Ok(out)
+    crate::object::depth::encode_grey(w, h, data).map_err(|e| Error::Scene(format!("png: {e}")))
 }
 
 /// Write a 16-bit grey PNG atomically.

@@ -117,7 +117,7 @@ impl Default for Camera {
 impl Camera {
     /// Camera-to-world rotation.
     pub fn r_wc(&self) -> M3 {
-        mat(&self.rotation)
+        crate::math::from_rows(&self.rotation)
     }
     pub fn origin(&self) -> V3 {
         V3::from(self.position)
@@ -147,8 +147,7 @@ impl Camera {
             && self.fx > 0.0
             && self.fy > 0.0
             && self.position.iter().all(|x| x.is_finite())
-            && (r.transpose() * r - M3::identity()).norm() < 1e-6
-            && (r.determinant() - 1.0).abs() < 1e-6;
+            && crate::math::is_rotation(&r);
         if ok {
             Ok(())
         } else {
@@ -170,19 +169,13 @@ pub struct ScenePose {
 
 impl ScenePose {
     pub fn new(r: &M3, t: &V3) -> ScenePose {
-        let mut rotation = [[0.0; 3]; 3];
-        for (i, row) in rotation.iter_mut().enumerate() {
-            for (j, x) in row.iter_mut().enumerate() {
-                *x = r[(i, j)];
-            }
-        }
         ScenePose {
             translation: [t.x, t.y, t.z],
-            rotation,
+            rotation: crate::math::to_rows(r),
         }
     }
     pub fn r(&self) -> M3 {
-        mat(&self.rotation)
+        crate::math::from_rows(&self.rotation)
     }
     pub fn t(&self) -> V3 {
         V3::from(self.translation)
@@ -195,12 +188,6 @@ impl ScenePose {
     pub fn inverse_apply(&self, p: &V3) -> V3 {
         self.r().transpose() * (p - self.t())
     }
-}
-
-fn mat(r: &[[f64; 3]; 3]) -> M3 {
-    M3::new(
-        r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
-    )
 }
 
 /// One object of a scene.
@@ -287,9 +274,8 @@ impl Scene {
             if o.id == 0 || !seen.insert(o.id) {
                 return Err(Error::Scene(format!("object id {} is 0 or repeated", o.id)));
             }
-            let r = o.pose.r();
-            let finite = o.pose.translation.iter().all(|x| x.is_finite()) && r.iter().all(|x| x.is_finite());
-            if !finite || (r.transpose() * r - M3::identity()).norm() > 1e-6 || (r.determinant() - 1.0).abs() > 1e-6 {
+            let finite = o.pose.translation.iter().all(|x| x.is_finite());
+            if !finite || !crate::math::is_rotation(&o.pose.r()) {
                 return Err(Error::Scene(format!(
                     "object {} ('{}'): pose must be finite with a rotation matrix",
                     o.id, o.name
