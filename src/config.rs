@@ -240,7 +240,10 @@ pub struct ValidityParams {
     /// them). Tuned on the YCB development objects in MuJoCo: of 64 grasps, those at ≤ 0.07
     /// held 69 %, ≤ 0.10 54 %, all 27 % (experiments/README.md).
     pub max_load_residual: f64,
-    /// Candidates tried at most, as a multiple of the requested number.
+    /// Candidates tried at most, as a multiple of the requested number (the loop stops
+    /// earlier once enough grasps pass the load check). 8 from a development sweep (YCB
+    /// development objects, 16 grasps each, seed 3, rapier hold test): 4× held 78.1 %, 8×
+    /// 88.3 % (89.1 % with the touch guard of `stages.touch_iterations`).
     pub max_candidates_factor: usize,
 }
 
@@ -252,7 +255,7 @@ impl Default for ValidityParams {
             contact_mm: 5.0,
             min_target_share: 0.6,
             max_load_residual: 0.07,
-            max_candidates_factor: 4,
+            max_candidates_factor: 8,
         }
     }
 }
@@ -289,7 +292,10 @@ pub struct StageParams {
     /// Poses checked along the approach.
     pub path_samples: usize,
     /// Joint steps that bring the digit contacts of an optimized grasp onto the surface
-    /// ([`crate::optim::stages::touch`]); 0 returns the optimizer's pose as it is.
+    /// ([`crate::optim::stages::touch`]); 0 returns the optimizer's pose as it is. The
+    /// touched pose is kept unless it penetrates deeper than `validity.max_penetration_mm`
+    /// where the optimizer's pose did not: on walls thinner than a finger (a bowl, a cup) the
+    /// touch can pull a phalanx through the wall, which no link sample inside the wall reveals.
     pub touch_iterations: usize,
     /// Signed distance (m) those contacts are brought to.
     pub touch_target_m: f64,

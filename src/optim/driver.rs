@@ -159,6 +159,7 @@ pub fn run_candidate_from(
         polish(m, &a.q, &a.r_ref, &a.contacts, a.energy)
     };
     let st = &m.config.stages;
+    let v = &m.config.validity;
     if st.touch_iterations > 0 && !raw {
         let pose = HandPose::from_params(&q, &a.r_ref);
         let touched = super::stages::touch(
@@ -171,13 +172,21 @@ pub fn run_candidate_from(
             st.touch_target_m,
             st.touch_iterations,
         );
-        q[6..].copy_from_slice(&touched.joints);
-        terms = m.evaluate(&q, &a.r_ref, &a.contacts, None);
-        energy = terms.total(&m.config.weights);
+        // keep the touch unless it pushes the hand too deep where it was not (thin walls)
+        let depth = |p: &HandPose| {
+            quick_metrics(&m.hand, &m.hand.fk(p), &p.joints, obj, &m.sdf, req, mctx, v)
+                .0
+                .max_penetration_mm
+        };
+        if depth(&touched) <= depth(&pose).max(v.max_penetration_mm) {
+            q[6..].copy_from_slice(&touched.joints);
+            terms = m.evaluate(&q, &a.r_ref, &a.contacts, None);
+            energy = terms.total(&m.config.weights);
+        }
     }
     let pose = HandPose::from_params(&q, &a.r_ref);
     let fk = m.hand.fk(&pose);
-    let (mut metrics, contacts) = quick_metrics(&m.hand, &fk, &pose.joints, obj, &m.sdf, req, mctx, &m.config.validity);
+    let (mut metrics, contacts) = quick_metrics(&m.hand, &fk, &pose.joints, obj, &m.sdf, req, mctx, v);
     metrics.load_residual = super::stages::load_residual(&contacts, &m.center, m.torque_length, st);
     metrics.holds = metrics.valid && metrics.load_residual <= m.config.validity.max_load_residual;
     GraspResult {
@@ -385,4 +394,57 @@ pub fn synthesize_with(
         rejections,
         traces,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::hand::HandModel;
+
+    /// A cup with 1.2 mm walls, thinner than a finger (and than the distance grid's spacing).
+    fn thin_cup() -> Object {
+        let m = crate::object::procedural::hollow_cup(0.04, 0.09, 0.0012, 0.002);
+        let (v, f) = crate::object::mesh::weld(&m.vertices, &m.faces);
+        let n = f.len();
+        Object::from_components(
+            "thin_cup".into(),
+            std::path::Path::new("<test>"),
+            vec!["body".into()],
+            vec![(v, f, vec![0; n])],
+            vec![],
+        )
+        .unwrap()
+    }
+
+    /// On a thin wall the touch step used to pull phalanges through the wall (object samples
+    /// 5–10 mm inside the hand where the optimizer left ≤ 3 mm). The touched pose is now kept
+    /// only when it stays within `validity.max_penetration_mm` (or no deeper than before); the
+    /// touch still acts on some candidates.
+    #[test]
+    fn touch_never_pushes_the_hand_through_a_thin_wall() {
+        let obj = thin_cup();
+        let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
+        let hand = HandModel::default_hand();
+        let cfg = Config::default();
+        let mut untouched_cfg = cfg.clone();
+        untouched_cfg.stages.touch_iterations = 0;
+        let m = EnergyModel::new(hand.clone(), &obj, &req, cfg.clone()).unwrap();
+        let m0 = EnergyModel::new(hand.clone(), &obj, &req, untouched_cfg).unwrap();
+        let hull = HullSampler::new(&obj, &req, cfg.init.hull_inflation).unwrap();
+        let slots = ContactSlots::new(&hand);
+        let mctx = MetricContext::new(&hand, &obj);
+        let mut changed = 0;
+        for i in 0..8 {
+            let g = run_candidate(&m, &obj, &req, &hull, &slots, &mctx, 3, i, false);
+            let g0 = run_candidate(&m0, &obj, &req, &hull, &slots, &mctx, 3, i, false);
+            let (d, d0) = (g.metrics.max_penetration_mm, g0.metrics.max_penetration_mm);
+            assert!(
+                d <= d0.max(cfg.validity.max_penetration_mm) + 1e-9,
+                "candidate {i}: {d:.2} mm after the touch, {d0:.2} mm before"
+            );
+            changed += (g.pose.joints != g0.pose.joints) as usize;
+        }
+        assert!(changed > 0, "the touch acted on no candidate");
+    }
 }
