@@ -3,23 +3,14 @@ use dexgrasp::eval::evaluate::{EvalParams, Evaluator};
 use dexgrasp::hand::{HandModel, HandPose};
 use dexgrasp::math::{M3, V3};
 use dexgrasp::object::parts::resolve;
-use dexgrasp::object::{Object, mesh, procedural};
+use dexgrasp::object::{Object, procedural};
 use dexgrasp::sim::hold::StagePoses;
 use std::path::Path;
 
 /// A 10 cm cube object centred at the origin.
 fn cube() -> Object {
     let m = procedural::cuboid(V3::zeros(), V3::repeat(0.05));
-    let (v, f) = mesh::weld(&m.vertices, &m.faces);
-    let n = f.len();
-    Object::from_components(
-        "cube".into(),
-        Path::new("cube"),
-        vec!["object".into()],
-        vec![(v, f, vec![0; n])],
-        vec![],
-    )
-    .unwrap()
+    Object::from_part_meshes("cube", Path::new("cube"), [("object", &m)]).unwrap()
 }
 
 /// A one-link "hand": the palm is a rounded box with the given half extents and radius.

@@ -315,6 +315,25 @@ impl Object {
         Self::from_components(name, dir, parts, comps, vec![])
     }
 
+    /// Build an object from in-memory part meshes (metres, object frame), one part per mesh
+    /// in the given order: each mesh is welded ([`mesh::weld`]) and its faces labelled with
+    /// its part.
+    pub fn from_part_meshes<'a>(
+        name: &str,
+        source: &Path,
+        parts: impl IntoIterator<Item = (&'a str, &'a io::RawMesh)>,
+    ) -> Result<Object> {
+        let mut names = Vec::new();
+        let mut comps = Vec::new();
+        for (i, (part, m)) in parts.into_iter().enumerate() {
+            let (v, f) = mesh::weld(&m.vertices, &m.faces);
+            let n = f.len();
+            names.push(part.to_string());
+            comps.push((v, f, vec![i; n]));
+        }
+        Self::from_components(name.to_string(), source, names, comps, vec![])
+    }
+
     /// Build an object from welded mesh components `(vertices, faces, face_part)`.
     pub fn from_components(
         name: String,

@@ -424,22 +424,10 @@ pub const DEMO_SEED: u64 = 7_000;
 pub fn demo_object() -> Result<super::Object> {
     let mut rng = StdRng::seed_from_u64(DEMO_SEED);
     let (parts, _) = generate("mug", &mut rng)?;
-    let names: Vec<String> = parts.keys().cloned().collect();
-    let comps = parts
-        .values()
-        .enumerate()
-        .map(|(i, m)| {
-            let (v, f) = super::mesh::weld(&m.vertices, &m.faces);
-            let n = f.len();
-            (v, f, vec![i; n])
-        })
-        .collect();
-    super::Object::from_components(
-        "demo_mug".into(),
+    super::Object::from_part_meshes(
+        "demo_mug",
         Path::new("<embedded demo mug>"),
-        names,
-        comps,
-        vec![],
+        parts.iter().map(|(k, m)| (k.as_str(), m)),
     )
 }
 

@@ -405,16 +405,7 @@ mod tests {
     /// A cup with 1.2 mm walls, thinner than a finger (and than the distance grid's spacing).
     fn thin_cup() -> Object {
         let m = crate::object::procedural::hollow_cup(0.04, 0.09, 0.0012, 0.002);
-        let (v, f) = crate::object::mesh::weld(&m.vertices, &m.faces);
-        let n = f.len();
-        Object::from_components(
-            "thin_cup".into(),
-            std::path::Path::new("<test>"),
-            vec!["body".into()],
-            vec![(v, f, vec![0; n])],
-            vec![],
-        )
-        .unwrap()
+        Object::from_part_meshes("thin_cup", std::path::Path::new("<test>"), [("body", &m)]).unwrap()
     }
 
     /// On a thin wall the touch step used to pull phalanges through the wall (object samples

@@ -432,16 +432,7 @@ mod tests {
 
     fn cube_object(half: f64) -> Object {
         let m = cuboid(V3::zeros(), V3::repeat(half));
-        let (v, f) = crate::object::mesh::weld(&m.vertices, &m.faces);
-        let n = f.len();
-        Object::from_components(
-            "box".into(),
-            Path::new("<box>"),
-            vec!["body".into()],
-            vec![(v, f, vec![0; n])],
-            vec![],
-        )
-        .unwrap()
+        Object::from_part_meshes("box", Path::new("<box>"), [("body", &m)]).unwrap()
     }
 
     #[test]

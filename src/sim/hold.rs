@@ -656,16 +656,7 @@ mod tests {
     }"#;
 
     fn object(m: crate::object::io::RawMesh) -> Object {
-        let (v, f) = crate::object::mesh::weld(&m.vertices, &m.faces);
-        let n = f.len();
-        Object::from_components(
-            "test".into(),
-            std::path::Path::new("<test>"),
-            vec!["body".into()],
-            vec![(v, f, vec![0; n])],
-            vec![],
-        )
-        .unwrap()
+        Object::from_part_meshes("test", std::path::Path::new("<test>"), [("body", &m)]).unwrap()
     }
 
     fn pose(a: f64, b: f64) -> HandPose {
