@@ -160,8 +160,10 @@ pub fn run_candidate_from(
     };
     let st = &m.config.stages;
     let v = &m.config.validity;
+    let measure = |p: &HandPose| quick_metrics(&m.hand, &m.hand.fk(p), &p.joints, obj, &m.sdf, req, mctx, v);
+    let mut pose = HandPose::from_params(&q, &a.r_ref);
+    let mut measured = None;
     if st.touch_iterations > 0 && !raw {
-        let pose = HandPose::from_params(&q, &a.r_ref);
         let touched = super::stages::touch(
             &m.hand,
             obj,
@@ -173,20 +175,20 @@ pub fn run_candidate_from(
             st.touch_iterations,
         );
         // keep the touch unless it pushes the hand too deep where it was not (thin walls)
-        let depth = |p: &HandPose| {
-            quick_metrics(&m.hand, &m.hand.fk(p), &p.joints, obj, &m.sdf, req, mctx, v)
-                .0
-                .max_penetration_mm
-        };
-        if depth(&touched) <= depth(&pose).max(v.max_penetration_mm) {
+        let mt = measure(&touched);
+        let d = mt.0.max_penetration_mm;
+        let before = (d > v.max_penetration_mm).then(|| measure(&pose));
+        if before.as_ref().is_none_or(|b| d <= b.0.max_penetration_mm) {
             q[6..].copy_from_slice(&touched.joints);
             terms = m.evaluate(&q, &a.r_ref, &a.contacts, None);
             energy = terms.total(&m.config.weights);
+            pose = touched;
+            measured = Some(mt);
+        } else {
+            measured = before;
         }
     }
-    let pose = HandPose::from_params(&q, &a.r_ref);
-    let fk = m.hand.fk(&pose);
-    let (mut metrics, contacts) = quick_metrics(&m.hand, &fk, &pose.joints, obj, &m.sdf, req, mctx, v);
+    let (mut metrics, contacts) = measured.unwrap_or_else(|| measure(&pose));
     metrics.load_residual = super::stages::load_residual(&contacts, &m.center, m.torque_length, st);
     metrics.holds = metrics.valid && metrics.load_residual <= m.config.validity.max_load_residual;
     GraspResult {
