@@ -240,11 +240,28 @@ pub struct ValidityParams {
     /// them). Tuned on the YCB development objects in MuJoCo: of 64 grasps, those at ≤ 0.07
     /// held 69 %, ≤ 0.10 54 %, all 27 % (experiments/README.md).
     pub max_load_residual: f64,
+    /// The load check's threshold where the settle check also runs (it catches the grasps a
+    /// looser load check lets through). 0.15 from the YCB development objects in MuJoCo: of
+    /// the grasps between 0.07 and 0.15 that the settle check had not seen, 23 of 25 held,
+    /// the two failures on the spatula, whose failures the settle check catches
+    /// (`experiments/README.md`).
+    pub max_load_residual_settled: f64,
     /// Candidates tried at most, as a multiple of the requested number (the loop stops
     /// earlier once enough grasps pass the load check). 8 from a development sweep (YCB
     /// development objects, 16 grasps each, seed 3, rapier hold test): 4× held 78.1 %, 8×
     /// 88.3 % (89.1 % with the touch guard of `stages.touch_iterations`).
     pub max_candidates_factor: usize,
+    /// Run the settle check where it applies (`eval::validate::synthesize_settled`: mesh
+    /// objects, candidates that pass the load check); `metrics.holds` then needs both.
+    pub settle_check: bool,
+    /// Largest displacement of the object at the end of the squeeze (mm) for a grasp to be
+    /// predicted to hold, where the settle check runs ([`crate::optim::Screen`]). 5 mm / 10°
+    /// from the YCB development objects (rapier: settled grasps held 103 of 103 at 5 mm; in
+    /// MuJoCo 96.1 %, 98.7 % at 3 mm with a third more rejected; `experiments/README.md`).
+    pub max_settle_mm: f64,
+    /// Largest rotation of the object at the end of the squeeze (degrees), with
+    /// `max_settle_mm`.
+    pub max_settle_deg: f64,
 }
 
 impl Default for ValidityParams {
@@ -255,7 +272,11 @@ impl Default for ValidityParams {
             contact_mm: 5.0,
             min_target_share: 0.6,
             max_load_residual: 0.07,
+            max_load_residual_settled: 0.15,
             max_candidates_factor: 8,
+            settle_check: true,
+            max_settle_mm: 5.0,
+            max_settle_deg: 10.0,
         }
     }
 }
@@ -395,16 +416,23 @@ impl Config {
             .chain(&st.backoff_m)
             .all(|v| v.is_finite() && (0.0..=0.5).contains(v));
         let ok = (0.0..=1.0).contains(&self.validity.max_load_residual)
+            && (0.0..=1.0).contains(&self.validity.max_load_residual_settled)
             && st.load.is_finite()
             && st.load >= 0.0
             && stage_lengths_ok;
         if !ok {
             return Err(Error::Config(
-                "validity.max_load_residual must be in [0, 1], stages.load ≥ 0, stages.retreat_m and stages.backoff_m in [0, 0.5] m".into(),
+                "validity.max_load_residual and max_load_residual_settled must be in [0, 1], stages.load ≥ 0, stages.retreat_m and stages.backoff_m in [0, 0.5] m".into(),
             ));
         }
         if self.validity.max_candidates_factor == 0 {
             return Err(Error::Config("validity.max_candidates_factor must be ≥ 1".into()));
+        }
+        let settle = [self.validity.max_settle_mm, self.validity.max_settle_deg];
+        if !settle.iter().all(|x| x.is_finite() && *x >= 0.0) {
+            return Err(Error::Config(
+                "validity.max_settle_mm and validity.max_settle_deg must be finite and ≥ 0".into(),
+            ));
         }
         Ok(())
     }
@@ -416,13 +444,14 @@ mod tests {
     #[test]
     fn defaults_validate_and_new_ranges_are_checked() {
         Config::default().validate().unwrap();
-        let bad: [fn(&mut Config); 6] = [
+        let bad: [fn(&mut Config); 7] = [
             |c| c.weights.cone = -1.0,
             |c| c.energy.cone_rho = f64::NAN,
             |c| c.validity.max_load_residual = 1.5,
             |c| c.stages.touch_iterations = 1000,
             |c| c.stages.retreat_m = vec![f64::INFINITY],
             |c| c.stages.path_samples = 0,
+            |c| c.validity.max_settle_deg = f64::NAN,
         ];
         for (i, f) in bad.iter().enumerate() {
             let mut c = Config::default();

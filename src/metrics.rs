@@ -48,9 +48,17 @@ pub struct QuickMetrics {
     pub load_residual: f64,
     /// Passes the validity thresholds.
     pub valid: bool,
-    /// Valid and `load_residual ≤ validity.max_load_residual`: predicted to hold (set by the
-    /// driver; false until then).
+    /// Valid and predicted to hold (set by the driver; false until then):
+    /// `load_residual ≤ validity.max_load_residual`, or where the settle check ran
+    /// `≤ max_load_residual_settled` and settled within `max_settle_mm` / `max_settle_deg`.
     pub holds: bool,
+    /// The object's displacement at the end of the squeeze, before any load (mm), when the
+    /// settle check ran ([`crate::optim::Screen`]; candidates that passed the load check).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_mm: Option<f64>,
+    /// The object's rotation at the end of the squeeze (degrees), with `settle_mm`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_deg: Option<f64>,
 }
 
 /// Precomputed hand surface samples per link (joint frame) for metrics.
@@ -196,6 +204,8 @@ pub fn quick_metrics(
             load_residual: 1.0,
             valid,
             holds: false,
+            settle_mm: None,
+            settle_deg: None,
         },
         contacts,
     )

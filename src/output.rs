@@ -16,7 +16,8 @@
 //!               transl, wrist_position}, contacts [{point, normal, link, finger, part,
 //!               distance_mm}], metrics {max_penetration_mm, hand_in_object_mm,
 //!               object_in_hand_mm, fingers_in_contact, contact_count, target_share,
-//!               touches_avoided, joints_in_limits, load_residual, valid, holds},
+//!               touches_avoided, joints_in_limits, load_residual, valid, holds,
+//!               settle_mm?, settle_deg?},
 //!               pregrasp {wrist {translation, rotation}, joints {name: rad}},
 //!               squeeze {wrist {translation, rotation}, joints {name: rad}},
 //!               contact_forces [[fx, fy, fz] N, one per contact], force_residual,
@@ -210,7 +211,8 @@ pub struct GraspFile {
     pub num_requested: usize,
     pub candidates_tried: usize,
     pub candidates_valid: usize,
-    /// Valid candidates whose contacts pass the load check (`metrics.holds`).
+    /// Valid candidates predicted to hold (`metrics.holds`: the load check, and the settle
+    /// check on meshes; `grasp --validate`: the candidates that held).
     pub candidates_holding: usize,
     pub rejections: crate::optim::driver::Rejections,
     pub config: Config,

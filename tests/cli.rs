@@ -89,19 +89,31 @@ fn demo_grasp_writes_valid_output_and_meshes() {
         let (a, b) = (t(""), t("pregrasp"));
         let back = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
         assert!(back <= 0.045 + 1e-9, "{back}");
-        // grasps that pass the load check first, each group sorted by energy
-        let lr = x["metrics"]["load_residual"].as_f64().unwrap();
-        let holds = x["metrics"]["holds"].as_bool().unwrap();
-        assert_eq!(
-            holds,
-            lr <= v["config"]["validity"]["max_load_residual"].as_f64().unwrap()
-        );
+        // a mesh: the load and settle checks predict holding; those grasps first, then those
+        // that failed the settle check only, then the rest, each group by energy
+        let tier = |x: &serde_json::Value| -> (bool, bool, f64) {
+            let val = &v["config"]["validity"];
+            let max_lr = val["max_load_residual_settled"].as_f64().unwrap();
+            let lr = x["metrics"]["load_residual"].as_f64().unwrap();
+            let settled = match (x["metrics"].get("settle_mm"), x["metrics"].get("settle_deg")) {
+                (Some(d), Some(a)) => {
+                    assert!(lr <= max_lr);
+                    d.as_f64().unwrap() <= val["max_settle_mm"].as_f64().unwrap()
+                        && a.as_f64().unwrap() <= val["max_settle_deg"].as_f64().unwrap()
+                }
+                // the settle check runs on the grasps that pass the load check
+                _ => {
+                    assert!(lr > max_lr);
+                    false
+                }
+            };
+            let holds = x["metrics"]["holds"].as_bool().unwrap();
+            assert_eq!(holds, lr <= max_lr && settled);
+            (!holds, lr > max_lr, x["energy"].as_f64().unwrap())
+        };
         if i > 0 {
-            let prev_holds = g[i - 1]["metrics"]["holds"].as_bool().unwrap();
-            assert!(prev_holds >= holds, "a holding grasp after one that does not");
-            if prev_holds == holds {
-                assert!(g[i - 1]["energy"].as_f64().unwrap() <= x["energy"].as_f64().unwrap());
-            }
+            let (prev, cur) = (tier(&g[i - 1]), tier(x));
+            assert!(prev <= cur, "out of order: {prev:?} before {cur:?}");
         }
     }
     let ply = std::fs::read_to_string(meshes.join("grasp_000.ply")).unwrap();
@@ -437,6 +449,13 @@ fn labelled_point_cloud_grasp() {
     assert_eq!(v["object"]["kind"], "point_cloud");
     assert_eq!(v["request"]["target"][0], "handle");
     assert!(!v["grasps"].as_array().unwrap().is_empty());
+    // a cloud has no surface to simulate: the load check predicts holding, no settle check
+    let max_lr = v["config"]["validity"]["max_load_residual"].as_f64().unwrap();
+    for g in v["grasps"].as_array().unwrap() {
+        assert!(g["metrics"].get("settle_mm").is_none(), "{}", g["metrics"]);
+        let lr = g["metrics"]["load_residual"].as_f64().unwrap();
+        assert_eq!(g["metrics"]["holds"].as_bool().unwrap(), lr <= max_lr);
+    }
     // a one-view partial cloud does not crash
     let out2 = d.join("g2.json");
     let view = repo("objects/clouds/mug_04_view.ply");

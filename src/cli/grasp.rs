@@ -149,7 +149,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
             (v.synthesis, v.results)
         }
         None => (
-            dexgrasp::optim::synthesize_with(&model, &obj, &req, &opts, &progress)?,
+            dexgrasp::eval::validate::synthesize_settled(&model, &obj, &req, &opts, &progress)?,
             Default::default(),
         ),
     };
@@ -177,9 +177,14 @@ pub fn run(a: GraspArgs) -> Result<()> {
         );
     }
     let holding = syn.grasps.iter().filter(|g| g.metrics.holds).count();
+    let predictor = if syn.settle_checked {
+        "pass the load and settle checks (validity.max_load_residual_settled, max_settle_mm, max_settle_deg)"
+    } else {
+        "pass the load check (validity.max_load_residual)"
+    };
     if holding < syn.grasps.len() && !a.validate {
         eprintln!(
-            "warning: {} of the {} grasps pass the load check (validity.max_load_residual); the rest follow them",
+            "warning: {} of the {} grasps {predictor}; the rest follow them",
             holding,
             syn.grasps.len()
         );
@@ -253,6 +258,8 @@ pub fn run(a: GraspArgs) -> Result<()> {
         syn.holding,
         if a.validate {
             "held the hold test"
+        } else if syn.settle_checked {
+            "pass the load and settle checks"
         } else {
             "pass the load check"
         },

@@ -116,7 +116,7 @@ fn run_one(
             refine_steps: init.refine_steps,
             ..crate::optim::Options::new(num, seed)
         };
-        let mut syn = crate::optim::synthesize_with(&model, &obj, &req, &o, &|_, _| {})?;
+        let mut syn = crate::eval::validate::synthesize_settled(&model, &obj, &req, &o, &|_, _| {})?;
         let time_s = t0.elapsed().as_secs_f64();
         // metrics (and physics) against the ground-truth mesh when given
         let gobj = match &e.gt {

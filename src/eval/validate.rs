@@ -1,12 +1,20 @@
-//! Synthesis with the articulated hold test as the acceptance test (`grasp --validate`,
-//! `dataset generate`): every valid candidate gets its stages and is put through
-//! [`crate::sim::hold::hold_test`] inside the driver's loop, which runs until `num` hold.
+//! Synthesis with physics in the driver's loop.
+//!
+//! - The **settle check** ([`synthesize_settled`], the default of `grasp` and `bench`): every
+//!   candidate that passes the load check is driven through its approach and squeeze in the
+//!   hold test's world ([`crate::sim::hold::settle`], 1/21 of a full test); it keeps
+//!   `metrics.holds` only if the object moved at most `validity.max_settle_mm` and turned at
+//!   most `validity.max_settle_deg`. Mesh objects only (a cloud has no surface to simulate;
+//!   its grasps keep the load check alone).
+//! - The **hold test as the acceptance test** ([`synthesize_validated`], `grasp --validate`,
+//!   `dataset generate`): every valid candidate gets its stages and is put through
+//!   [`crate::sim::hold::hold_test`] inside the driver's loop, which runs until `num` hold.
 use crate::energy::EnergyModel;
 use crate::error::Result;
 use crate::object::Object;
 use crate::object::parts::PartRequest;
 use crate::optim::{GraspResult, Options, Synthesis, synthesize_with};
-use crate::sim::hold::{HoldObject, HoldParams, HoldResult, hold_test};
+use crate::sim::hold::{HoldObject, HoldParams, HoldResult, hold_test, settle};
 use std::collections::BTreeMap;
 use std::sync::Mutex;
 
@@ -18,7 +26,57 @@ pub struct Validated {
     pub results: BTreeMap<usize, HoldResult>,
 }
 
-/// Run the driver (`o.accept` is replaced) accepting only candidates that hold against
+/// The settle check of candidates against `sim` as the driver's screen
+/// ([`crate::optim::Screen`]): (displacement m, rotation degrees) at the end of the squeeze.
+pub fn settle_screen<'a>(
+    m: &'a EnergyModel,
+    sim: &'a HoldObject,
+    hold: &'a HoldParams,
+) -> impl Fn(&GraspResult) -> Option<(f64, f64)> + Sync + 'a {
+    move |g| {
+        let st = super::bench::stage_poses(g);
+        settle(sim, &m.hand, &st, hold)
+            .ok()
+            .map(|s| (s.displacement_m, s.rotation_deg))
+    }
+}
+
+/// The hold test's body of `obj` for the settle check, when `validity.settle_check` is on and
+/// `obj` has a surface (meshes; `None` for clouds).
+pub fn settle_object(m: &EnergyModel, obj: &Object, hold: &HoldParams) -> Option<HoldObject> {
+    if !m.config.validity.settle_check {
+        return None;
+    }
+    HoldObject::new(obj, hold).ok()
+}
+
+/// The driver with the settle check (module docs) as its screen where it applies (`o.screen`
+/// is replaced); otherwise [`synthesize_with`] as it is.
+pub fn synthesize_settled(
+    m: &EnergyModel,
+    obj: &Object,
+    req: &PartRequest,
+    o: &Options,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Synthesis> {
+    let hold = HoldParams::default();
+    let Some(sim) = settle_object(m, obj, &hold) else {
+        return synthesize_with(m, obj, req, &Options { screen: None, ..*o }, progress);
+    };
+    let screen = settle_screen(m, &sim, &hold);
+    synthesize_with(
+        m,
+        obj,
+        req,
+        &Options {
+            screen: Some(&screen),
+            ..*o
+        },
+        progress,
+    )
+}
+
+/// Run the driver (`o.accept` is replaced, no settle check) accepting only candidates that hold against
 /// `vobj` (the object itself, or the ground-truth mesh of a cloud) under `hold`.
 #[allow(clippy::too_many_arguments)]
 pub fn synthesize_validated(
@@ -44,8 +102,10 @@ pub fn synthesize_validated(
             Err(_) => false,
         }
     };
+    // the hold test decides; a settle check would only repeat its first 200 steps
     let opts = Options {
         accept: Some(&test),
+        screen: None,
         ..*o
     };
     let synthesis = synthesize_with(m, obj, req, &opts, progress)?;

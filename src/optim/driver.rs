@@ -2,12 +2,18 @@
 //! result for a seed does not depend on the thread count.
 //!
 //! Candidates run in rounds (first `num`, then the missing count divided by the yield so
-//! far, × 1.2) until `num` valid grasps that pass the load check exist (`metrics.holds`:
-//! the grasp's contacts balance each of the hold test's loads in their friction cones with a
-//! relative residual ≤ `validity.max_load_residual`, [`super::stages::load_residual`]) or
-//! `validity.max_candidates_factor × num` candidates were tried; valid grasps are sorted
-//! holding first, then by energy (ties by candidate index), and the best `num` returned — a
-//! request with too few holding grasps is filled with valid ones that do not pass.
+//! far, × 1.2) until `num` valid grasps predicted to hold exist (`metrics.holds`) or
+//! `validity.max_candidates_factor × num` candidates were tried. Predicted to hold: the
+//! grasp's contacts balance each of the hold test's loads in their friction cones with a
+//! relative residual ≤ `validity.max_load_residual` ([`super::stages::load_residual`]) or,
+//! when the caller gives a settle check ([`Options::screen`], [`Screen`]), ≤
+//! `validity.max_load_residual_settled` and the approach and squeeze leave the object in
+//! place. Valid grasps are sorted holding first, then those that passed the load check only
+//! (they failed the settle check), then the rest, each group by energy (ties by candidate
+//! index), and the best `num` returned — a request with too few holding grasps is filled
+//! with valid ones that are not predicted to hold. (Development objects, MuJoCo: of the
+//! spatula's fill, those failing only the settle check held 3 of 4, those failing the load
+//! check 0 of 7.)
 use super::anneal::{TraceStep, anneal};
 use super::init::{ContactSlots, HullSampler, initial_pose};
 use super::polish::polish;
@@ -51,12 +57,15 @@ pub struct Synthesis {
     pub grasps: Vec<GraspResult>,
     pub tried: usize,
     pub valid: usize,
-    /// Valid candidates that also passed the load check (`metrics.holds`).
+    /// Valid candidates predicted to hold (`metrics.holds`: the load check and, where it ran,
+    /// the settle check), or accepted by the acceptance test when one ran.
     pub holding: usize,
     /// Why candidates failed (a candidate can fail several checks).
     pub rejections: Rejections,
     /// Optimizer traces of the first `trace_first` candidates, valid or not.
     pub traces: Vec<(usize, Vec<TraceStep>)>,
+    /// The settle check ran ([`Options::screen`]) and predicted `metrics.holds`.
+    pub settle_checked: bool,
 }
 
 /// Counts of failed validity checks over all candidates.
@@ -66,8 +75,13 @@ pub struct Rejections {
     pub too_few_fingers: usize,
     pub off_target: usize,
     pub touches_avoided: usize,
-    /// Contacts that cannot hold the hold test's loads (`validity.max_load_residual`).
+    /// Contacts that cannot hold the hold test's loads (`validity.max_load_residual`, or
+    /// `max_load_residual_settled` under a settle check).
     pub weak_hold: usize,
+    /// Passed the load check, but the squeeze moved the object too far
+    /// (`validity.max_settle_mm` / `max_settle_deg`, [`Screen`]).
+    #[serde(default)]
+    pub unsettled: usize,
 }
 
 fn build_stages(m: &EnergyModel, obj: &Object, g: &GraspResult) -> super::stages::Stages {
@@ -235,6 +249,8 @@ pub struct Options<'a> {
     /// `Some(0)`: raw starts — exactly `num` candidates, no annealing, polish or touch, all
     /// returned whether valid or not (in the usual order), for evaluating a proposer alone.
     pub refine_steps: Option<usize>,
+    /// Settle check ([`Screen`]) of the candidates that pass the load check.
+    pub screen: Option<Screen<'a>>,
 }
 
 impl<'a> Options<'a> {
@@ -247,6 +263,7 @@ impl<'a> Options<'a> {
             accept: None,
             proposer: None,
             refine_steps: None,
+            screen: None,
         }
     }
 }
@@ -254,6 +271,20 @@ impl<'a> Options<'a> {
 /// A test a finished candidate (valid, with its stages) must pass to count as holding, e.g.
 /// the articulated hold test (`grasp --validate`). It must be deterministic per candidate.
 pub type Accept<'a> = &'a (dyn Fn(&GraspResult) -> bool + Sync);
+
+/// A physical check cheaper than an acceptance test, run on every candidate that passes the
+/// load check (with its stages): the object's motion at the end of the approach and squeeze,
+/// before any load (displacement m, rotation degrees; `None` when it could not run), e.g.
+/// [`crate::sim::hold::settle`] through `eval::validate::settle_screen`. Such a candidate
+/// keeps `metrics.holds` only when the object moved at most `validity.max_settle_mm` and
+/// turned at most `validity.max_settle_deg`; the rest count as valid grasps that do not hold
+/// (they fill a request that has too few holding ones, after them). The two checks answer
+/// different questions: the load check whether the contacts can carry the loads, the settle
+/// check whether the squeeze leaves the object where it was (a loose grasp settles too). On
+/// the YCB development objects in MuJoCo (128 grasps of the pipeline without it), grasps
+/// passing both held 95.2 %, those passing the load check only 45 %; with the settle check
+/// alone deciding, 47 % of the settled grasps held (`experiments/README.md`).
+pub type Screen<'a> = &'a (dyn Fn(&GraspResult) -> Option<(f64, f64)> + Sync);
 
 /// [`synthesize`] with an acceptance test: when given, every valid candidate gets its stages
 /// in the loop and is tested; the loop then runs until `num` candidates pass it (or the
@@ -331,8 +362,23 @@ pub fn synthesize_with(
                     None => Start::Pose(&proposals[i - start]),
                 };
                 let mut r = run_candidate_from(m, obj, req, from, &slots, &mctx, seed, i, i < trace_first, &schedule);
-                if let (Some(test), true) = (accept, r.metrics.valid) {
+                // with a settle check the load check is looser (validity docs)
+                if o.screen.is_some() {
+                    let v = &m.config.validity;
+                    r.metrics.holds = r.metrics.valid && r.metrics.load_residual <= v.max_load_residual_settled;
+                }
+                let screened = o.screen.filter(|_| r.metrics.holds);
+                if r.metrics.valid && (accept.is_some() || screened.is_some()) {
                     r.stages = Some(build_stages(m, obj, &r));
+                }
+                if let Some(screen) = screened {
+                    let v = &m.config.validity;
+                    let s = screen(&r);
+                    r.metrics.settle_mm = s.map(|s| s.0 * 1e3);
+                    r.metrics.settle_deg = s.map(|s| s.1);
+                    r.metrics.holds = s.is_some_and(|(d, a)| d * 1e3 <= v.max_settle_mm && a <= v.max_settle_deg);
+                }
+                if let (Some(test), true) = (accept, r.metrics.valid) {
                     r.accepted = Some(test(&r));
                 }
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -358,6 +404,10 @@ pub fn synthesize_with(
         .collect();
     let v = &m.config.validity;
     let partial = req.is_partial(obj);
+    let max_lr = match o.screen {
+        Some(_) => v.max_load_residual_settled,
+        None => v.max_load_residual,
+    };
     let mut rejections = Rejections::default();
     for g in &all {
         let q = &g.metrics;
@@ -365,7 +415,11 @@ pub fn synthesize_with(
         rejections.too_few_fingers += (q.fingers_in_contact < v.min_fingers) as usize;
         rejections.off_target += (partial && q.target_share < v.min_target_share) as usize;
         rejections.touches_avoided += q.touches_avoided as usize;
-        rejections.weak_hold += (q.load_residual > v.max_load_residual) as usize;
+        rejections.weak_hold += (q.load_residual > max_lr) as usize;
+        rejections.unsettled += q
+            .settle_mm
+            .zip(q.settle_deg)
+            .is_some_and(|(d, a)| d > v.max_settle_mm || a > v.max_settle_deg) as usize;
     }
     let mut valid: Vec<GraspResult> = all
         .iter()
@@ -376,11 +430,12 @@ pub fn synthesize_with(
         })
         .cloned()
         .collect();
-    // predicted to hold first, then by energy
+    // predicted to hold first, then (the fill) those that passed the load check but not the
+    // settle check, then the rest; each group by energy
+    let tier = |g: &GraspResult| (!g.metrics.holds, g.metrics.load_residual > max_lr);
     valid.sort_by(|a, b| {
-        b.metrics
-            .holds
-            .cmp(&a.metrics.holds)
+        tier(a)
+            .cmp(&tier(b))
             .then(a.energy.total_cmp(&b.energy))
             .then(a.candidate.cmp(&b.candidate))
     });
@@ -395,6 +450,7 @@ pub fn synthesize_with(
         holding: nhold,
         rejections,
         traces,
+        settle_checked: o.screen.is_some(),
     })
 }
 
@@ -408,6 +464,66 @@ mod tests {
     fn thin_cup() -> Object {
         let m = crate::object::procedural::hollow_cup(0.04, 0.09, 0.0012, 0.002);
         Object::from_part_meshes("thin_cup", std::path::Path::new("<test>"), [("body", &m)]).unwrap()
+    }
+
+    /// The screen runs on every candidate that passes the (looser) load check, with its
+    /// stages, and decides `metrics.holds` among them; a screen that rejects everything still
+    /// returns valid grasps (the fill).
+    #[test]
+    fn screen_decides_holding_and_rejected_grasps_fill() {
+        let obj = thin_cup();
+        let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
+        let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, Config::default()).unwrap();
+        let calls = AtomicUsize::new(0);
+        let staged = AtomicUsize::new(0);
+        let reject = |g: &GraspResult| {
+            calls.fetch_add(1, Ordering::Relaxed);
+            staged.fetch_add(g.stages.is_some() as usize, Ordering::Relaxed);
+            Some((1.0, 90.0))
+        };
+        let o = Options {
+            screen: Some(&reject),
+            ..Options::new(3, 2)
+        };
+        let syn = synthesize_with(&m, &obj, &req, &o, &|_, _| {}).unwrap();
+        assert!(syn.settle_checked);
+        assert_eq!(syn.holding, 0);
+        assert_eq!(
+            syn.tried,
+            3 * m.config.validity.max_candidates_factor,
+            "the budget is spent"
+        );
+        let passed_load = syn.rejections.unsettled;
+        assert!(passed_load > 0, "no candidate passed the load check");
+        assert_eq!(
+            calls.load(Ordering::Relaxed),
+            passed_load,
+            "one settle check per load-check pass"
+        );
+        assert_eq!(staged.load(Ordering::Relaxed), passed_load, "screened without stages");
+        assert!(!syn.grasps.is_empty(), "no fill");
+        for g in &syn.grasps {
+            assert!(!g.metrics.holds && g.metrics.valid);
+            if let Some(d) = g.metrics.settle_mm {
+                assert_eq!((d, g.metrics.settle_deg), (1000.0, Some(90.0)));
+            }
+        }
+        let accept = |_: &GraspResult| Some((0.0, 0.0));
+        let o = Options {
+            screen: Some(&accept),
+            ..Options::new(3, 2)
+        };
+        let syn2 = synthesize_with(&m, &obj, &req, &o, &|_, _| {}).unwrap();
+        let plain = synthesize_with(&m, &obj, &req, &Options::new(3, 2), &|_, _| {}).unwrap();
+        assert!(!plain.settle_checked && syn2.holding >= plain.holding);
+        // the looser load threshold under a settle check: no more candidates needed
+        assert!(syn2.tried <= plain.tried);
+        let v = &m.config.validity;
+        for g in &syn2.grasps {
+            let loaded = g.metrics.load_residual <= v.max_load_residual_settled;
+            assert_eq!(g.metrics.holds, loaded);
+            assert_eq!(g.metrics.settle_mm.is_some(), loaded);
+        }
     }
 
     /// On a thin wall the touch step used to pull phalanges through the wall (object samples

@@ -7,4 +7,6 @@ pub mod init;
 pub mod polish;
 pub mod stages;
 
-pub use driver::{Accept, GraspResult, Options, Start, Synthesis, synthesize, synthesize_accepting, synthesize_with};
+pub use driver::{
+    Accept, GraspResult, Options, Screen, Start, Synthesis, synthesize, synthesize_accepting, synthesize_with,
+};

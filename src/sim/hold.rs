@@ -510,6 +510,39 @@ fn run_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: V3, p
     Ok((worst_d, worst_a))
 }
 
+/// How far the object has moved by the end of the squeeze, before any load.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Settle {
+    /// Displacement of the object's frame from rest (m).
+    pub displacement_m: f64,
+    /// Rotation of the object from rest (degrees).
+    pub rotation_deg: f64,
+}
+
+/// The object's pose at the end of the approach and squeeze, with no push: the common prefix
+/// of every direction of [`hold_test`] (each direction starts the same fresh world and drives
+/// the same stages before its force is applied), so it costs `(approach + squeeze) /
+/// (6 (approach + squeeze + push))` of a full test that holds (1/21 at the defaults). A grasp
+/// whose squeeze already turns the object past the test's 15° cannot hold.
+pub fn settle(obj: &HoldObject, hand: &HandModel, st: &StagePoses, p: &HoldParams) -> Result<Settle> {
+    let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
+    drive_stages(&mut world, &sh, st, p, |_, _, _| {});
+    let pos = world.bodies[body].position();
+    let d = vp(pos.translation).norm();
+    let a = (2.0 * pos.rotation.w.abs().min(1.0).acos()).to_degrees();
+    Ok(if d.is_finite() && a.is_finite() {
+        Settle {
+            displacement_m: d,
+            rotation_deg: a,
+        }
+    } else {
+        Settle {
+            displacement_m: f64::INFINITY,
+            rotation_deg: f64::INFINITY,
+        }
+    })
+}
+
 /// The hold test of one grasp (module docs). `obj` is the object the stages were made for
 /// (its signed distance judges the pregrasp), `sim` its rapier body. Directions run in order
 /// and stop at the first that fails (the rest read `None`); a pregrasp that penetrates too
@@ -713,6 +746,29 @@ mod tests {
         let loose = StagePoses::unstaged(&pose(0.05, -0.05));
         let r = hold_test(&sim, &obj, &hand, &loose, &p).unwrap();
         assert!(!r.held, "an open hand held: {r:?}");
+    }
+
+    /// The symmetric pinch leaves the box where it was; a squeeze that moves the wrist with
+    /// one finger open shoves it before any load.
+    #[test]
+    fn settle_sees_a_squeeze_that_shoves_the_object() {
+        let obj = object(cuboid(V3::new(-0.055, 0.0, 0.0), V3::new(0.025, 0.02, 0.027)));
+        let hand = HandModel::from_json_str(GRIPPER).unwrap();
+        let p = HoldParams::default();
+        let sim = HoldObject::new(&obj, &p).unwrap();
+        let still = settle(&sim, &hand, &pinch(), &p).unwrap();
+        assert!(still.displacement_m < 1e-3 && still.rotation_deg < 1.0, "{still:?}");
+        // the squeeze opens the thumb and moves the wrist 1 cm along +z: the index pushes
+        let mut shove = pose(0.4, 0.0);
+        shove.translation.z = 0.01;
+        let one_sided = StagePoses {
+            pregrasp: pose(0.15, -0.15),
+            grasp: pose(0.0, 0.0),
+            squeeze: shove,
+        };
+        let shoved = settle(&sim, &hand, &one_sided, &p).unwrap();
+        // past the default settle threshold (validity.max_settle_mm, 5 mm)
+        assert!(shoved.displacement_m > 5e-3, "{shoved:?}");
     }
 
     #[test]
