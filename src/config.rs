@@ -237,8 +237,9 @@ pub struct ValidityParams {
     /// Largest relative residual of the hold test's loads over the grasp's contacts
     /// ([`crate::optim::stages::load_residual`]) for a grasp to be predicted to hold
     /// (`metrics.holds`; such grasps come first and the driver runs until it has enough of
-    /// them). Tuned on the YCB development objects in MuJoCo: of 64 grasps, those at ≤ 0.07
-    /// held 69 %, ≤ 0.10 54 %, all 27 % (experiments/README.md).
+    /// them) where the settle check does not run (clouds; else `max_load_residual_settled`).
+    /// Tuned on the YCB development objects in MuJoCo: of 64 grasps, those at ≤ 0.07 held
+    /// 69 %, ≤ 0.10 54 %, all 27 % (experiments/README.md).
     pub max_load_residual: f64,
     /// The load check's threshold where the settle check also runs (it catches the grasps a
     /// looser load check lets through). 0.15 from the YCB development objects in MuJoCo: of
@@ -247,7 +248,7 @@ pub struct ValidityParams {
     /// (`experiments/README.md`).
     pub max_load_residual_settled: f64,
     /// Candidates tried at most, as a multiple of the requested number (the loop stops
-    /// earlier once enough grasps pass the load check). 8 from a development sweep (YCB
+    /// earlier once enough grasps are predicted to hold). 8 from a development sweep (YCB
     /// development objects, 16 grasps each, seed 3, rapier hold test): 4× held 78.1 %, 8×
     /// 88.3 % (89.1 % with the touch guard of `stages.touch_iterations`).
     pub max_candidates_factor: usize,

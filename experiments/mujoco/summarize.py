@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Issue 9's figures for one run_set.sh folder: MuJoCo hold rate (5 cm and 2 cm), delivered,
 median max penetration at the grasp, grasps with >= 3 digits and >= 80 % of contacts on the
-part, and the hold rate split by dexgrasp's own load check (metrics.holds). Delivered counts every
+part, and the hold rate split by dexgrasp's own prediction (metrics.holds: the load check and,
+on meshes, the settle check). Delivered counts every
 request of the run (run_set.sh writes them to OUT/requests.json: an object that wrote no grasps
 file still asked for NUM); without that file, only the objects that wrote a file.
 
@@ -26,7 +27,7 @@ def main():
     if os.path.exists(os.path.join(out, "requests.json")):
         requests = json.load(open(os.path.join(out, "requests.json")))
     for f in sorted(glob.glob(os.path.join(out, "*.json"))):
-        if f.endswith(("mujoco_hold.json", "requests.json")):
+        if f.endswith(("mujoco_hold.json", "requests.json")) or ".eval_" in os.path.basename(f):
             continue
         g = json.load(open(f))
         req += g["num_requested"]
@@ -56,10 +57,10 @@ def main():
         "delivered": got / max(req, 1),
         "median_max_penetration_mm": median(pens) if pens else None,
         "digits3_part80": good / n,
-        "hold_rate_load_check_passed": split[True][1] / max(split[True][0], 1),
-        "grasps_load_check_passed": split[True][0],
-        "hold_rate_load_check_failed": split[False][1] / max(split[False][0], 1),
-        "grasps_load_check_failed": split[False][0],
+        "hold_rate_predicted": split[True][1] / max(split[True][0], 1),
+        "grasps_predicted": split[True][0],
+        "hold_rate_not_predicted": split[False][1] / max(split[False][0], 1),
+        "grasps_not_predicted": split[False][0],
     }
     print(json.dumps(fig, indent=1))
     if "--markdown" in sys.argv:

@@ -502,6 +502,9 @@ mod tests {
         );
         assert_eq!(staged.load(Ordering::Relaxed), passed_load, "screened without stages");
         assert!(!syn.grasps.is_empty(), "no fill");
+        // the fill: those that failed only the settle check first
+        let checked: Vec<bool> = syn.grasps.iter().map(|g| g.metrics.settle_mm.is_some()).collect();
+        assert!(checked.windows(2).all(|w| w[0] >= w[1]), "{checked:?}");
         for g in &syn.grasps {
             assert!(!g.metrics.holds && g.metrics.valid);
             if let Some(d) = g.metrics.settle_mm {
