@@ -243,8 +243,8 @@ pub struct ValidityParams {
     pub max_load_residual: f64,
     /// The load check's threshold where the settle check also runs (it catches the grasps a
     /// looser load check lets through). 0.15 from the YCB development objects in MuJoCo: of
-    /// the grasps between 0.07 and 0.15 that the settle check had not seen, 23 of 25 held,
-    /// the two failures on the spatula, whose failures the settle check catches
+    /// the grasps of the pipeline without the settle check, those between 0.07 and 0.15 held
+    /// 21 of 21, those above 1 of 3; with the settle check, 0.15 held 90.6 %, 0.07 87.5 %
     /// (`experiments/README.md`).
     pub max_load_residual_settled: f64,
     /// Candidates tried at most, as a multiple of the requested number (the loop stops

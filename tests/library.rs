@@ -144,9 +144,9 @@ fn cloud_normals_are_consistently_outward() {
     assert!(o.sdf(&V3::new(0.0, 0.0, -0.01)) > 0.0);
 }
 
-/// The dataset's objects are development objects only: no entry of the dataset set file is
-/// (or is measured against) an object of a held-out set, and generation refuses a set that
-/// names one.
+/// The dataset's objects are development objects only: no entry of the dataset set file (nor
+/// of any development set file) is (or is measured against) an object of a held-out set, and
+/// generation refuses a set that names one.
 #[test]
 fn dataset_set_holds_no_held_out_object() {
     use dexgrasp::dataset::HeldOut;
@@ -158,6 +158,17 @@ fn dataset_set_holds_no_held_out_object() {
     let entries = read_set(&dev).unwrap();
     assert!(entries.len() >= 40);
     held.check(&entries, &dev).unwrap();
+    // every development set file (defaults and thresholds are tuned on them) likewise
+    let mut devs = 0;
+    for f in std::fs::read_dir(&sets).unwrap() {
+        let f = f.unwrap().path();
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        if name.ends_with(".txt") && name.contains("_dev") {
+            held.check(&read_set(&f).unwrap(), &f).unwrap();
+            devs += 1;
+        }
+    }
+    assert!(devs >= 5, "development set files found: {devs}");
     // every held-out set's objects are caught, clouds through their gt= mesh too
     for f in &held.files {
         for e in read_set(f).unwrap() {

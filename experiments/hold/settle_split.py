@@ -20,9 +20,9 @@ sdir = sys.argv[2] if len(sys.argv) > 2 else None
 mj = json.load(open(os.path.join(d, "mujoco_hold.json")))["grasps"]
 held = {(os.path.basename(g["file"])[:-5], g["rank"]): g["held"] for g in mj}
 rows = []
-for f in sorted(glob.glob(os.path.join(d, "0*.json"))):
+for f in sorted(glob.glob(os.path.join(d, "*.json"))):
     name = os.path.basename(f)[:-5]
-    if "." in name:
+    if "." in name or name in ("mujoco_hold", "requests"):
         continue
     for rank, g in enumerate(json.load(open(f))["grasps"]):
         m = g["metrics"]

@@ -283,7 +283,8 @@ pub type Accept<'a> = &'a (dyn Fn(&GraspResult) -> bool + Sync);
 /// check whether the squeeze leaves the object where it was (a loose grasp settles too). On
 /// the YCB development objects in MuJoCo (128 grasps of the pipeline without it), grasps
 /// passing both held 95.2 %, those passing the load check only 45 %; with the settle check
-/// alone deciding, 47 % of the settled grasps held (`experiments/README.md`).
+/// alone deciding (an intermediate build), 53.9 % of the returned grasps held
+/// (`experiments/README.md`).
 pub type Screen<'a> = &'a (dyn Fn(&GraspResult) -> Option<(f64, f64)> + Sync);
 
 /// [`synthesize`] with an acceptance test: when given, every valid candidate gets its stages
