@@ -7,8 +7,8 @@
 set -euo pipefail
 bin=$(realpath "$1"); dir=$2; tag=${3:-rapier}; cfg=${4:-}
 start=$(date +%s)
-for f in "$dir"/0*.json; do
-  n=$(basename "$f" .json); case $n in *.eval_*) continue;; esac
+for f in "$dir"/*.json; do
+  n=$(basename "$f" .json); case $n in *.eval_*|mujoco_hold|requests) continue;; esac
   src=$(python3 -c "import json,sys;print(json.load(open(sys.argv[1]))['object']['source'])" "$f")
   args=(eval "$f" --object "$src" --out "$dir/$n.eval_$tag.json")
   [[ -n "$cfg" ]] && args+=(--config "$cfg")

@@ -36,6 +36,10 @@
 //! chosen there, `experiments/README.md`); on the YCB test objects 80.5 %, 28.4 % held in
 //! rapier against 36.5 % in MuJoCo.
 //!
+//! [`settle`] runs the approach and squeeze alone, with no push — the common prefix of the
+//! six directions — and reports where the object ended up (the synthesis's settle check,
+//! `eval::validate::synthesize_settled`).
+//!
 //! Deterministic: single-threaded stepping of fixed inputs; the six directions run in order.
 use crate::error::{Error, Result};
 use crate::hand::export::ExportParams;
