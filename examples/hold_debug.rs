@@ -4,7 +4,7 @@
 //! `HOLD_JSON='{"length_unit":0.05}'` overrides settings (`HoldParams`).
 use dexgrasp::hand::HandModel;
 use dexgrasp::object::Object;
-use dexgrasp::sim::hold::{HoldObject, HoldParams, StagePoses, trace_direction};
+use dexgrasp::sim::hold::{HoldObject, HoldParams, trace_direction};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().collect();
@@ -17,11 +17,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir: usize = a.get(4).map(|s| s.parse()).transpose()?.unwrap_or(0).min(5);
     let hand = HandModel::default_hand();
     let g = file.grasps.get(rank).ok_or("no grasp of that rank")?;
-    let st = StagePoses {
-        pregrasp: g.pregrasp.pose(&hand),
-        grasp: g.pose(&hand),
-        squeeze: g.squeeze.pose(&hand),
-    };
+    let st = g.stage_poses(&hand);
     let p: HoldParams = match std::env::var("HOLD_JSON") {
         Ok(j) => serde_json::from_str(&j)?,
         Err(_) => HoldParams::default(),

@@ -3,7 +3,7 @@
 //!   cargo run --release --example settle_split -- GRASPS.json OBJECT
 use dexgrasp::hand::HandModel;
 use dexgrasp::object::Object;
-use dexgrasp::sim::hold::{HoldObject, HoldParams, StagePoses, settle};
+use dexgrasp::sim::hold::{HoldObject, HoldParams, settle};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().collect();
@@ -16,12 +16,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let p = HoldParams::default();
     let sim = HoldObject::new(&obj, &p)?;
     for (rank, g) in file.grasps.iter().enumerate() {
-        let st = StagePoses {
-            pregrasp: g.pregrasp.pose(&hand),
-            grasp: g.pose(&hand),
-            squeeze: g.squeeze.pose(&hand),
-        };
-        let s = settle(&sim, &hand, &st, &p)?;
+        let s = settle(&sim, &hand, &g.stage_poses(&hand), &p)?;
         println!("{rank} {:.3} {:.3}", s.displacement_m * 1e3, s.rotation_deg);
     }
     Ok(())

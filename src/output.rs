@@ -330,4 +330,13 @@ impl GraspRecord {
     pub fn pose(&self, hand: &HandModel) -> crate::hand::HandPose {
         pose_from(hand, &self.wrist.translation, &self.wrist.rotation, &self.joints)
     }
+
+    /// The three stages back, as the hold test runs them.
+    pub fn stage_poses(&self, hand: &HandModel) -> crate::sim::hold::StagePoses {
+        crate::sim::hold::StagePoses {
+            pregrasp: self.pregrasp.pose(hand),
+            grasp: self.pose(hand),
+            squeeze: self.squeeze.pose(hand),
+        }
+    }
 }

@@ -41,15 +41,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
     if let Some(n) = &ev.sim_note {
         eprintln!("note: no physics: {n}");
     }
-    let staged: Vec<_> = file
-        .grasps
-        .iter()
-        .map(|g| dexgrasp::sim::hold::StagePoses {
-            pregrasp: g.pregrasp.pose(&hand),
-            grasp: g.pose(&hand),
-            squeeze: g.squeeze.pose(&hand),
-        })
-        .collect();
+    let staged: Vec<_> = file.grasps.iter().map(|g| g.stage_poses(&hand)).collect();
     let (evals, summary) = ev.all(&staged);
     let mut v: serde_json::Value = serde_json::from_str(&text)?;
     if let Some(gs) = v.get_mut("grasps").and_then(|g| g.as_array_mut()) {

@@ -341,6 +341,12 @@ pub fn synthesize_with(
     // raw proposals (`refine_steps == Some(0)`): exactly `num` candidates, all returned
     let raw = o.refine_steps == Some(0);
     let max = if raw { num } else { max };
+    // with a settle check the load check is looser (validity docs)
+    let v = &m.config.validity;
+    let max_lr = match o.screen {
+        Some(_) => v.max_load_residual_settled,
+        None => v.max_load_residual,
+    };
     while start < max && nhold < num {
         // first round: `num`; later rounds: the holding grasps still missing, scaled by the
         // holding yield so far
@@ -363,17 +369,14 @@ pub fn synthesize_with(
                     None => Start::Pose(&proposals[i - start]),
                 };
                 let mut r = run_candidate_from(m, obj, req, from, &slots, &mctx, seed, i, i < trace_first, &schedule);
-                // with a settle check the load check is looser (validity docs)
                 if o.screen.is_some() {
-                    let v = &m.config.validity;
-                    r.metrics.holds = r.metrics.valid && r.metrics.load_residual <= v.max_load_residual_settled;
+                    r.metrics.holds = r.metrics.valid && r.metrics.load_residual <= max_lr;
                 }
                 let screened = o.screen.filter(|_| r.metrics.holds);
                 if r.metrics.valid && (accept.is_some() || screened.is_some()) {
                     r.stages = Some(build_stages(m, obj, &r));
                 }
                 if let Some(screen) = screened {
-                    let v = &m.config.validity;
                     let s = screen(&r);
                     r.metrics.settle_mm = s.map(|s| s.0 * 1e3);
                     r.metrics.settle_deg = s.map(|s| s.1);
@@ -403,12 +406,7 @@ pub fn synthesize_with(
         .iter_mut()
         .filter_map(|g| g.trace.take().map(|t| (g.candidate, t)))
         .collect();
-    let v = &m.config.validity;
     let partial = req.is_partial(obj);
-    let max_lr = match o.screen {
-        Some(_) => v.max_load_residual_settled,
-        None => v.max_load_residual,
-    };
     let mut rejections = Rejections::default();
     for g in &all {
         let q = &g.metrics;
@@ -417,10 +415,8 @@ pub fn synthesize_with(
         rejections.off_target += (partial && q.target_share < v.min_target_share) as usize;
         rejections.touches_avoided += q.touches_avoided as usize;
         rejections.weak_hold += (q.load_residual > max_lr) as usize;
-        rejections.unsettled += q
-            .settle_mm
-            .zip(q.settle_deg)
-            .is_some_and(|(d, a)| d > v.max_settle_mm || a > v.max_settle_deg) as usize;
+        // settle-checked and not holding: the check failed
+        rejections.unsettled += (q.settle_mm.is_some() && !q.holds) as usize;
     }
     let mut valid: Vec<GraspResult> = all
         .iter()

@@ -482,6 +482,19 @@ fn drive_stages(
     }
 }
 
+/// The object's displacement from rest (m) and rotation from rest (degrees); both infinite
+/// when the simulation blew up.
+fn object_motion(world: &PhysicsWorld, body: RigidBodyHandle) -> (f64, f64) {
+    let pos = world.bodies[body].position();
+    let d = vp(pos.translation).norm();
+    let ang = (2.0 * pos.rotation.w.abs().min(1.0).acos()).to_degrees();
+    if d.is_finite() && ang.is_finite() {
+        (d, ang)
+    } else {
+        (f64::INFINITY, f64::INFINITY)
+    }
+}
+
 /// Run one push direction; returns (largest displacement m, largest rotation degrees). The
 /// push stops early once the object has moved `max_displacement` or turned
 /// `max_rotation_deg` (the direction has failed and the maximum can only grow).
@@ -497,14 +510,7 @@ fn run_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: V3, p
             world.step();
         }
         k += n;
-        let pos = world.bodies[body].position();
-        let d = vp(pos.translation).norm();
-        let ang = (2.0 * pos.rotation.w.abs().min(1.0).acos()).to_degrees();
-        let (d, ang) = if d.is_finite() && ang.is_finite() {
-            (d, ang)
-        } else {
-            (f64::INFINITY, f64::INFINITY)
-        };
+        let (d, ang) = object_motion(&world, body);
         worst_d = worst_d.max(d);
         worst_a = worst_a.max(ang);
         if worst_d >= p.max_displacement || worst_a >= p.max_rotation_deg {
@@ -531,19 +537,10 @@ pub struct Settle {
 pub fn settle(obj: &HoldObject, hand: &HandModel, st: &StagePoses, p: &HoldParams) -> Result<Settle> {
     let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
     drive_stages(&mut world, &sh, st, p, |_, _, _| {});
-    let pos = world.bodies[body].position();
-    let d = vp(pos.translation).norm();
-    let a = (2.0 * pos.rotation.w.abs().min(1.0).acos()).to_degrees();
-    Ok(if d.is_finite() && a.is_finite() {
-        Settle {
-            displacement_m: d,
-            rotation_deg: a,
-        }
-    } else {
-        Settle {
-            displacement_m: f64::INFINITY,
-            rotation_deg: f64::INFINITY,
-        }
+    let (displacement_m, rotation_deg) = object_motion(&world, body);
+    Ok(Settle {
+        displacement_m,
+        rotation_deg,
     })
 }
 
