@@ -2,14 +2,20 @@
 # The articulated rapier hold test (`dexgrasp eval`, sim_success_rate) against the MuJoCo one
 # (hold.py) on the same grasps, grasp by grasp.
 #   experiments/mujoco/compare_rapier.sh BIN DIR [TAG] [EVAL_CONFIG]
-# DIR is a run_set.sh folder (grasps files + mujoco_hold.json). Writes DIR/<object>.eval_TAG.json
-# and prints per object and overall: held by rapier, by MuJoCo, and their agreement.
+# DIR is a run_set.sh folder (grasps files + mujoco_hold.json; for clouds gt.tsv names their
+# meshes). Writes DIR/<object>.eval_TAG.json and prints per object and overall: held by
+# rapier, by MuJoCo, and their agreement.
 set -euo pipefail
 bin=$(realpath "$1"); dir=$2; tag=${3:-rapier}; cfg=${4:-}
 start=$(date +%s)
 for f in "$dir"/*.json; do
   n=$(basename "$f" .json); case $n in *.eval_*|mujoco_hold|requests) continue;; esac
   src=$(python3 -c "import json,sys;print(json.load(open(sys.argv[1]))['object']['source'])" "$f")
+  # a point cloud's grasps: the ground-truth mesh run_set.sh recorded
+  if [[ -f "$dir/gt.tsv" ]]; then
+    gt=$(awk -F'\t' -v n="$n" '$1 == n {print $2}' "$dir/gt.tsv")
+    if [[ -n "$gt" ]]; then src=$gt; fi
+  fi
   args=(eval "$f" --object "$src" --out "$dir/$n.eval_$tag.json")
   [[ -n "$cfg" ]] && args+=(--config "$cfg")
   "$bin" "${args[@]}" > /dev/null

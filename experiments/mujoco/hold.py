@@ -2,10 +2,11 @@
 """Hold test in MuJoCo with DexGraspBench's "fc" protocol, for dexgrasp's grasps.
 
     python3 experiments/mujoco/hold.py HAND.xml grasps.json [grasps.json ...] \
-        [--object MESH] [--out results.json] [--cache DIR]
+        [--object MESH] [--gt GRASPS=MESH ...] [--out results.json] [--cache DIR]
 
 HAND.xml comes from `dexgrasp hand export --format mjcf`; each grasps.json (schema
-dexgrasp.grasps/2 or later) names its object's mesh in object.source (or give --object). The object is
+dexgrasp.grasps/2 or later) names its object's mesh in object.source (or give --object, or
+--gt per file: a point cloud's grasps are tested against its ground-truth mesh). The object is
 decomposed into convex pieces with CoACD (cached by the mesh's hash), given mass 0.1 kg, and
 placed at the origin of its own frame, where the grasps are.
 
@@ -244,6 +245,13 @@ def main():
     ap.add_argument("hand")
     ap.add_argument("grasps", nargs="+")
     ap.add_argument("--object", help="mesh file or part folder (default: the file's object.source)")
+    ap.add_argument(
+        "--gt",
+        action="append",
+        default=[],
+        metavar="GRASPS=MESH",
+        help="the mesh (or part folder) of one grasps file, e.g. the ground truth of a point cloud (repeatable)",
+    )
     ap.add_argument("--out")
     ap.add_argument(
         "--coacd-threshold",
@@ -254,12 +262,18 @@ def main():
     ap.add_argument("--cache", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), ".cache"))
     ap.add_argument("--jobs", type=int, default=1, help="grasp files tested in parallel (one process each)")
     a = ap.parse_args()
+    gt = {}
+    for item in a.gt:
+        g, sep, m = item.partition("=")
+        if not sep:
+            sys.exit(f"--gt {item!r}: expected GRASPS=MESH")
+        gt[os.path.realpath(g)] = m
     work = []
     for gpath in a.grasps:
         gf = json.load(open(gpath))
         if not gf.get("schema", "").startswith("dexgrasp.grasps/") or gf["schema"] < "dexgrasp.grasps/2":
             sys.exit(f"{gpath}: needs schema dexgrasp.grasps/2 (pregrasp and squeeze stages)")
-        src = a.object or gf["object"]["source"]
+        src = gt.get(os.path.realpath(gpath)) or a.object or gf["object"]["source"]
         if not os.path.exists(src):
             sys.exit(f"{gpath}: object source {src!r} not found; pass --object")
         work.append((gpath, src, a.hand, a.cache, a.coacd_threshold))

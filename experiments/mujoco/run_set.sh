@@ -3,6 +3,8 @@
 #   experiments/mujoco/run_set.sh BIN SET OUT [NUM] [SEED] [GRASP FLAGS...]
 # e.g. experiments/mujoco/run_set.sh target/release/dexgrasp experiments/sets/ycb_test.txt runs/mj_ycb_test 32 1
 #      experiments/mujoco/run_set.sh target/release/dexgrasp experiments/sets/ycb_test.txt runs/mj_ycb_test_validated 32 1 --validate
+# A set line is `PATH [PART] [gt=MESH]`: a cloud's grasps are tested against its gt mesh
+# (listed in OUT/gt.tsv for compare_rapier.sh).
 # JOBS=N sets how many grasp files MuJoCo tests at once (default: all cores).
 # Needs: pip install mujoco==4.1.0 coacd==1.0.14 trimesh
 set -euo pipefail
@@ -13,16 +15,34 @@ mkdir -p "$out"
 hand=$("$bin" hand export --format mjcf --out "$out")
 files=()
 names=()
-while read -r path part; do
+gts=()
+rm -f "$out/gt.tsv" "$out/gt.tsv.tmp"
+while read -r path rest; do
   [[ -z "$path" || "$path" == \#* ]] && continue
   obj=$(realpath "$(dirname "$set_file")/$path")
   name=$(basename "${obj%.*}")
+  # a one-view cloud is <object>/view.ply: name it by its folder
+  [[ "$name" == view ]] && name=$(basename "$(dirname "$obj")")
+  part=""; gt=""
+  for tok in $rest; do
+    case "$tok" in
+      gt=*) gt=$(realpath "$(dirname "$set_file")/${tok#gt=}") ;;
+      *) part=$tok ;;
+    esac
+  done
   names+=("\"$name\"")
   args=(grasp "$obj" --num "$num" --seed "$seed" --out "$out/$name.json")
-  [[ -n "${part:-}" ]] && args+=(--part "$part")
+  [[ -n "$part" ]] && args+=(--part "$part")
   args+=("${extra[@]}")
   /usr/bin/time -f "$name: %e s" "$bin" "${args[@]}" 2>&1 | grep -E "grasps \(|validate:|: [0-9.]+ s$" || true
-  [[ -f "$out/$name.json" ]] && files+=("$out/$name.json")
+  if [[ -f "$out/$name.json" ]]; then
+    files+=("$out/$name.json")
+    if [[ -n "$gt" ]]; then
+      gts+=(--gt "$out/$name.json=$gt")
+      printf '%s\t%s\n' "$name" "$gt" >> "$out/gt.tsv.tmp"
+    fi
+  fi
 done < "$set_file"
+if [[ -f "$out/gt.tsv.tmp" ]]; then mv "$out/gt.tsv.tmp" "$out/gt.tsv"; fi
 (IFS=,; echo "{\"num\": $num, \"objects\": [${names[*]}]}") > "$out/requests.json"
-python3 "$here/hold.py" "$hand" "${files[@]}" --jobs "${JOBS:-$(nproc)}" --out "$out/mujoco_hold.json"
+python3 "$here/hold.py" "$hand" "${files[@]}" "${gts[@]}" --jobs "${JOBS:-$(nproc)}" --out "$out/mujoco_hold.json"

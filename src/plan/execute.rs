@@ -6,9 +6,10 @@
 //! for up to 2 s. The run **succeeds** when the planner reaches the target step and
 //! (1) the ground truth of the current scene (3D render) shows no object covering
 //! at least `min_ratio` of the target — otherwise the grasp would drag an obstructor along
-//! — and (2) the chosen target grasp passed the hold test ([`crate::sim::rigid`], μ = 1, six
-//! gravity directions). It fails when the target leaves the view, no accessible object can
-//! be grasped, or `max_steps` removals pass.
+//! — and (2) the chosen target grasp passed the articulated hold test ([`crate::sim::hold`],
+//! DexGraspBench's protocol: μ 0.6, 1 N along ±x ±y ±z, the object alone). It fails when
+//! the target leaves the view, no accessible object can be grasped, or `max_steps` removals
+//! pass.
 use crate::error::Result;
 use crate::plan::generate::graph_from_render;
 use crate::plan::planner::GraspLibrary;

@@ -3,13 +3,14 @@
 //!
 //! **Scene-aware grasps** ([`GraspLibrary::scene_grasps`]): for an object the planner may
 //! pick, `library_grasps` (the target: `target_grasps`) grasps are synthesized in its
-//! frame ([`crate::optim::synthesize`], whole object) with the bin floor as the table plane
-//! and the surfaces of the bin walls and of the neighbours within reach as obstacles of the
-//! penetration term; each is run through
-//! the hold test ([`crate::sim::rigid::simulate_grasp`]); a grasp's quality is
-//! `hold (0/1) + 1/(1 + energy)`. A grasp is usable when, moved to the world by the object's
-//! pose, none of the hand's collision spheres penetrates the bin or an object still in the
-//! bin by more than `collision_tol` (exact signed distance).
+//! frame (whole object) with the bin floor as the table plane and the surfaces of the bin
+//! walls and of the neighbours within reach as obstacles of the penetration term, by the same
+//! synthesis as `dexgrasp grasp` (the settle check, [`crate::eval::validate::synthesize_settled`]);
+//! each is run through the articulated hold test of the field's protocol
+//! ([`crate::sim::hold::hold_test`], the object alone, μ 0.6, 1 N along ±x ±y ±z); a grasp's
+//! quality is `hold (0/1) + 1/(1 + energy)`. A grasp is usable when, moved to the world by
+//! the object's pose, none of the hand's collision spheres penetrates the bin or an object
+//! still in the bin by more than `collision_tol` (exact signed distance).
 //!
 //! **Order**: let S be the target's ancestors (everything that must go before it). While S
 //! is not empty, the candidates are the members of S that nothing left in S obstructs; each
@@ -27,7 +28,7 @@ use crate::object::Object;
 use crate::object::parts;
 use crate::plan::graph::{Edge, Graph, severity};
 use crate::plan::scene::{Bin, ScenePose};
-use crate::sim::rigid::{SimObject, SimParams, simulate_grasp};
+use crate::sim::hold::{HoldObject, HoldParams, hold_test};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -143,23 +144,26 @@ impl GraspLibrary {
         let req = parts::resolve(obj, &[], &[], None)?;
         let mut model = EnergyModel::new(self.hand.clone(), obj, &req, config)?;
         model.add_obstacle_points(&pts);
-        let syn = crate::optim::synthesize(&model, obj, &req, num, self.params.seed, 0, &|_, _| {})?;
-        Ok(self.hold_test(&syn, me.body))
+        let opts = crate::optim::Options::new(num, self.params.seed);
+        let syn = crate::eval::validate::synthesize_settled(&model, obj, &req, &opts, &|_, _| {})?;
+        Ok(self.hold_test(&syn, obj, me.hold))
     }
 
-    fn hold_test(&self, syn: &crate::optim::Synthesis, body: &SimObject) -> Vec<LibGrasp> {
-        let sim = SimParams::default();
+    /// The articulated hold test of each grasp's stages against the object alone.
+    fn hold_test(&self, syn: &crate::optim::Synthesis, obj: &Object, sim: &HoldObject) -> Vec<LibGrasp> {
+        let p = HoldParams::default();
         let mut out: Vec<LibGrasp> = syn
             .grasps
             .par_iter()
             .map(|g| {
-                let fk = self.hand.fk(&g.pose);
-                let r = simulate_grasp(body, &self.hand, &fk, &g.contacts, g.metrics.max_penetration_mm, &sim);
+                let st = crate::eval::bench::stage_poses(g);
+                // rapier refusing the hand's joints counts as not holding
+                let hold = hold_test(sim, obj, &self.hand, &st, &p).is_ok_and(|r| r.held);
                 LibGrasp {
                     pose: g.pose.clone(),
                     energy: g.energy,
-                    hold: r.hold_success,
-                    quality: f64::from(u8::from(r.hold_success)) + 1.0 / (1.0 + g.energy.max(0.0)),
+                    hold,
+                    quality: f64::from(u8::from(hold)) + 1.0 / (1.0 + g.energy.max(0.0)),
                 }
             })
             .collect();
@@ -172,7 +176,8 @@ impl GraspLibrary {
 pub struct WorldObject<'a> {
     pub id: u16,
     pub object: &'a Object,
-    pub body: &'a SimObject,
+    /// Its body in the articulated hold test.
+    pub hold: &'a HoldObject,
     pub pose: ScenePose,
 }
 

@@ -5,9 +5,10 @@ use crate::object::{Geometry, Object};
 use crate::plan::generate::{GtParams, body_pose, graph_from_render, insert_bin, rapier_pose, settle};
 use crate::plan::graph::Graph;
 use crate::plan::perceive::{Observation, PerceiveParams, perceive};
-use crate::plan::planner::{GraspLibrary, Plan, PlanParams, WorldObject, best_grasp, order_removals};
+use crate::plan::planner::{GraspLibrary, LibGrasp, Plan, PlanParams, WorldObject, best_grasp, order_removals};
 use crate::plan::render::{Placed, Render, read_png16, render};
 use crate::plan::scene::{ObjectCache, Scene, ScenePose};
+use crate::sim::hold::{HoldObject, HoldParams};
 use crate::sim::rigid::{SimObject, SimParams};
 use parry3d_f64::math::Vector as PV;
 use rapier3d_f64::prelude::*;
@@ -25,6 +26,8 @@ pub struct Model {
     pub path: PathBuf,
     pub object: Arc<Object>,
     pub body: SimObject,
+    /// Its body in the articulated hold test ([`crate::sim::hold`]), for library grasps.
+    pub hold: HoldObject,
     /// Surface area of the convex hull of the model (m²).
     pub hull_area: f64,
 }
@@ -75,11 +78,13 @@ impl ModelCache {
         }
         let object = self.objects.get(&key)?;
         let body = SimObject::new(&object, &SimParams::default())?;
+        let hold = HoldObject::new(&object, &HoldParams::default())?;
         let m = Arc::new(Model {
             path: key.clone(),
             hull_area: hull_area(&object),
             object,
             body,
+            hold,
         });
         let mut map = self.map.lock().map_err(|_| Error::Scene("cache poisoned".into()))?;
         Ok(map.entry(key).or_insert(m).clone())
@@ -100,6 +105,25 @@ pub struct StateObject {
 pub struct SceneState {
     pub scene: Scene,
     pub objects: Vec<StateObject>,
+    /// Library grasps from earlier plans on this state, by (object, grasps asked), with the
+    /// object's pose then ([`plan_scene`] reuses them while the object has not moved).
+    library: Arc<Mutex<LibraryCache>>,
+}
+
+/// (object id, grasps asked) → (the object's pose when synthesized, its library grasps).
+type LibraryCache = HashMap<(u16, usize), (ScenePose, Vec<LibGrasp>)>;
+
+/// Largest motion of an object (m, and rad) under which its library grasps are reused: they
+/// were synthesized among at least the neighbours now there (removals only take obstacles
+/// away), with the bin floor where it was, and every use re-checks the clearance in the
+/// current scene.
+const REUSE_MOVE_M: f64 = 0.001;
+const REUSE_TURN_RAD: f64 = 0.0175;
+
+/// Whether `a` and `b` are within [`REUSE_MOVE_M`] and [`REUSE_TURN_RAD`] of each other.
+fn same_pose(a: &ScenePose, b: &ScenePose) -> bool {
+    let turn = crate::math::log_so3(&(a.r().transpose() * b.r())).norm();
+    (a.t() - b.t()).norm() <= REUSE_MOVE_M && turn <= REUSE_TURN_RAD
 }
 
 /// Planning mode.
@@ -149,7 +173,11 @@ impl SceneState {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(SceneState { scene, objects })
+        Ok(SceneState {
+            scene,
+            objects,
+            library: Default::default(),
+        })
     }
 
     pub fn get(&self, id: u16) -> Option<&StateObject> {
@@ -176,7 +204,7 @@ impl SceneState {
             .map(|o| WorldObject {
                 id: o.id,
                 object: &o.model.object,
-                body: &o.model.body,
+                hold: &o.model.hold,
                 pose: o.pose,
             })
             .collect()
@@ -313,7 +341,7 @@ pub fn plan_scene(
         .collect();
     let wobjs = state.world_objects();
     let mut grasp_ms = 0.0;
-    let mut cached: std::collections::HashMap<u16, Vec<crate::plan::planner::LibGrasp>> = Default::default();
+    let mut cached: HashMap<u16, Vec<LibGrasp>> = Default::default();
     let mut grasps = |id: u16, removed: &std::collections::BTreeSet<u16>| {
         let Some(lib) = lib else {
             // graph-only planning: every object counts as graspable
@@ -328,16 +356,25 @@ pub fn plan_scene(
         };
         let t = Instant::now();
         let me = wobjs.iter().find(|o| o.id == id)?;
-        // synthesized once per object and plan, among everything now in the bin; the
+        // synthesized once per object and plan, among everything now in the bin (or taken
+        // from an earlier plan of this state while the object has not moved); the
         // clearance check then skips what earlier steps removed
         let lib_grasps = cached.entry(id).or_insert_with(|| {
-            let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
             let num = if id == target {
                 cfg.plan.target_grasps
             } else {
                 cfg.plan.library_grasps
             };
-            lib.scene_grasps(me, &all, &state.scene.bin, num).unwrap_or_default()
+            let library = || state.library.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some((pose, g)) = library().get(&(id, num))
+                && same_pose(pose, &me.pose)
+            {
+                return g.clone();
+            }
+            let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
+            let g = lib.scene_grasps(me, &all, &state.scene.bin, num).unwrap_or_default();
+            library().insert((id, num), (me.pose, g.clone()));
+            g
         });
         let others: Vec<&WorldObject> = wobjs
             .iter()
@@ -386,4 +423,23 @@ pub fn plan_scene(
         status: if blocked { "blocked".into() } else { "ok".into() },
         timing_ms: timing,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{M3, V3, exp_so3};
+
+    #[test]
+    fn library_grasps_are_reused_only_while_the_object_stays_put() {
+        let r = exp_so3(&V3::new(0.3, -0.2, 0.5));
+        let a = ScenePose::new(&r, &V3::new(0.1, 0.02, 0.05));
+        let moved = |dt: V3, turn: f64| ScenePose::new(&(r * exp_so3(&(V3::z() * turn))), &(a.t() + dt));
+        assert!(same_pose(&a, &a));
+        assert!(same_pose(&a, &moved(V3::new(0.0006, 0.0, 0.0), 0.0)));
+        assert!(same_pose(&a, &moved(V3::zeros(), 0.017)));
+        assert!(!same_pose(&a, &moved(V3::new(0.0, 0.0015, 0.0), 0.0)));
+        assert!(!same_pose(&a, &moved(V3::zeros(), 0.018)));
+        assert!(!same_pose(&a, &ScenePose::new(&M3::identity(), &a.t())));
+    }
 }
