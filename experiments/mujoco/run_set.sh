@@ -27,6 +27,7 @@ while read -r path rest; do
   for tok in $rest; do
     case "$tok" in
       gt=*) gt=$(realpath "$(dirname "$set_file")/${tok#gt=}") ;;
+      -) ;;  # the whole object
       *) part=$tok ;;
     esac
   done

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Closed-loop execution on the held-out test scenes (issue 5's recipe, fewer queries if asked):
+# the 300 test scenes of run.sh (generated into OUT/test unless there), then plan-bench with
+# EXEC executions per level, then the outcomes counted.
+#   experiments/scenes/execute.sh BIN OUT [EXEC] [TAG]
+# e.g. experiments/scenes/execute.sh target/release/dexgrasp runs/exec 3 new
+# Before/after: build an older commit in a worktree and run it with another TAG on the same OUT
+# (git worktree add /tmp/before COMMIT && (cd /tmp/before && cargo build --release)).
+set -euo pipefail
+bin=$(realpath "$1"); out=$2; exec_n=${3:-10}; tag=${4:-bench}
+cd "$(dirname "$0")/../.."
+if [[ ! -f "$out/test/100299/scene.json" ]]; then
+  "$bin" scene generate --set experiments/sets/scenes_test.txt --num-scenes 300 --count 8-20 --seed 2 \
+    --start 100000 --config experiments/scenes/gen.json --out "$out/test"
+fi
+start=$(date +%s)
+"$bin" plan-bench --scenes "$out/test" --out "$out/$tag" --execute "$exec_n"
+echo "plan-bench with $exec_n executions per level: $(( $(date +%s) - start )) s"
+python3 - "$out/$tag/executions.jsonl" <<'PY'
+import json, sys
+from collections import Counter, defaultdict
+runs = [json.loads(l) for l in open(sys.argv[1])]
+per = defaultdict(lambda: [0, 0])
+why = Counter()
+for r in runs:
+    ex = r["execution"]
+    per[r["difficulty"]][0] += ex["success"]
+    per[r["difficulty"]][1] += 1
+    if not ex["success"]:
+        o = ex["outcome"]
+        for prefix in ["blocked: no usable grasp for", "target still covered by"]:
+            if o.startswith(prefix):
+                o = prefix + " ..."
+        why[o] += 1
+for lvl in ["No-Occ", "Easy", "Medium", "Hard"]:
+    if lvl in per:
+        s, n = per[lvl]
+        print(f"{lvl}: {s}/{n}")
+for o, n in why.most_common():
+    print(f"  {n} x {o}")
+PY
