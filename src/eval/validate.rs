@@ -59,11 +59,25 @@ pub fn synthesize_settled(
     o: &Options,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Synthesis> {
+    let sim = settle_object(m, obj, &HoldParams::default());
+    synthesize_settled_on(m, obj, req, sim.as_ref(), o, progress)
+}
+
+/// [`synthesize_settled`] with the object's hold-test body already built (`sim`, under
+/// [`HoldParams::default`]); `None` or `validity.settle_check` off: no settle check.
+pub fn synthesize_settled_on(
+    m: &EnergyModel,
+    obj: &Object,
+    req: &PartRequest,
+    sim: Option<&HoldObject>,
+    o: &Options,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Synthesis> {
     let hold = HoldParams::default();
-    let Some(sim) = settle_object(m, obj, &hold) else {
+    let Some(sim) = sim.filter(|_| m.config.validity.settle_check) else {
         return synthesize_with(m, obj, req, &Options { screen: None, ..*o }, progress);
     };
-    let screen = settle_screen(m, &sim, &hold);
+    let screen = settle_screen(m, sim, &hold);
     synthesize_with(
         m,
         obj,

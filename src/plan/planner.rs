@@ -145,7 +145,7 @@ impl GraspLibrary {
         let mut model = EnergyModel::new(self.hand.clone(), obj, &req, config)?;
         model.add_obstacle_points(&pts);
         let opts = crate::optim::Options::new(num, self.params.seed);
-        let syn = crate::eval::validate::synthesize_settled(&model, obj, &req, &opts, &|_, _| {})?;
+        let syn = crate::eval::validate::synthesize_settled_on(&model, obj, &req, Some(me.hold), &opts, &|_, _| {})?;
         Ok(self.hold_test(&syn, obj, me.hold))
     }
 

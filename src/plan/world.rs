@@ -341,7 +341,6 @@ pub fn plan_scene(
         .collect();
     let wobjs = state.world_objects();
     let mut grasp_ms = 0.0;
-    let mut cached: HashMap<u16, Vec<LibGrasp>> = Default::default();
     let mut grasps = |id: u16, removed: &std::collections::BTreeSet<u16>| {
         let Some(lib) = lib else {
             // graph-only planning: every object counts as graspable
@@ -356,33 +355,35 @@ pub fn plan_scene(
         };
         let t = Instant::now();
         let me = wobjs.iter().find(|o| o.id == id)?;
-        // synthesized once per object and plan, among everything now in the bin (or taken
-        // from an earlier plan of this state while the object has not moved); the
-        // clearance check then skips what earlier steps removed
-        let lib_grasps = cached.entry(id).or_insert_with(|| {
-            let num = if id == target {
-                cfg.plan.target_grasps
-            } else {
-                cfg.plan.library_grasps
-            };
-            let library = || state.library.lock().unwrap_or_else(|e| e.into_inner());
-            if let Some((pose, g)) = library().get(&(id, num))
-                && same_pose(pose, &me.pose)
-            {
-                return g.clone();
+        // synthesized once per object while it has not moved (this plan or an earlier one
+        // of this state), among everything then in the bin; the clearance check then skips
+        // what earlier steps removed
+        let num = if id == target {
+            cfg.plan.target_grasps
+        } else {
+            cfg.plan.library_grasps
+        };
+        let library = || state.library.lock().unwrap_or_else(|e| e.into_inner());
+        let known = library()
+            .get(&(id, num))
+            .filter(|(pose, _)| same_pose(pose, &me.pose))
+            .map(|(_, g)| g.clone());
+        let lib_grasps = match known {
+            Some(g) => g,
+            None => {
+                let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
+                let g = lib.scene_grasps(me, &all, &state.scene.bin, num).unwrap_or_default();
+                library().insert((id, num), (me.pose, g.clone()));
+                g
             }
-            let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
-            let g = lib.scene_grasps(me, &all, &state.scene.bin, num).unwrap_or_default();
-            library().insert((id, num), (me.pose, g.clone()));
-            g
-        });
+        };
         let others: Vec<&WorldObject> = wobjs
             .iter()
             .filter(|o| o.id != id && !removed.contains(&o.id))
             .collect();
         let r = best_grasp(
             lib.hand(),
-            lib_grasps,
+            &lib_grasps,
             me,
             &others,
             &state.scene.bin,
