@@ -131,6 +131,17 @@ pub struct InitParams {
     pub joint_sigma: f64,
     /// Selected contacts besides the thumb's, each on a different finger (1–4).
     pub finger_contacts: usize,
+    /// Probability that an elongated part's start has its knuckle axis along the part's
+    /// principal axis (`optim::init` docs); 0: a uniform roll always (and no extra draws).
+    /// Off by default: at 0.5 (development objects, MuJoCo, 16 grasps each, seed 3) the YCB
+    /// hard cases held 46 → 53 of 64 (the wide can 11 → 16, the fork 10 → 12; the cups are
+    /// not elongated) but the procedural handles 94 → 78 of 128 (mugs 35 → 18 of 64: four
+    /// fingers along a loop handle do not fit through it) (`experiments/README.md`).
+    pub axis_align: f64,
+    /// σ of the roll about that alignment (rad).
+    pub axis_jitter: f64,
+    /// A part is elongated when λ₁ / λ₂ of its samples' covariance is at least this.
+    pub axis_min_ratio: f64,
 }
 
 impl Default for InitParams {
@@ -141,6 +152,9 @@ impl Default for InitParams {
             cone: 30f64.to_radians(),
             joint_sigma: 0.1,
             finger_contacts: 3,
+            axis_align: 0.0,
+            axis_jitter: 20f64.to_radians(),
+            axis_min_ratio: 2.0,
         }
     }
 }
@@ -263,6 +277,16 @@ pub struct ValidityParams {
     /// Largest rotation of the object at the end of the squeeze (degrees), with
     /// `max_settle_mm`.
     pub max_settle_deg: f64,
+    /// Where the settle check runs, also put the candidates that settled through the whole
+    /// articulated hold test (`sim::hold::hold_test`, the six loads of issue 9's protocol);
+    /// `metrics.holds` then needs it to hold (`metrics.hold_test`), and the fill takes those
+    /// that settled but failed it first. Off by default: on the development objects (MuJoCo,
+    /// 16 grasps each, seed 3) it made the prediction sharper but not the grasps — YCB hard
+    /// cases (`sets/ycb_dev_hard.txt`) held 46 → 45 of 64, predicted-to-hold grasps holding
+    /// 80.4 → 87.8 %; procedural handles 94 → 97 of 128 (predicted: 94.3 %) — for 2.2× the
+    /// synthesis time; the request is short of good candidates, not of a better filter
+    /// (`experiments/README.md`).
+    pub hold_check: bool,
 }
 
 impl Default for ValidityParams {
@@ -278,6 +302,7 @@ impl Default for ValidityParams {
             settle_check: true,
             max_settle_mm: 5.0,
             max_settle_deg: 10.0,
+            hold_check: false,
         }
     }
 }
@@ -429,6 +454,17 @@ impl Config {
         if self.validity.max_candidates_factor == 0 {
             return Err(Error::Config("validity.max_candidates_factor must be ≥ 1".into()));
         }
+        let i = &self.init;
+        if !((0.0..=1.0).contains(&i.axis_align)
+            && i.axis_jitter.is_finite()
+            && i.axis_jitter >= 0.0
+            && i.axis_min_ratio.is_finite()
+            && i.axis_min_ratio >= 1.0)
+        {
+            return Err(Error::Config(
+                "init.axis_align must be in [0, 1], init.axis_jitter finite and ≥ 0, init.axis_min_ratio finite and ≥ 1".into(),
+            ));
+        }
         let settle = [self.validity.max_settle_mm, self.validity.max_settle_deg];
         if !settle.iter().all(|x| x.is_finite() && *x >= 0.0) {
             return Err(Error::Config(
@@ -445,7 +481,9 @@ mod tests {
     #[test]
     fn defaults_validate_and_new_ranges_are_checked() {
         Config::default().validate().unwrap();
-        let bad: [fn(&mut Config); 7] = [
+        let bad: [fn(&mut Config); 9] = [
+            |c| c.init.axis_align = 1.5,
+            |c| c.init.axis_min_ratio = 0.5,
             |c| c.weights.cone = -1.0,
             |c| c.energy.cone_rho = f64::NAN,
             |c| c.validity.max_load_residual = 1.5,

@@ -59,6 +59,10 @@ pub struct QuickMetrics {
     /// The object's rotation at the end of the squeeze (degrees), with `settle_mm`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle_deg: Option<f64>,
+    /// Outcome of the whole articulated hold test (`sim::hold::hold_test`), when it ran in
+    /// the loop (`validity.hold_check`: candidates that passed the load and settle checks).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold_test: Option<bool>,
 }
 
 /// Precomputed hand surface samples per link (joint frame) for metrics.
@@ -206,6 +210,7 @@ pub fn quick_metrics(
             holds: false,
             settle_mm: None,
             settle_deg: None,
+            hold_test: None,
         },
         contacts,
     )

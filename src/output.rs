@@ -17,7 +17,7 @@
 //!               distance_mm}], metrics {max_penetration_mm, hand_in_object_mm,
 //!               object_in_hand_mm, fingers_in_contact, contact_count, target_share,
 //!               touches_avoided, joints_in_limits, load_residual, valid, holds,
-//!               settle_mm?, settle_deg?},
+//!               settle_mm?, settle_deg?, hold_test?},
 //!               pregrasp {wrist {translation, rotation}, joints {name: rad}},
 //!               squeeze {wrist {translation, rotation}, joints {name: rad}},
 //!               contact_forces [[fx, fy, fz] N, one per contact], force_residual,

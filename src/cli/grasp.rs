@@ -177,7 +177,10 @@ pub fn run(a: GraspArgs) -> Result<()> {
         );
     }
     let holding = syn.grasps.iter().filter(|g| g.metrics.holds).count();
-    let predictor = if syn.settle_checked {
+    let hold_check = model.config.validity.hold_check;
+    let predictor = if syn.settle_checked && hold_check {
+        "pass the load and settle checks and the hold test (validity.max_load_residual_settled, max_settle_mm, max_settle_deg, hold_check)"
+    } else if syn.settle_checked {
         "pass the load and settle checks (validity.max_load_residual_settled, max_settle_mm, max_settle_deg)"
     } else {
         "pass the load check (validity.max_load_residual)"
@@ -258,6 +261,8 @@ pub fn run(a: GraspArgs) -> Result<()> {
         syn.holding,
         if a.validate {
             "held the hold test"
+        } else if syn.settle_checked && hold_check {
+            "pass the load and settle checks and the hold test"
         } else if syn.settle_checked {
             "pass the load and settle checks"
         } else {

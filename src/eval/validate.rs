@@ -2,10 +2,11 @@
 //!
 //! - The **settle check** ([`synthesize_settled`], the default of `grasp` and `bench`): every
 //!   candidate that passes the load check is driven through its approach and squeeze in the
-//!   hold test's world ([`crate::sim::hold::settle`], 1/21 of a full test); it keeps
+//!   hold test's world ([`crate::sim::hold::settle`], 1/16 of a full test); it keeps
 //!   `metrics.holds` only if the object moved at most `validity.max_settle_mm` and turned at
-//!   most `validity.max_settle_deg`. Mesh objects only (a cloud has no surface to simulate;
-//!   its grasps keep the load check alone).
+//!   most `validity.max_settle_deg`, and then (`validity.hold_check`, off by default) only if
+//!   the whole hold test holds ([`crate::sim::hold::hold_test`], `metrics.hold_test`). Mesh
+//!   objects only (a cloud has no surface to simulate; its grasps keep the load check alone).
 //! - The **hold test as the acceptance test** ([`synthesize_validated`], `grasp --validate`,
 //!   `dataset generate`): every valid candidate gets its stages and is put through
 //!   [`crate::sim::hold::hold_test`] inside the driver's loop, which runs until `num` hold.
@@ -13,7 +14,7 @@ use crate::energy::EnergyModel;
 use crate::error::Result;
 use crate::object::Object;
 use crate::object::parts::PartRequest;
-use crate::optim::{GraspResult, Options, Synthesis, synthesize_with};
+use crate::optim::{GraspResult, Options, Screened, Synthesis, synthesize_with};
 use crate::sim::hold::{HoldObject, HoldParams, HoldResult, hold_test, settle};
 use std::collections::BTreeMap;
 use std::sync::Mutex;
@@ -27,17 +28,27 @@ pub struct Validated {
 }
 
 /// The settle check of candidates against `sim` as the driver's screen
-/// ([`crate::optim::Screen`]): (displacement m, rotation degrees) at the end of the squeeze.
+/// ([`crate::optim::Screen`]): displacement and rotation at the end of the squeeze; with
+/// `validity.hold_check`, a candidate that settled within `validity.max_settle_mm` /
+/// `max_settle_deg` is then put through the whole hold test ([`hold_test`] against `obj`,
+/// the object the grasps were made for; a test rapier refuses counts as not held).
 pub fn settle_screen<'a>(
     m: &'a EnergyModel,
+    obj: &'a Object,
     sim: &'a HoldObject,
     hold: &'a HoldParams,
-) -> impl Fn(&GraspResult) -> Option<(f64, f64)> + Sync + 'a {
+) -> impl Fn(&GraspResult) -> Option<Screened> + Sync + 'a {
     move |g| {
         let st = super::bench::stage_poses(g);
-        settle(sim, &m.hand, &st, hold)
-            .ok()
-            .map(|s| (s.displacement_m, s.rotation_deg))
+        let s = settle(sim, &m.hand, &st, hold).ok()?;
+        let v = &m.config.validity;
+        let settled = s.displacement_m * 1e3 <= v.max_settle_mm && s.rotation_deg <= v.max_settle_deg;
+        let held = (v.hold_check && settled).then(|| hold_test(sim, obj, &m.hand, &st, hold).is_ok_and(|r| r.held));
+        Some(Screened {
+            settle_m: s.displacement_m,
+            settle_deg: s.rotation_deg,
+            held,
+        })
     }
 }
 
@@ -77,7 +88,7 @@ pub fn synthesize_settled_on(
     let Some(sim) = sim.filter(|_| m.config.validity.settle_check) else {
         return synthesize_with(m, obj, req, &Options { screen: None, ..*o }, progress);
     };
-    let screen = settle_screen(m, sim, &hold);
+    let screen = settle_screen(m, obj, sim, &hold);
     synthesize_with(
         m,
         obj,

@@ -465,6 +465,52 @@ impl HandModel {
             .collect()
     }
 
+    /// The knuckle axis in the canonical hand frame at rest: from the root joint of the index
+    /// finger to that of the pinky (the extreme non-thumb fingers present), made orthogonal
+    /// to the palm's palmar direction; unit. Falls back to the palm's box axis orthogonal to
+    /// the palmar direction when fewer than two fingers have roots.
+    pub fn knuckle_axis(&self) -> V3 {
+        let (_, palmar) = self.palm_frame();
+        let root = |f: Finger| -> Option<V3> {
+            // the finger's joint nearest the wrist: its links' joint with the fewest ancestors
+            let depth = |mut j: usize| {
+                let mut n = 0;
+                while let Some(p) = self.joints[j].parent {
+                    j = p;
+                    n += 1;
+                }
+                n
+            };
+            let j = self
+                .links
+                .iter()
+                .filter(|l| l.finger == f)
+                .map(|l| l.joint)
+                .min_by_key(|&j| (depth(j), j))?;
+            let mut p = V3::zeros();
+            let mut k = Some(j);
+            while let Some(i) = k {
+                p += self.joints[i].origin;
+                k = self.joints[i].parent;
+            }
+            Some(p)
+        };
+        let ends = [Finger::Index, Finger::Middle, Finger::Ring, Finger::Pinky]
+            .iter()
+            .filter_map(|&f| root(f))
+            .collect::<Vec<_>>();
+        let v = match (ends.first(), ends.last()) {
+            (Some(a), Some(b)) if ends.len() >= 2 => b - a,
+            _ => tangent_axes(&palmar).0,
+        };
+        let v = v - palmar * v.dot(&palmar);
+        if v.norm() > 1e-9 {
+            v.normalize()
+        } else {
+            tangent_axes(&palmar).0
+        }
+    }
+
     /// Palm centre and palmar normal in the canonical frame.
     pub fn palm_frame(&self) -> (V3, V3) {
         let l = &self.links[self.palm_link];

@@ -8,8 +8,9 @@
 //! relative residual ≤ `validity.max_load_residual` ([`super::stages::load_residual`]) or,
 //! when the caller gives a settle check ([`Options::screen`], [`Screen`]), ≤
 //! `validity.max_load_residual_settled` and the approach and squeeze leave the object in
-//! place. Valid grasps are sorted holding first, then those that passed the load check only
-//! (they failed the settle check), then the rest, each group by energy (ties by candidate
+//! place (and, with `validity.hold_check`, the whole hold test holds). Valid grasps are
+//! sorted holding first, then those that settled but failed the hold test, then those that
+//! passed the load check only (they failed the settle check), then the rest, each group by energy (ties by candidate
 //! index), and the best `num` returned — a request with too few holding grasps is filled
 //! with valid ones that are not predicted to hold. (Development objects, MuJoCo: of the
 //! spatula's fill, those failing only the settle check held 3 of 4, those failing the load
@@ -285,7 +286,21 @@ pub type Accept<'a> = &'a (dyn Fn(&GraspResult) -> bool + Sync);
 /// passing both held 95.2 %, those passing the load check only 45 %; with the settle check
 /// alone deciding (an intermediate build), 53.9 % of the returned grasps held
 /// (`experiments/README.md`).
-pub type Screen<'a> = &'a (dyn Fn(&GraspResult) -> Option<(f64, f64)> + Sync);
+///
+/// The screen may also run the whole hold test on the candidates that settled
+/// (`validity.hold_check`, [`Screened::held`]); `metrics.holds` then needs it to hold too.
+pub type Screen<'a> = &'a (dyn Fn(&GraspResult) -> Option<Screened> + Sync);
+
+/// What a [`Screen`] found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Screened {
+    /// The object's displacement at the end of the squeeze (m).
+    pub settle_m: f64,
+    /// Its rotation then (degrees).
+    pub settle_deg: f64,
+    /// The whole hold test's outcome, when the screen ran it (only on settled candidates).
+    pub held: Option<bool>,
+}
 
 /// [`synthesize`] with an acceptance test: when given, every valid candidate gets its stages
 /// in the loop and is tested; the loop then runs until `num` candidates pass it (or the
@@ -378,9 +393,12 @@ pub fn synthesize_with(
                 }
                 if let Some(screen) = screened {
                     let s = screen(&r);
-                    r.metrics.settle_mm = s.map(|s| s.0 * 1e3);
-                    r.metrics.settle_deg = s.map(|s| s.1);
-                    r.metrics.holds = s.is_some_and(|(d, a)| d * 1e3 <= v.max_settle_mm && a <= v.max_settle_deg);
+                    r.metrics.settle_mm = s.map(|s| s.settle_m * 1e3);
+                    r.metrics.settle_deg = s.map(|s| s.settle_deg);
+                    r.metrics.hold_test = s.and_then(|s| s.held);
+                    r.metrics.holds = s.is_some_and(|s| {
+                        s.settle_m * 1e3 <= v.max_settle_mm && s.settle_deg <= v.max_settle_deg && s.held != Some(false)
+                    });
                 }
                 if let (Some(test), true) = (accept, r.metrics.valid) {
                     r.accepted = Some(test(&r));
@@ -427,9 +445,14 @@ pub fn synthesize_with(
         })
         .cloned()
         .collect();
-    // predicted to hold first, then (the fill) those that passed the load check but not the
-    // settle check, then the rest; each group by energy
-    let tier = |g: &GraspResult| (!g.metrics.holds, g.metrics.load_residual > max_lr);
+    // predicted to hold first, then (the fill) those that settled but failed the hold test
+    // (`validity.hold_check`), those that passed the load check but not the settle check,
+    // then the rest; each group by energy
+    let settled = |g: &GraspResult| {
+        g.metrics.settle_mm.is_some_and(|d| d <= v.max_settle_mm)
+            && g.metrics.settle_deg.is_some_and(|a| a <= v.max_settle_deg)
+    };
+    let tier = |g: &GraspResult| (!g.metrics.holds, !settled(g), g.metrics.load_residual > max_lr);
     valid.sort_by(|a, b| {
         tier(a)
             .cmp(&tier(b))
@@ -463,6 +486,52 @@ mod tests {
         Object::from_part_meshes("thin_cup", std::path::Path::new("<test>"), [("body", &m)]).unwrap()
     }
 
+    /// A screen that also runs the hold test (`validity.hold_check`): `metrics.holds` needs
+    /// it to hold; of the rest, those that settled but failed it fill the request before
+    /// those that did not settle.
+    #[test]
+    fn a_failed_hold_test_is_not_holding_and_fills_before_the_unsettled() {
+        let obj = thin_cup();
+        let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
+        let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, Config::default()).unwrap();
+        // every third candidate settles and fails the hold test, the others do not settle
+        let settles = |c: usize| c.is_multiple_of(3);
+        let settled = AtomicUsize::new(0);
+        let screen = |g: &GraspResult| {
+            settled.fetch_add(settles(g.candidate) as usize, Ordering::Relaxed);
+            Some(Screened {
+                settle_m: if settles(g.candidate) { 0.0 } else { 1.0 },
+                settle_deg: 0.0,
+                held: settles(g.candidate).then_some(false),
+            })
+        };
+        let o = Options {
+            screen: Some(&screen),
+            ..Options::new(6, 2)
+        };
+        let syn = synthesize_with(&m, &obj, &req, &o, &|_, _| {}).unwrap();
+        assert_eq!(syn.holding, 0);
+        let kinds: Vec<bool> = syn
+            .grasps
+            .iter()
+            .filter(|g| g.metrics.settle_mm.is_some())
+            .map(|g| settles(g.candidate))
+            .collect();
+        let settled = settled.load(Ordering::Relaxed);
+        assert!(settled > 0 && kinds.contains(&false), "{settled} settled; {kinds:?}");
+        assert!(kinds.windows(2).all(|w| w[0] >= w[1]), "settled first: {kinds:?}");
+        // every settled candidate is returned before any that did not settle
+        assert_eq!(
+            kinds.iter().filter(|&&k| k).count(),
+            settled.min(kinds.len()),
+            "{kinds:?}"
+        );
+        for g in syn.grasps.iter().filter(|g| g.metrics.settle_mm.is_some()) {
+            assert!(!g.metrics.holds);
+            assert_eq!(g.metrics.hold_test, settles(g.candidate).then_some(false));
+        }
+    }
+
     /// The screen runs on every candidate that passes the (looser) load check, with its
     /// stages, and decides `metrics.holds` among them; a screen that rejects everything still
     /// returns valid grasps (the fill).
@@ -476,7 +545,11 @@ mod tests {
         let reject = |g: &GraspResult| {
             calls.fetch_add(1, Ordering::Relaxed);
             staged.fetch_add(g.stages.is_some() as usize, Ordering::Relaxed);
-            Some((1.0, 90.0))
+            Some(Screened {
+                settle_m: 1.0,
+                settle_deg: 90.0,
+                held: None,
+            })
         };
         let o = Options {
             screen: Some(&reject),
@@ -508,7 +581,13 @@ mod tests {
                 assert_eq!((d, g.metrics.settle_deg), (1000.0, Some(90.0)));
             }
         }
-        let accept = |_: &GraspResult| Some((0.0, 0.0));
+        let accept = |_: &GraspResult| {
+            Some(Screened {
+                settle_m: 0.0,
+                settle_deg: 0.0,
+                held: None,
+            })
+        };
         let o = Options {
             screen: Some(&accept),
             ..Options::new(3, 2)

@@ -4,6 +4,14 @@
 //! within a cone of half-angle `init.cone` around the inward normal, with a uniform random
 //! roll; joints from a normal around the open pose with σ = `joint_sigma` × range,
 //! truncated at ±2σ and clamped to the limits.
+//!
+//! Elongated parts (handles, bars): with probability `init.axis_align`, the roll is instead
+//! chosen so that the hand's knuckle axis (index → pinky root, orthogonal to the palmar
+//! direction) lies along the part's principal axis projected on the plane ⊥ the approach,
+//! ± `init.axis_jitter` (normal σ, rad), either way round — the fingers then curl around the
+//! bar, as in a power or hook grasp. Principal axis: the leading eigenvector of the covariance
+//! of the part's surface samples, used when its eigenvalue is ≥ `init.axis_min_ratio` × the
+//! second one.
 use crate::config::InitParams;
 use crate::error::{Error, Result};
 use crate::hand::{Finger, HandModel, HandPose};
@@ -22,6 +30,34 @@ pub struct HullSampler {
     tris: Vec<[V3; 3]>,
     normals: Vec<V3>,
     cdf: Vec<f64>,
+    /// Unit principal axis of the part's samples with the ratio of its eigenvalue to the
+    /// second one (object frame).
+    axis: Option<(V3, f64)>,
+}
+
+/// Leading eigenvector of the covariance of `pts` and the ratio λ₁ / λ₂ (∞ when λ₂ = 0);
+/// `None` for fewer than 3 points.
+pub fn principal_axis(pts: &[V3]) -> Option<(V3, f64)> {
+    if pts.len() < 3 {
+        return None;
+    }
+    let c = pts.iter().sum::<V3>() / pts.len() as f64;
+    let mut cov = nalgebra::Matrix3::<f64>::zeros();
+    for p in pts {
+        let d = p - c;
+        cov += d * d.transpose();
+    }
+    let e = nalgebra::SymmetricEigen::new(cov / pts.len() as f64);
+    let mut idx = [0usize, 1, 2];
+    idx.sort_by(|&a, &b| e.eigenvalues[b].total_cmp(&e.eigenvalues[a]).then(a.cmp(&b)));
+    let (l1, l2) = (e.eigenvalues[idx[0]], e.eigenvalues[idx[1]].max(0.0));
+    let mut v: V3 = e.eigenvectors.column(idx[0]).into_owned();
+    // a fixed sign, so the axis does not depend on the eigen solver's
+    if v[v.iamax()] < 0.0 {
+        v = -v;
+    }
+    let ratio = if l2 > 0.0 { l1 / l2 } else { f64::INFINITY };
+    Some((v.normalize(), ratio))
 }
 
 impl HullSampler {
@@ -29,6 +65,7 @@ impl HullSampler {
     pub fn new(obj: &Object, req: &PartRequest, inflation: f64) -> Result<HullSampler> {
         let mask = req.target_mask(obj);
         let pts: Vec<V3> = obj.samples.iter().filter(|s| mask[s.2]).map(|s| s.0).collect();
+        let axis = principal_axis(&pts);
         let step = (pts.len() / 3000).max(1);
         let sub: Vec<parry3d_f64::math::Vector> = pts
             .iter()
@@ -66,7 +103,17 @@ impl HullSampler {
         if tris.is_empty() {
             return Err(Error::Geometry("target part is flat or degenerate (empty hull)".into()));
         }
-        Ok(HullSampler { tris, normals, cdf })
+        Ok(HullSampler {
+            tris,
+            normals,
+            cdf,
+            axis,
+        })
+    }
+
+    /// The part's principal axis and its eigenvalue ratio λ₁ / λ₂ (module docs).
+    pub fn axis(&self) -> Option<(V3, f64)> {
+        self.axis
     }
 
     /// A point on the inflated hull and its outward normal.
@@ -104,7 +151,30 @@ pub fn initial_pose(hand: &HandModel, hull: &HullSampler, p: &InitParams, rng: &
     // palmar direction → −d, then roll about d
     let r0 = Rotation3::rotation_between(&palmar, &(-d))
         .unwrap_or_else(|| Rotation3::from_axis_angle(&V3::x_axis(), std::f64::consts::PI));
-    let roll = rng.random_range(0.0..std::f64::consts::TAU);
+    let mut roll = rng.random_range(0.0..std::f64::consts::TAU);
+    if p.axis_align > 0.0
+        && let Some((axis, ratio)) = hull.axis
+        && ratio >= p.axis_min_ratio
+        && rng.random::<f64>() < p.axis_align
+    {
+        // the roll about d that takes the knuckle axis onto the part axis projected ⊥ d
+        let a = axis - d * axis.dot(&d);
+        let k = r0 * hand.knuckle_axis();
+        let k = k - d * k.dot(&d);
+        if a.norm() > 0.3 && k.norm() > 1e-6 {
+            let (a, k) = (a.normalize(), k.normalize());
+            let base = k.cross(&a).dot(&d).atan2(k.dot(&a));
+            let jitter = Normal::new(0.0, p.axis_jitter.max(0.0))
+                .map(|n| n.sample(rng))
+                .unwrap_or(0.0);
+            let flip = if rng.random::<bool>() {
+                std::f64::consts::PI
+            } else {
+                0.0
+            };
+            roll = base + flip + jitter;
+        }
+    }
     let r = axis_angle(&d, roll) * r0.matrix();
     let stand = rng.random_range(p.standoff[0]..=p.standoff[1]);
     let palm_world = pt + d * stand;
@@ -208,5 +278,79 @@ impl ContactSlots {
         let k = free[rng.random_range(0..free.len())];
         let c = &self.by_finger[k].1;
         sel[s] = c[rng.random_range(0..c.len())];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use rand::SeedableRng;
+
+    #[test]
+    fn principal_axis_of_a_bar_is_its_length() {
+        let pts: Vec<V3> = (0..200)
+            .map(|i| {
+                let t = i as f64 / 199.0;
+                V3::new(0.01 * (7.0 * t).sin(), -0.1 + 0.2 * t, 0.01 * (11.0 * t).cos())
+            })
+            .collect();
+        let (a, ratio) = principal_axis(&pts).unwrap();
+        assert!(a.dot(&V3::y()) > 0.99, "axis {a:?}");
+        assert!(ratio > 50.0, "ratio {ratio}");
+        assert!(principal_axis(&pts[..2]).is_none());
+    }
+
+    #[test]
+    fn knuckle_axis_runs_from_index_to_pinky_across_the_palm() {
+        let h = HandModel::default_hand();
+        let k = h.knuckle_axis();
+        let (_, palmar) = h.palm_frame();
+        assert!((k.norm() - 1.0).abs() < 1e-12);
+        assert!(k.dot(&palmar).abs() < 1e-12);
+        let root = |name: &str| h.joints.iter().position(|j| j.name == name).unwrap();
+        let (i, p) = (h.joints[root("index1")].origin, h.joints[root("pinky1")].origin);
+        assert!(k.dot(&(p - i)) > 0.0);
+    }
+
+    /// With `axis_align` 1 every start on an elongated part has its knuckle axis within a few
+    /// σ of the part's axis projected ⊥ the approach (where that projection is long enough);
+    /// with 0 the roll is uniform, so many starts are far from it.
+    #[test]
+    fn aligned_starts_put_the_knuckles_along_the_handle() {
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let req = crate::object::parts::resolve(&obj, &["handle".to_string()], &[], None).unwrap();
+        let hand = HandModel::default_hand();
+        let mut cfg = Config::default();
+        let hull = HullSampler::new(&obj, &req, cfg.init.hull_inflation).unwrap();
+        let (axis, ratio) = hull.axis().unwrap();
+        assert!(
+            ratio >= cfg.init.axis_min_ratio,
+            "the mug handle is elongated ({ratio})"
+        );
+        let misalign = |cfg: &Config| -> Vec<f64> {
+            let mut rng = StdRng::seed_from_u64(5);
+            (0..64)
+                .filter_map(|_| {
+                    let pose = initial_pose(&hand, &hull, &cfg.init, &mut rng);
+                    let (_, palmar) = hand.palm_frame();
+                    let d = -(pose.rotation * palmar);
+                    let a = axis - d * axis.dot(&d);
+                    (a.norm() > 0.3).then(|| {
+                        let k = pose.rotation * hand.knuckle_axis();
+                        let c = (k - d * k.dot(&d)).normalize().dot(&a.normalize()).abs();
+                        c.clamp(0.0, 1.0).acos().to_degrees()
+                    })
+                })
+                .collect()
+        };
+        cfg.init.axis_align = 1.0;
+        let on = misalign(&cfg);
+        cfg.init.axis_align = 0.0;
+        let off = misalign(&cfg);
+        assert!(on.len() > 20 && off.len() > 20);
+        let far = |v: &[f64]| v.iter().filter(|&&x| x > 60.0).count() as f64 / v.len() as f64;
+        assert!(far(&on) < 0.05, "aligned: {:.2} beyond 60°", far(&on));
+        assert!(far(&off) > 0.2, "uniform: {:.2} beyond 60°", far(&off));
     }
 }

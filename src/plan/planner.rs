@@ -157,8 +157,12 @@ impl GraspLibrary {
             .par_iter()
             .map(|g| {
                 let st = crate::eval::bench::stage_poses(g);
-                // rapier refusing the hand's joints counts as not holding
-                let hold = hold_test(sim, obj, &self.hand, &st, &p).is_ok_and(|r| r.held);
+                // rapier refusing the hand's joints counts as not holding; the synthesis's own
+                // run of the same test (validity.hold_check) is reused where it ran
+                let hold = g
+                    .metrics
+                    .hold_test
+                    .unwrap_or_else(|| hold_test(sim, obj, &self.hand, &st, &p).is_ok_and(|r| r.held));
                 LibGrasp {
                     pose: g.pose.clone(),
                     energy: g.energy,

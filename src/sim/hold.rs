@@ -498,9 +498,98 @@ fn object_motion(world: &PhysicsWorld, body: RigidBodyHandle) -> (f64, f64) {
 /// Run one push direction; returns (largest displacement m, largest rotation degrees). The
 /// push stops early once the object has moved `max_displacement` or turned
 /// `max_rotation_deg` (the direction has failed and the maximum can only grow).
+#[cfg(test)]
 fn run_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: V3, p: &HoldParams) -> Result<(f64, f64)> {
     let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
     drive_stages(&mut world, &sh, st, p, |_, _, _| {});
+    Ok(push(world, body, dir, p))
+}
+
+/// A copy of `w`'s state (bodies, colliders, joints, contacts, islands, broad phase) with
+/// fresh pipelines.
+fn copy_world(w: &PhysicsWorld) -> PhysicsWorld {
+    let mut c = PhysicsWorld::new();
+    c.gravity = w.gravity;
+    c.integration_parameters = w.integration_parameters;
+    c.islands = w.islands.clone();
+    c.broad_phase = w.broad_phase.clone();
+    c.narrow_phase = w.narrow_phase.clone();
+    c.bodies = w.bodies.clone();
+    c.colliders = w.colliders.clone();
+    c.impulse_joints = w.impulse_joints.clone();
+    c.multibody_joints = w.multibody_joints.clone();
+    c.soft_bodies = w.soft_bodies.clone();
+    c.ccd_solver = w.ccd_solver.clone();
+    c
+}
+
+/// The hold test of one grasp (module docs). `obj` is the object the stages were made for
+/// (its signed distance judges the pregrasp), `sim` its rapier body. Directions run in order
+/// and stop at the first that fails (the rest read `None`); a pregrasp that penetrates too
+/// deep runs none. The protocol resets the world and repeats the approach and squeeze for
+/// every direction; the simulation is deterministic, so this runs them once and pushes a copy
+/// of the world after them in each direction — the same result bit for bit (checked against
+/// the fresh-world version in the tests), for `200 + 6 · 500` steps instead of `6 · 700`.
+pub fn hold_test(
+    sim: &HoldObject,
+    obj: &Object,
+    hand: &HandModel,
+    st: &StagePoses,
+    p: &HoldParams,
+) -> Result<HoldResult> {
+    // the approach and squeeze once, on the first direction that runs
+    let mut base: Option<(PhysicsWorld, RigidBodyHandle)> = None;
+    directions(hand, obj, st, p, |dir| {
+        let (world, body) = match base.take() {
+            Some(b) => b,
+            None => {
+                let (mut world, sh, body) = world_at(sim, hand, &st.pregrasp, p)?;
+                drive_stages(&mut world, &sh, st, p, |_, _, _| {});
+                (world, body)
+            }
+        };
+        let r = push(copy_world(&world), body, dir, p);
+        base = Some((world, body));
+        Ok(r)
+    })
+}
+
+/// The protocol's bookkeeping around `run` (one direction's push: largest displacement m,
+/// rotation degrees): the pregrasp depth check, the directions in order, stopping at the
+/// first that fails.
+fn directions(
+    hand: &HandModel,
+    obj: &Object,
+    st: &StagePoses,
+    p: &HoldParams,
+    mut run: impl FnMut(V3) -> Result<(f64, f64)>,
+) -> Result<HoldResult> {
+    let depth = penetration_depth(hand, &st.pregrasp, obj);
+    let mut disp = [None; 6];
+    let mut rot = 0.0f64;
+    let mut held = depth <= p.max_pregrasp_depth;
+    let mut strict = held;
+    for (k, d) in SIGNED_AXES.iter().enumerate() {
+        if !held {
+            break;
+        }
+        let (dk, ak) = run(V3::new(d[0], d[1], d[2]))?;
+        disp[k] = Some(dk);
+        rot = rot.max(ak);
+        held = dk < p.max_displacement && ak < p.max_rotation_deg;
+        strict = strict && held && dk < p.strict_displacement;
+    }
+    Ok(HoldResult {
+        held,
+        held_strict: strict,
+        displacement_m: disp,
+        max_rotation_deg: rot,
+        pregrasp_depth_m: depth,
+    })
+}
+
+/// The push of one direction on a world at the end of the squeeze.
+fn push(mut world: PhysicsWorld, body: RigidBodyHandle, dir: V3, p: &HoldParams) -> (f64, f64) {
     world.bodies[body].add_force(pv(&(dir * p.mass * p.accel)), true);
     let (mut worst_d, mut worst_a) = (0.0f64, 0.0f64);
     let mut k = 0;
@@ -517,7 +606,7 @@ fn run_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: V3, p
             break;
         }
     }
-    Ok((worst_d, worst_a))
+    (worst_d, worst_a)
 }
 
 /// How far the object has moved by the end of the squeeze, before any load.
@@ -530,10 +619,10 @@ pub struct Settle {
 }
 
 /// The object's pose at the end of the approach and squeeze, with no push: the common prefix
-/// of every direction of [`hold_test`] (each direction starts the same fresh world and drives
-/// the same stages before its force is applied), so it costs `(approach + squeeze) /
-/// (6 (approach + squeeze + push))` of a full test that holds (1/21 at the defaults). A grasp
-/// whose squeeze already turns the object past the test's 15° cannot hold.
+/// of every direction of [`hold_test`] (each direction starts from the same approach and
+/// squeeze before its force is applied), so it costs `(approach + squeeze) / (approach +
+/// squeeze + 6 push)` of a full test that holds (1/16 at the defaults). A grasp whose squeeze
+/// already turns the object past the test's 15° cannot hold.
 pub fn settle(obj: &HoldObject, hand: &HandModel, st: &StagePoses, p: &HoldParams) -> Result<Settle> {
     let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
     drive_stages(&mut world, &sh, st, p, |_, _, _| {});
@@ -544,39 +633,17 @@ pub fn settle(obj: &HoldObject, hand: &HandModel, st: &StagePoses, p: &HoldParam
     })
 }
 
-/// The hold test of one grasp (module docs). `obj` is the object the stages were made for
-/// (its signed distance judges the pregrasp), `sim` its rapier body. Directions run in order
-/// and stop at the first that fails (the rest read `None`); a pregrasp that penetrates too
-/// deep runs none.
-pub fn hold_test(
+/// [`hold_test`] as the protocol states it: a fresh world, approach and squeeze for every
+/// direction (the reference the shared squeeze is checked against).
+#[cfg(test)]
+fn hold_test_fresh(
     sim: &HoldObject,
     obj: &Object,
     hand: &HandModel,
     st: &StagePoses,
     p: &HoldParams,
 ) -> Result<HoldResult> {
-    let depth = penetration_depth(hand, &st.pregrasp, obj);
-    let mut disp = [None; 6];
-    let mut rot = 0.0f64;
-    let mut held = depth <= p.max_pregrasp_depth;
-    let mut strict = held;
-    for (k, d) in SIGNED_AXES.iter().enumerate() {
-        if !held {
-            break;
-        }
-        let (dk, ak) = run_direction(sim, hand, st, V3::new(d[0], d[1], d[2]), p)?;
-        disp[k] = Some(dk);
-        rot = rot.max(ak);
-        held = dk < p.max_displacement && ak < p.max_rotation_deg;
-        strict = strict && held && dk < p.strict_displacement;
-    }
-    Ok(HoldResult {
-        held,
-        held_strict: strict,
-        displacement_m: disp,
-        max_rotation_deg: rot,
-        pregrasp_depth_m: depth,
-    })
+    directions(hand, obj, st, p, |dir| run_direction(sim, hand, st, dir, p))
 }
 
 /// World position of the point `local` (joint frame) of every hand joint, and the DoF
@@ -720,6 +787,41 @@ mod tests {
         let sim = HoldObject::new(obj, &p).unwrap();
         assert!((sim.mass() - 0.1).abs() < 1e-12);
         hold_test(&sim, obj, &hand, &pinch(), &p).unwrap()
+    }
+
+    /// The squeeze run once and copied per direction gives the protocol's result (a fresh
+    /// world per direction) bit for bit: the gripper's pinch that holds and the one that
+    /// slips, and the default hand's grasps on the demo mug.
+    #[test]
+    fn one_shared_squeeze_gives_the_fresh_worlds_result_bit_for_bit() {
+        let gripper = HandModel::from_json_str(GRIPPER).unwrap();
+        let obj = object(cuboid(V3::new(-0.055, 0.0, 0.0), V3::new(0.025, 0.02, 0.027)));
+        for friction in [0.6, 0.0] {
+            let p = HoldParams {
+                friction,
+                ..HoldParams::default()
+            };
+            let sim = HoldObject::new(&obj, &p).unwrap();
+            let fresh = hold_test_fresh(&sim, &obj, &gripper, &pinch(), &p).unwrap();
+            let shared = hold_test(&sim, &obj, &gripper, &pinch(), &p).unwrap();
+            assert_eq!(fresh, shared, "μ {friction}");
+        }
+        let mug = crate::object::procedural::demo_object().unwrap();
+        let req = crate::object::parts::resolve(&mug, &["handle".to_string()], &[], None).unwrap();
+        let hand = HandModel::default_hand();
+        let m = crate::energy::EnergyModel::new(hand.clone(), &mug, &req, crate::config::Config::default()).unwrap();
+        let syn = crate::optim::synthesize(&m, &mug, &req, 3, 1, 0, &|_, _| {}).unwrap();
+        let p = HoldParams::default();
+        let sim = HoldObject::new(&mug, &p).unwrap();
+        let mut pushes = 0;
+        for g in &syn.grasps {
+            let st = crate::eval::bench::stage_poses(g);
+            let fresh = hold_test_fresh(&sim, &mug, &hand, &st, &p).unwrap();
+            let shared = hold_test(&sim, &mug, &hand, &st, &p).unwrap();
+            assert_eq!(fresh, shared, "candidate {}", g.candidate);
+            pushes += fresh.displacement_m.iter().flatten().count();
+        }
+        assert!(pushes >= 3, "{pushes} pushes compared");
     }
 
     #[test]
