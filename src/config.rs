@@ -284,8 +284,9 @@ pub struct ValidityParams {
     /// 16 grasps each, seed 3) it made the prediction sharper but not the grasps — YCB hard
     /// cases (`sets/ycb_dev_hard.txt`) held 46 → 45 of 64, predicted-to-hold grasps holding
     /// 80.4 → 87.8 %; procedural handles 94 → 97 of 128 (predicted: 94.3 %) — for 2.2× the
-    /// synthesis time; the request is short of good candidates, not of a better filter
-    /// (`experiments/README.md`).
+    /// synthesis time (before the hold test shared its squeeze); the request is short of good
+    /// candidates, not of a better filter. With `max_candidates_factor` 16 as well: 54 of 64
+    /// and 96 of 128 (`experiments/README.md`).
     pub hold_check: bool,
 }
 
