@@ -18,7 +18,8 @@
 //!
 //! **Protocol** (DexGraspBench `fc_mocap.py`, `../shared/ANCHORS.md` §7): no gravity,
 //! `dt` 4 ms, friction μ 0.6 (rapier has no torsional friction), for each of ±x, ±y, ±z in
-//! turn and a fresh world each time: start at the pregrasp (joints at the pregrasp angles,
+//! turn and a fresh world each time (run as one approach and squeeze whose world is copied
+//! for each direction: the same result bit for bit, [`hold_test`]): start at the pregrasp (joints at the pregrasp angles,
 //! motors targeting them); move the wrist and the motor targets linearly to the grasp
 //! (`approach_steps`, 100), then to the squeeze (`squeeze_steps`, 100) — the wrist's rotation
 //! by slerp; then push the object with `mass × accel` (1 N) along the direction for
