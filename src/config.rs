@@ -290,6 +290,14 @@ pub struct ValidityParams {
     pub hold_check: bool,
 }
 
+impl ValidityParams {
+    /// The settle check's verdict on the object's motion at the end of the squeeze (mm,
+    /// degrees): within `max_settle_mm` and `max_settle_deg`.
+    pub fn settled(&self, displacement_mm: f64, rotation_deg: f64) -> bool {
+        displacement_mm <= self.max_settle_mm && rotation_deg <= self.max_settle_deg
+    }
+}
+
 impl Default for ValidityParams {
     fn default() -> Self {
         ValidityParams {

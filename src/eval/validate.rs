@@ -15,7 +15,7 @@ use crate::error::Result;
 use crate::object::Object;
 use crate::object::parts::PartRequest;
 use crate::optim::{GraspResult, Options, Screened, Synthesis, synthesize_with};
-use crate::sim::hold::{HoldObject, HoldParams, HoldResult, hold_test, settle};
+use crate::sim::hold::{HoldObject, HoldParams, HoldResult, hold_test, settle_then_hold_test};
 use std::collections::BTreeMap;
 use std::sync::Mutex;
 
@@ -40,14 +40,15 @@ pub fn settle_screen<'a>(
 ) -> impl Fn(&GraspResult) -> Option<Screened> + Sync + 'a {
     move |g| {
         let st = super::bench::stage_poses(g);
-        let s = settle(sim, &m.hand, &st, hold).ok()?;
         let v = &m.config.validity;
-        let settled = s.displacement_m * 1e3 <= v.max_settle_mm && s.rotation_deg <= v.max_settle_deg;
-        let held = (v.hold_check && settled).then(|| hold_test(sim, obj, &m.hand, &st, hold).is_ok_and(|r| r.held));
+        let (s, test) = settle_then_hold_test(sim, obj, &m.hand, &st, hold, |s| {
+            v.hold_check && v.settled(s.displacement_m * 1e3, s.rotation_deg)
+        })
+        .ok()?;
         Some(Screened {
             settle_m: s.displacement_m,
             settle_deg: s.rotation_deg,
-            held,
+            held: test.map(|r| r.is_ok_and(|r| r.held)),
         })
     }
 }

@@ -471,29 +471,16 @@ impl HandModel {
     /// the palmar direction when fewer than two fingers have roots.
     pub fn knuckle_axis(&self) -> V3 {
         let (_, palmar) = self.palm_frame();
+        // joints come parents first, so a finger's lowest joint index is its root; its
+        // position at rest from the kinematics with every DoF at 0
+        let rest = self.fk(&crate::hand::HandPose {
+            translation: V3::zeros(),
+            rotation: crate::math::M3::identity(),
+            joints: vec![0.0; self.dofs.len()],
+        });
         let root = |f: Finger| -> Option<V3> {
-            // the finger's joint nearest the wrist: its links' joint with the fewest ancestors
-            let depth = |mut j: usize| {
-                let mut n = 0;
-                while let Some(p) = self.joints[j].parent {
-                    j = p;
-                    n += 1;
-                }
-                n
-            };
-            let j = self
-                .links
-                .iter()
-                .filter(|l| l.finger == f)
-                .map(|l| l.joint)
-                .min_by_key(|&j| (depth(j), j))?;
-            let mut p = V3::zeros();
-            let mut k = Some(j);
-            while let Some(i) = k {
-                p += self.joints[i].origin;
-                k = self.joints[i].parent;
-            }
-            Some(p)
+            let j = self.links.iter().filter(|l| l.finger == f).map(|l| l.joint).min()?;
+            Some(rest.pos[j])
         };
         let ends = [Finger::Index, Finger::Middle, Finger::Ring, Finger::Pinky]
             .iter()

@@ -396,9 +396,8 @@ pub fn synthesize_with(
                     r.metrics.settle_mm = s.map(|s| s.settle_m * 1e3);
                     r.metrics.settle_deg = s.map(|s| s.settle_deg);
                     r.metrics.hold_test = s.and_then(|s| s.held);
-                    r.metrics.holds = s.is_some_and(|s| {
-                        s.settle_m * 1e3 <= v.max_settle_mm && s.settle_deg <= v.max_settle_deg && s.held != Some(false)
-                    });
+                    r.metrics.holds =
+                        s.is_some_and(|s| v.settled(s.settle_m * 1e3, s.settle_deg) && s.held != Some(false));
                 }
                 if let (Some(test), true) = (accept, r.metrics.valid) {
                     r.accepted = Some(test(&r));
@@ -448,9 +447,9 @@ pub fn synthesize_with(
     // predicted to hold first, then (the fill) those that settled but failed the hold test
     // (`validity.hold_check`), those that passed the load check but not the settle check,
     // then the rest; each group by energy
-    let settled = |g: &GraspResult| {
-        g.metrics.settle_mm.is_some_and(|d| d <= v.max_settle_mm)
-            && g.metrics.settle_deg.is_some_and(|a| a <= v.max_settle_deg)
+    let settled = |g: &GraspResult| match (g.metrics.settle_mm, g.metrics.settle_deg) {
+        (Some(d), Some(a)) => v.settled(d, a),
+        _ => false,
     };
     let tier = |g: &GraspResult| (!g.metrics.holds, !settled(g), g.metrics.load_residual > max_lr);
     valid.sort_by(|a, b| {

@@ -501,8 +501,7 @@ fn object_motion(world: &PhysicsWorld, body: RigidBodyHandle) -> (f64, f64) {
 /// `max_rotation_deg` (the direction has failed and the maximum can only grow).
 #[cfg(test)]
 fn run_direction(obj: &HoldObject, hand: &HandModel, st: &StagePoses, dir: V3, p: &HoldParams) -> Result<(f64, f64)> {
-    let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
-    drive_stages(&mut world, &sh, st, p, |_, _, _| {});
+    let (world, body) = squeezed(obj, hand, st, p)?;
     Ok(push(world, body, dir, p))
 }
 
@@ -538,21 +537,41 @@ pub fn hold_test(
     st: &StagePoses,
     p: &HoldParams,
 ) -> Result<HoldResult> {
-    // the approach and squeeze once, on the first direction that runs
-    let mut base: Option<(PhysicsWorld, RigidBodyHandle)> = None;
+    hold_test_from(sim, obj, hand, st, p, None)
+}
+
+/// [`hold_test`] pushing copies of `base` (the world at the end of the approach and squeeze
+/// of these stages, from [`squeezed`]) when given; otherwise it is made on the first direction
+/// that runs.
+fn hold_test_from(
+    sim: &HoldObject,
+    obj: &Object,
+    hand: &HandModel,
+    st: &StagePoses,
+    p: &HoldParams,
+    mut base: Option<(PhysicsWorld, RigidBodyHandle)>,
+) -> Result<HoldResult> {
     directions(hand, obj, st, p, |dir| {
         let (world, body) = match base.take() {
             Some(b) => b,
-            None => {
-                let (mut world, sh, body) = world_at(sim, hand, &st.pregrasp, p)?;
-                drive_stages(&mut world, &sh, st, p, |_, _, _| {});
-                (world, body)
-            }
+            None => squeezed(sim, hand, st, p)?,
         };
         let r = push(copy_world(&world), body, dir, p);
         base = Some((world, body));
         Ok(r)
     })
+}
+
+/// The world after the approach and squeeze of `st`, and the object's body in it.
+fn squeezed(
+    sim: &HoldObject,
+    hand: &HandModel,
+    st: &StagePoses,
+    p: &HoldParams,
+) -> Result<(PhysicsWorld, RigidBodyHandle)> {
+    let (mut world, sh, body) = world_at(sim, hand, &st.pregrasp, p)?;
+    drive_stages(&mut world, &sh, st, p, |_, _, _| {});
+    Ok((world, body))
 }
 
 /// The protocol's bookkeeping around `run` (one direction's push: largest displacement m,
@@ -625,13 +644,34 @@ pub struct Settle {
 /// squeeze + 6 push)` of a full test that holds (1/16 at the defaults). A grasp whose squeeze
 /// already turns the object past the test's 15° cannot hold.
 pub fn settle(obj: &HoldObject, hand: &HandModel, st: &StagePoses, p: &HoldParams) -> Result<Settle> {
-    let (mut world, sh, body) = world_at(obj, hand, &st.pregrasp, p)?;
-    drive_stages(&mut world, &sh, st, p, |_, _, _| {});
-    let (displacement_m, rotation_deg) = object_motion(&world, body);
-    Ok(Settle {
+    let (world, body) = squeezed(obj, hand, st, p)?;
+    Ok(settle_of(&world, body))
+}
+
+fn settle_of(world: &PhysicsWorld, body: RigidBodyHandle) -> Settle {
+    let (displacement_m, rotation_deg) = object_motion(world, body);
+    Settle {
         displacement_m,
         rotation_deg,
-    })
+    }
+}
+
+/// [`settle`], then [`hold_test`] from the same squeezed world when `then_test` says so
+/// (e.g. the object settled): the same two results as calling both, for one approach and
+/// squeeze instead of two. The hold test's own error (rapier refusing the hand) is its
+/// `Err`, beside the settle.
+pub fn settle_then_hold_test(
+    sim: &HoldObject,
+    obj: &Object,
+    hand: &HandModel,
+    st: &StagePoses,
+    p: &HoldParams,
+    then_test: impl FnOnce(&Settle) -> bool,
+) -> Result<(Settle, Option<Result<HoldResult>>)> {
+    let (world, body) = squeezed(sim, hand, st, p)?;
+    let s = settle_of(&world, body);
+    let held = then_test(&s).then(|| hold_test_from(sim, obj, hand, st, p, Some((world, body))));
+    Ok((s, held))
 }
 
 /// [`hold_test`] as the protocol states it: a fresh world, approach and squeeze for every
@@ -820,6 +860,9 @@ mod tests {
             let fresh = hold_test_fresh(&sim, &mug, &hand, &st, &p).unwrap();
             let shared = hold_test(&sim, &mug, &hand, &st, &p).unwrap();
             assert_eq!(fresh, shared, "candidate {}", g.candidate);
+            let (s, then) = settle_then_hold_test(&sim, &mug, &hand, &st, &p, |_| true).unwrap();
+            assert_eq!(s, settle(&sim, &hand, &st, &p).unwrap());
+            assert_eq!(then.unwrap().unwrap(), fresh, "candidate {}", g.candidate);
             pushes += fresh.displacement_m.iter().flatten().count();
         }
         assert!(pushes >= 3, "{pushes} pushes compared");
