@@ -280,14 +280,19 @@ pub struct ValidityParams {
     /// Where the settle check runs, also put the candidates that settled through the whole
     /// articulated hold test (`sim::hold::hold_test`, the six loads of issue 9's protocol);
     /// `metrics.holds` then needs it to hold (`metrics.hold_test`), and the fill takes those
-    /// that settled but failed it first. Off by default: on the development objects (MuJoCo,
-    /// 16 grasps each, seed 3) it made the prediction sharper but not the grasps — YCB hard
-    /// cases (`sets/ycb_dev_hard.txt`) held 46 → 45 of 64, predicted-to-hold grasps holding
-    /// 80.4 → 87.8 %; procedural handles 94 → 97 of 128 (predicted: 94.3 %) — for 2.2× the
-    /// synthesis time (before the hold test shared its squeeze); the request is short of good
-    /// candidates, not of a better filter. With `max_candidates_factor` 16 as well: 54 of 64
-    /// and 96 of 128 (`experiments/README.md`).
+    /// that settled but failed it first. On by default (twelfth session), with the larger
+    /// candidate budget `max_candidates_factor_hold_check`: chosen on the development objects
+    /// alone (MuJoCo, 16 grasps each, seed 3): YCB hard cases (`sets/ycb_dev_hard.txt`) 46 →
+    /// 54 of 64 held, procedural handles 94 → 96 of 128, YCB development set 116 → 116 of 128
+    /// (266 / 320 against 256). Alone, at the old budget, it sharpened the prediction but not
+    /// the grasps (45 / 64, 97 / 128): too few candidates pass it (`experiments/README.md`).
+    /// Costs 1.5–3× the synthesis time.
     pub hold_check: bool,
+    /// The candidate budget (a multiple of the requested number) where the hold check runs
+    /// (`hold_check`, on meshes): it rejects more candidates than the load and settle checks,
+    /// so it needs more of them. 16 with `hold_check` from the development objects (above);
+    /// elsewhere (clouds, `settle_check` or `hold_check` off) `max_candidates_factor`.
+    pub max_candidates_factor_hold_check: usize,
 }
 
 impl ValidityParams {
@@ -311,7 +316,8 @@ impl Default for ValidityParams {
             settle_check: true,
             max_settle_mm: 5.0,
             max_settle_deg: 10.0,
-            hold_check: false,
+            hold_check: true,
+            max_candidates_factor_hold_check: 16,
         }
     }
 }
@@ -460,8 +466,10 @@ impl Config {
                 "validity.max_load_residual and max_load_residual_settled must be in [0, 1], stages.load ≥ 0, stages.retreat_m and stages.backoff_m in [0, 0.5] m".into(),
             ));
         }
-        if self.validity.max_candidates_factor == 0 {
-            return Err(Error::Config("validity.max_candidates_factor must be ≥ 1".into()));
+        if self.validity.max_candidates_factor == 0 || self.validity.max_candidates_factor_hold_check == 0 {
+            return Err(Error::Config(
+                "validity.max_candidates_factor and max_candidates_factor_hold_check must be ≥ 1".into(),
+            ));
         }
         let i = &self.init;
         if !((0.0..=1.0).contains(&i.axis_align)

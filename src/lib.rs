@@ -44,7 +44,8 @@
 //! - L-BFGS polish ([`optim::polish`]): `polish.iterations` iterations and an evaluation
 //!   budget that also caps argmin's More–Thuente line search (which has none of its own).
 //! - Annealing: `anneal.iterations` steps per candidate; the driver tries at most
-//!   `validity.max_candidates_factor × num` candidates; truncated-normal joint sampling ([`optim::init`]) at most 65 draws.
+//!   `validity.max_candidates_factor × num` candidates (`max_candidates_factor_hold_check × num`
+//!   with the hold check, [`optim::candidate_budget`]); truncated-normal joint sampling ([`optim::init`]) at most 65 draws.
 //! - k-NN / nearest queries ([`object::kdtree`]): each node visited at most once.
 //! - Cloud sampling ([`object::sample_cloud`]): at most 50 tries per requested point.
 //! - PCD / XYZ / depth input ([`object::pcd`], [`object::depth`]): one pass over the data;

@@ -89,12 +89,15 @@ fn demo_grasp_writes_valid_output_and_meshes() {
         let (a, b) = (t(""), t("pregrasp"));
         let back = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
         assert!(back <= 0.045 + 1e-9, "{back}");
-        // a mesh: the load and settle checks predict holding; those grasps first, then those
-        // that failed the settle check only, then the rest, each group by energy
-        let tier = |x: &serde_json::Value| -> (bool, bool, f64) {
+        // a mesh: the load and settle checks and the hold test predict holding; those grasps
+        // first, then those that settled but failed the hold test, then those that failed the
+        // settle check only, then the rest, each group by energy
+        let tier = |x: &serde_json::Value| -> (u8, f64) {
             let val = &v["config"]["validity"];
+            assert!(val["hold_check"].as_bool().unwrap(), "the hold check is the default");
             let max_lr = val["max_load_residual_settled"].as_f64().unwrap();
             let lr = x["metrics"]["load_residual"].as_f64().unwrap();
+            let hold_test = x["metrics"].get("hold_test").map(|h| h.as_bool().unwrap());
             let settled = match (x["metrics"].get("settle_mm"), x["metrics"].get("settle_deg")) {
                 (Some(d), Some(a)) => {
                     assert!(lr <= max_lr);
@@ -107,9 +110,17 @@ fn demo_grasp_writes_valid_output_and_meshes() {
                     false
                 }
             };
+            // the hold test runs on exactly the settled ones
+            assert_eq!(hold_test.is_some(), settled);
             let holds = x["metrics"]["holds"].as_bool().unwrap();
-            assert_eq!(holds, lr <= max_lr && settled);
-            (!holds, lr > max_lr, x["energy"].as_f64().unwrap())
+            assert_eq!(holds, lr <= max_lr && settled && hold_test == Some(true));
+            let tier = match (holds, settled, lr <= max_lr) {
+                (true, _, _) => 0,
+                (false, true, _) => 1,
+                (false, false, true) => 2,
+                _ => 3,
+            };
+            (tier, x["energy"].as_f64().unwrap())
         };
         if i > 0 {
             let (prev, cur) = (tier(&g[i - 1]), tier(x));

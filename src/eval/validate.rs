@@ -4,7 +4,7 @@
 //!   candidate that passes the load check is driven through its approach and squeeze in the
 //!   hold test's world ([`crate::sim::hold::settle`], 1/16 of a full test); it keeps
 //!   `metrics.holds` only if the object moved at most `validity.max_settle_mm` and turned at
-//!   most `validity.max_settle_deg`, and then (`validity.hold_check`, off by default) only if
+//!   most `validity.max_settle_deg`, and then (`validity.hold_check`, on by default) only if
 //!   the whole hold test holds ([`crate::sim::hold::hold_test`], `metrics.hold_test`). Mesh
 //!   objects only (a cloud has no surface to simulate; its grasps keep the load check alone).
 //! - The **hold test as the acceptance test** ([`synthesize_validated`], `grasp --validate`,

@@ -3,7 +3,9 @@
 //!
 //! Candidates run in rounds (first `num`, then the missing count divided by the yield so
 //! far, × 1.2) until `num` valid grasps predicted to hold exist (`metrics.holds`) or
-//! `validity.max_candidates_factor × num` candidates were tried. Predicted to hold: the
+//! `validity.max_candidates_factor × num` candidates were tried
+//! (`validity.max_candidates_factor_hold_check × num` where the settle screen runs the hold
+//! test, [`candidate_budget`]). Predicted to hold: the
 //! grasp's contacts balance each of the hold test's loads in their friction cones with a
 //! relative residual ≤ `validity.max_load_residual` ([`super::stages::load_residual`]) or,
 //! when the caller gives a settle check ([`Options::screen`], [`Screen`]), ≤
@@ -302,6 +304,17 @@ pub struct Screened {
     pub held: Option<bool>,
 }
 
+/// The candidate budget per requested grasp: `validity.max_candidates_factor_hold_check`
+/// where a settle screen runs with `validity.hold_check` (it rejects more candidates), else
+/// `validity.max_candidates_factor`.
+pub fn candidate_budget(v: &crate::config::ValidityParams, screened: bool) -> usize {
+    if screened && v.hold_check {
+        v.max_candidates_factor_hold_check
+    } else {
+        v.max_candidates_factor
+    }
+}
+
 /// [`synthesize`] with an acceptance test: when given, every valid candidate gets its stages
 /// in the loop and is tested; the loop then runs until `num` candidates pass it (or the
 /// candidate budget is spent), `Synthesis::holding` counts the accepted ones and only they
@@ -347,7 +360,7 @@ pub fn synthesize_with(
     };
     let slots = ContactSlots::new(&m.hand);
     let mctx = MetricContext::new(&m.hand, obj);
-    let max = num * m.config.validity.max_candidates_factor;
+    let max = num * candidate_budget(&m.config.validity, o.screen.is_some());
     let mut all: Vec<GraspResult> = Vec::new();
     let done = AtomicUsize::new(0);
     let mut start = 0;
@@ -492,7 +505,10 @@ mod tests {
     fn a_failed_hold_test_is_not_holding_and_fills_before_the_unsettled() {
         let obj = thin_cup();
         let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
-        let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, Config::default()).unwrap();
+        // a budget at which fewer candidates settle than are requested (the fill needs both)
+        let mut c = Config::default();
+        c.validity.max_candidates_factor_hold_check = 8;
+        let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, c).unwrap();
         // every third candidate settles and fails the hold test, the others do not settle
         let settles = |c: usize| c.is_multiple_of(3);
         let settled = AtomicUsize::new(0);
@@ -559,7 +575,7 @@ mod tests {
         assert_eq!(syn.holding, 0);
         assert_eq!(
             syn.tried,
-            3 * m.config.validity.max_candidates_factor,
+            3 * candidate_budget(&m.config.validity, true),
             "the budget is spent"
         );
         let passed_load = syn.rejections.unsettled;

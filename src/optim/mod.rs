@@ -8,5 +8,6 @@ pub mod polish;
 pub mod stages;
 
 pub use driver::{
-    Accept, GraspResult, Options, Screen, Screened, Start, Synthesis, synthesize, synthesize_accepting, synthesize_with,
+    Accept, GraspResult, Options, Screen, Screened, Start, Synthesis, candidate_budget, synthesize,
+    synthesize_accepting, synthesize_with,
 };
