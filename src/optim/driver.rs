@@ -547,6 +547,22 @@ mod tests {
         }
     }
 
+    /// The hold check has its own candidate budget; without a screen (clouds) or with the
+    /// hold check off the general one applies.
+    #[test]
+    fn the_hold_check_has_its_own_candidate_budget() {
+        let mut v = crate::config::ValidityParams {
+            max_candidates_factor: 3,
+            max_candidates_factor_hold_check: 5,
+            ..Default::default()
+        };
+        assert!(v.hold_check, "on by default");
+        assert_eq!(candidate_budget(&v, true), 5);
+        assert_eq!(candidate_budget(&v, false), 3);
+        v.hold_check = false;
+        assert_eq!(candidate_budget(&v, true), 3);
+    }
+
     /// The screen runs on every candidate that passes the (looser) load check, with its
     /// stages, and decides `metrics.holds` among them; a screen that rejects everything still
     /// returns valid grasps (the fill).
