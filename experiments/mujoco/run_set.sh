@@ -32,6 +32,8 @@ while read -r path rest; do
     esac
   done
   names+=("\"$name\"")
+  # a failed run must not leave an older run's file to be tested
+  rm -f "$out/$name.json"
   args=(grasp "$obj" --num "$num" --seed "$seed" --out "$out/$name.json")
   [[ -n "$part" ]] && args+=(--part "$part")
   args+=("${extra[@]}")
