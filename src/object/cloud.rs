@@ -120,19 +120,26 @@ pub fn plane_normal(cov: &nalgebra::Matrix3<f64>) -> V3 {
     }
 }
 
+/// Scatter matrix `Σ (p − p̄)(p − p̄)ᵀ` of `pts` about their mean `p̄` (m²; the covariance
+/// times the count); zero for no points.
+pub fn scatter<I: Iterator<Item = V3> + Clone>(pts: I) -> nalgebra::Matrix3<f64> {
+    let n = pts.clone().count();
+    if n == 0 {
+        return nalgebra::Matrix3::zeros();
+    }
+    let mean = pts.clone().sum::<V3>() / n as f64;
+    pts.fold(nalgebra::Matrix3::zeros(), |c, p| {
+        c + (p - mean) * (p - mean).transpose()
+    })
+}
+
 /// Points (the sample itself included) whose covariance gives a sample's PCA normal.
 pub const NORMAL_NEIGHBOURS: usize = 12;
 
 /// Unoriented PCA normal ([`plane_normal`]) of the points of `pts` that `nb` (k-NN results:
 /// index, squared distance) names.
 pub fn pca_normal(pts: &[V3], nb: &[(usize, f64)]) -> V3 {
-    let mean = nb.iter().map(|e| pts[e.0]).sum::<V3>() / nb.len() as f64;
-    let mut cov = nalgebra::Matrix3::<f64>::zeros();
-    for e in nb {
-        let d = pts[e.0] - mean;
-        cov += d * d.transpose();
-    }
-    plane_normal(&cov)
+    plane_normal(&scatter(nb.iter().map(|e| pts[e.0])))
 }
 
 /// Estimate oriented normals (see module docs).

@@ -147,10 +147,7 @@ pub const MIN_CLOUD_POINTS: usize = 100;
 /// along it: the square root of the covariance's middle over its largest eigenvalue) has no
 /// surface to grasp.
 fn check_not_collinear(pts: &[V3], path: &Path) -> Result<()> {
-    let mean = pts.iter().sum::<V3>() / pts.len() as f64;
-    let cov = pts.iter().fold(nalgebra::Matrix3::zeros(), |c, p| {
-        c + (p - mean) * (p - mean).transpose()
-    });
+    let cov = cloud::scatter(pts.iter().copied());
     let ev = nalgebra::SymmetricEigen::try_new(cov, f64::EPSILON, cloud::EIGEN_MAX_SWEEPS)
         .map(|e| {
             let mut v: Vec<f64> = e.eigenvalues.iter().map(|x| x.max(0.0)).collect();

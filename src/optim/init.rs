@@ -36,18 +36,15 @@ pub struct HullSampler {
 }
 
 /// Leading eigenvector of the covariance of `pts` and the ratio λ₁ / λ₂ (∞ when λ₂ = 0);
-/// `None` for fewer than 3 points.
+/// `None` for fewer than 3 points or an eigen-decomposition that does not converge within
+/// [`crate::object::cloud::EIGEN_MAX_SWEEPS`] sweeps.
 pub fn principal_axis(pts: &[V3]) -> Option<(V3, f64)> {
+    use crate::object::cloud::{EIGEN_MAX_SWEEPS, scatter};
     if pts.len() < 3 {
         return None;
     }
-    let c = pts.iter().sum::<V3>() / pts.len() as f64;
-    let mut cov = nalgebra::Matrix3::<f64>::zeros();
-    for p in pts {
-        let d = p - c;
-        cov += d * d.transpose();
-    }
-    let e = nalgebra::SymmetricEigen::new(cov / pts.len() as f64);
+    let cov = scatter(pts.iter().copied()) / pts.len() as f64;
+    let e = nalgebra::SymmetricEigen::try_new(cov, f64::EPSILON, EIGEN_MAX_SWEEPS)?;
     let mut idx = [0usize, 1, 2];
     idx.sort_by(|&a, &b| e.eigenvalues[b].total_cmp(&e.eigenvalues[a]).then(a.cmp(&b)));
     let (l1, l2) = (e.eigenvalues[idx[0]], e.eigenvalues[idx[1]].max(0.0));
