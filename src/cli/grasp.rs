@@ -177,17 +177,23 @@ pub fn run(a: GraspArgs) -> Result<()> {
         );
     }
     let holding = syn.grasps.iter().filter(|g| g.metrics.holds).count();
-    let hold_check = model.config.validity.hold_check;
-    let predictor = if syn.settle_checked && hold_check {
-        "pass the load and settle checks and the hold test (validity.max_load_residual_settled, max_settle_mm, max_settle_deg, hold_check)"
+    // what predicts holding, and the settings that decide it
+    let (predictor, settings) = if syn.settle_checked && model.config.validity.hold_check {
+        (
+            "pass the load and settle checks and the hold test",
+            "validity.max_load_residual_settled, max_settle_mm, max_settle_deg, hold_check",
+        )
     } else if syn.settle_checked {
-        "pass the load and settle checks (validity.max_load_residual_settled, max_settle_mm, max_settle_deg)"
+        (
+            "pass the load and settle checks",
+            "validity.max_load_residual_settled, max_settle_mm, max_settle_deg",
+        )
     } else {
-        "pass the load check (validity.max_load_residual)"
+        ("pass the load check", "validity.max_load_residual")
     };
     if holding < syn.grasps.len() && !a.validate {
         eprintln!(
-            "warning: {} of the {} grasps {predictor}; the rest follow them",
+            "warning: {} of the {} grasps {predictor} ({settings}); the rest follow them",
             holding,
             syn.grasps.len()
         );
@@ -259,15 +265,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
         syn.tried,
         syn.valid,
         syn.holding,
-        if a.validate {
-            "held the hold test"
-        } else if syn.settle_checked && hold_check {
-            "pass the load and settle checks and the hold test"
-        } else if syn.settle_checked {
-            "pass the load and settle checks"
-        } else {
-            "pass the load check"
-        },
+        if a.validate { "held the hold test" } else { predictor },
         total_s,
         file.timing.grasps_per_second,
         mean(&|g| g.metrics.max_penetration_mm),
