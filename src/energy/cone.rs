@@ -14,7 +14,8 @@
 //! with `W` the 6 × 8k wrench matrix (columns `sᵢ [gᵢₖ; (xᵢ − c) × gᵢₖ / L]`, torque over the
 //! length `L` (m) of [`EnergyModel::torque_length`], so every row is in N), `(Sλ)ᵢ = Σₖ λᵢₖ`
 //! the normal forces and ρ = `energy.cone_rho` the price of pressing. Solved exactly by
-//! Lawson–Hanson NNLS ([`nnls`]). About 0 when the contacts hold every load with moderate
+//! Lawson–Hanson NNLS on the normal equations ([`nnls_normal`]; one Gram matrix `WᵀW` for
+//! the six loads). About 0 when the contacts hold every load with moderate
 //! forces; `cone_load²` for a load no force in the cones can resist.
 //!
 //! Gradient (envelope theorem: λ* is optimal and its constraints do not depend on the pose,
@@ -25,7 +26,7 @@
 //! `∂gᵢₖ/∂nᵢ` (tangents included), `∂nᵢ/∂xᵢ = (I − nᵢnᵢᵀ) H/|∇S|` (H: Hessian of S),
 //! `∂sᵢ/∂nᵢ = −hᵢ`, `∂sᵢ/∂hᵢ = −nᵢ` (hᵢ turns with its link). The gradient is exact where the
 //! active set of λ* does not change; it is checked against finite differences.
-pub use super::contact_forces::{CONE_EDGES, nnls, tangents};
+pub use super::contact_forces::{CONE_EDGES, nnls, nnls_normal, nnls_tol, tangents};
 use super::{EnergyModel, Sink};
 use crate::hand::Fk;
 use crate::math::{M3, V3};
@@ -36,14 +37,14 @@ pub const LOAD_DIRECTIONS: [[f64; 3]; 6] = crate::math::SIGNED_AXES;
 
 /// Pull back `v = ∂E/∂g` through `g = −n + μ (cos φ t₁ + sin φ t₂)` to `∂E/∂n`
 /// (`t₁ = u/|u|`, `u = n × a`, `t₂ = n × t₁`, a the fixed helper axis of [`tangents`]).
-fn pull_back_normal(n: &V3, t1: &V3, mu: f64, phi: f64, v: &V3) -> V3 {
+fn pull_back_normal(n: &V3, t1: &V3, mu: f64, (cos, sin): (f64, f64), v: &V3) -> V3 {
     let a = if n.x.abs() < 0.9 { V3::x() } else { V3::y() };
     let un = n.cross(&a).norm();
     // J_t1ᵀ w = a × ((I − t₁t₁ᵀ) w) / |u|
     let jt1 = |w: &V3| a.cross(&(w - t1 * t1.dot(w))) / un;
     // J_t2ᵀ w = t₁ × w + J_t1ᵀ (w × n)
     let jt2 = |w: &V3| t1.cross(w) + jt1(&w.cross(n));
-    -v + (jt1(v) * phi.cos() + jt2(v) * phi.sin()) * mu
+    -v + (jt1(v) * cos + jt2(v) * sin) * mu
 }
 
 pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64 {
@@ -88,10 +89,14 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
     let sr = rho.sqrt();
     let mut a = DMatrix::zeros(6 + nc, cols);
     let mut gens = Vec::with_capacity(cols);
+    // (cos φₖ, sin φₖ) of the pyramid's edges
+    let trig: [(f64, f64); CONE_EDGES] = std::array::from_fn(|k| {
+        let phi = std::f64::consts::TAU * k as f64 / CONE_EDGES as f64;
+        (phi.cos(), phi.sin())
+    });
     for (i, c) in cs.iter().enumerate() {
-        for k in 0..CONE_EDGES {
-            let phi = std::f64::consts::TAU * k as f64 / CONE_EDGES as f64;
-            let g = -c.n + (c.t1 * phi.cos() + c.t2 * phi.sin()) * mu;
+        for (k, &(cos, sin)) in trig.iter().enumerate() {
+            let g = -c.n + (c.t1 * cos + c.t2 * sin) * mu;
             let tq = c.r.cross(&g) / len;
             let col = i * CONE_EDGES + k;
             for d in 0..3 {
@@ -99,7 +104,7 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
                 a[(3 + d, col)] = c.s * tq[d];
             }
             a[(6 + i, col)] = sr;
-            gens.push((g, phi));
+            gens.push((g, (cos, sin)));
         }
     }
     let mut total = 0.0;
@@ -107,12 +112,19 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
     let mut dn = vec![V3::zeros(); nc];
     let mut dr = vec![V3::zeros(); nc];
     let mut ds = vec![0.0; nc];
+    // one Gram matrix for the six loads; `Aᵀb` has only the load's three rows
+    let gram = a.tr_mul(&a);
+    let tol = nnls_tol(a.norm(), load);
+    let mut h = vec![0.0; cols];
     for dir in LOAD_DIRECTIONS {
         let mut b = DVector::zeros(6 + nc);
         for d in 0..3 {
             b[d] = -dir[d] * load;
         }
-        let lam = nnls(&a, &b);
+        for (j, hj) in h.iter_mut().enumerate() {
+            *hj = (0..3).map(|d| a[(d, j)] * b[d]).sum();
+        }
+        let lam = DVector::from_vec(nnls_normal(gram.as_slice(), &h, tol));
         let res = &a * &lam - &b;
         total += res.norm_squared();
         if sink.is_none() {
@@ -126,9 +138,9 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
                 if l == 0.0 {
                     continue;
                 }
-                let (g, phi) = gens[i * CONE_EDGES + k];
+                let (g, trig_k) = gens[i * CONE_EDGES + k];
                 let dg = (ef + et.cross(&c.r) / len) * (2.0 * l * c.s);
-                dn[i] += pull_back_normal(&c.n, &c.t1, mu, phi, &dg);
+                dn[i] += pull_back_normal(&c.n, &c.t1, mu, trig_k, &dg);
                 dr[i] += g.cross(&et) * (2.0 * l * c.s / len);
                 ds[i] += 2.0 * l * (ef.dot(&g) + et.dot(&c.r.cross(&g)) / len);
             }

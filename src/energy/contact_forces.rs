@@ -19,47 +19,103 @@ use nalgebra::{DMatrix, DVector};
 /// Edges of the linearized friction cone.
 pub const CONE_EDGES: usize = 8;
 
-/// Lawson–Hanson active-set NNLS: `argmin_{x ≥ 0} ‖A x − b‖`.
+/// Lawson–Hanson active-set NNLS: `argmin_{x ≥ 0} ‖A x − b‖` ([`nnls_normal`] on `AᵀA`, `Aᵀb`).
+pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
+    let g = a.tr_mul(a);
+    let h = a.tr_mul(b);
+    DVector::from_vec(nnls_normal(g.as_slice(), h.as_slice(), nnls_tol(a.norm(), b.norm())))
+}
+
+/// The optimality tolerance of [`nnls`] for `‖A‖_F` and `‖b‖`: `1e-10 (1 + ‖A‖_F ‖b‖)`.
+pub fn nnls_tol(a_norm: f64, b_norm: f64) -> f64 {
+    1e-10 * (1.0 + a_norm * b_norm)
+}
+
+/// Lawson–Hanson active-set NNLS on the normal equations: `argmin_{x ≥ 0} ‖A x − b‖` given
+/// only the Gram matrix `G = AᵀA` (n × n, either storage order: it is symmetric) and `h = Aᵀb`,
+/// so that several right-hand sides share one `G` (the cone term's six loads). Each outer step
+/// frees the variable of largest gradient `w = h − G x` above `tol` ([`nnls_tol`]); the
+/// passive sub-problem `G_PP s = h_P` is solved by Cholesky with a 1e-12 ridge, and a step
+/// that would make a passive variable negative stops where the first one reaches zero.
 ///
 /// Bounded: at most `3·n` outer iterations (one variable enters the passive set each) and
-/// `n` inner ones (one leaves at least each), n = columns; sub-problems are solved by
-/// Cholesky on the normal equations with a 1e-12 ridge.
-pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
-    let n = a.ncols();
-    let mut x = DVector::zeros(n);
+/// `n` inner ones (one leaves at least each).
+pub fn nnls_normal(g: &[f64], h: &[f64], tol: f64) -> Vec<f64> {
+    let n = h.len();
+    debug_assert_eq!(g.len(), n * n);
+    let mut x = vec![0.0; n];
+    let mut s = vec![0.0; n];
     let mut passive = vec![false; n];
-    let tol = 1e-10 * (1.0 + a.norm() * b.norm());
-    let solve = |passive: &[bool]| -> DVector<f64> {
-        let idx: Vec<usize> = (0..n).filter(|&j| passive[j]).collect();
-        let ap = a.select_columns(&idx);
-        let mut m = ap.transpose() * &ap;
-        for k in 0..idx.len() {
-            m[(k, k)] += 1e-12;
+    let mut idx: Vec<usize> = Vec::with_capacity(n);
+    let mut l = vec![0.0; n * n];
+    let mut y = vec![0.0; n];
+    // s = the passive sub-problem's solution (zero outside the passive set; all zero when its
+    // Cholesky factorization fails)
+    let solve = |passive: &[bool], idx: &mut Vec<usize>, l: &mut [f64], y: &mut [f64], s: &mut [f64]| {
+        idx.clear();
+        idx.extend((0..n).filter(|&j| passive[j]));
+        let p = idx.len();
+        s.iter_mut().for_each(|v| *v = 0.0);
+        for i in 0..p {
+            for j in 0..=i {
+                let mut sum = g[idx[i] * n + idx[j]];
+                for k in 0..j {
+                    sum -= l[i * p + k] * l[j * p + k];
+                }
+                if i == j {
+                    sum += 1e-12;
+                    if sum <= 0.0 || !sum.is_finite() {
+                        return;
+                    }
+                    l[i * p + i] = sum.sqrt();
+                } else {
+                    l[i * p + j] = sum / l[j * p + j];
+                }
+            }
         }
-        let rhs = ap.transpose() * b;
-        let sp = m
-            .cholesky()
-            .map(|c| c.solve(&rhs))
-            .unwrap_or_else(|| DVector::zeros(idx.len()));
-        let mut s = DVector::zeros(n);
+        for i in 0..p {
+            let mut v = h[idx[i]];
+            for k in 0..i {
+                v -= l[i * p + k] * y[k];
+            }
+            y[i] = v / l[i * p + i];
+        }
+        for i in (0..p).rev() {
+            let mut v = y[i];
+            for k in i + 1..p {
+                v -= l[k * p + i] * y[k];
+            }
+            y[i] = v / l[i * p + i];
+        }
         for (k, &j) in idx.iter().enumerate() {
-            s[j] = sp[k];
+            s[j] = y[k];
         }
-        s
     };
+    let mut support: Vec<usize> = Vec::with_capacity(n);
     for _ in 0..3 * n {
-        let w = a.transpose() * (b - a * &x);
-        let Some(j) = (0..n)
-            .filter(|&j| !passive[j] && w[j] > tol)
-            .max_by(|&p, &q| w[p].total_cmp(&w[q]).then(q.cmp(&p)))
-        else {
+        // w = h − G x over the (few) non-zero entries of x
+        support.clear();
+        support.extend((0..n).filter(|&k| x[k] != 0.0));
+        let mut best: Option<(usize, f64)> = None;
+        for j in 0..n {
+            if passive[j] {
+                continue;
+            }
+            let row = &g[j * n..(j + 1) * n];
+            let w = h[j] - support.iter().map(|&k| row[k] * x[k]).sum::<f64>();
+            // the largest gradient; ties to the lowest index
+            if w > tol && best.is_none_or(|(_, b)| w > b) {
+                best = Some((j, w));
+            }
+        }
+        let Some((j, _)) = best else {
             break;
         };
         passive[j] = true;
         for _ in 0..n {
-            let s = solve(&passive);
+            solve(&passive, &mut idx, &mut l, &mut y, &mut s);
             if (0..n).all(|k| !passive[k] || s[k] > 0.0) {
-                x = s;
+                x.copy_from_slice(&s);
                 break;
             }
             // step from x toward s until the first passive variable reaches zero
@@ -67,8 +123,8 @@ pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
                 .filter(|&k| passive[k] && s[k] <= 0.0)
                 .map(|k| x[k] / (x[k] - s[k]))
                 .fold(1.0f64, f64::min);
-            x = &x + (s - &x) * alpha;
             for k in 0..n {
+                x[k] += (s[k] - x[k]) * alpha;
                 if passive[k] && x[k] <= 1e-14 {
                     passive[k] = false;
                     x[k] = 0.0;

@@ -153,7 +153,8 @@ pub struct EnergyModel {
     /// Object surface points for object-into-hand penetration (FPS).
     pub points: Vec<V3>,
     pub buckets: Buckets,
-    /// Torque origin for force closure (object surface centroid).
+    /// Torque origin of force closure, the cone term and the load check: the object's centre of
+    /// mass ([`Object::mass_center`], m, object frame), where the hold test's push acts.
     pub center: V3,
     /// Torque scale `L` of the friction-cone term (m): half the object's bounding-box diagonal.
     pub torque_length: f64,
@@ -220,7 +221,7 @@ impl EnergyModel {
             off,
             points,
             buckets,
-            center: obj.center,
+            center: obj.mass_center,
             torque_length: 0.5 * (obj.bbox.1 - obj.bbox.0).norm().max(1e-3),
         })
     }

@@ -1,7 +1,8 @@
 //! Exact distance queries on triangle meshes through parry3d-f64 (BVH). This is the only
 //! place where nalgebra vectors meet parry's glam `DVec3`.
 use crate::math::V3;
-use parry3d_f64::math::Vector as PV;
+use parry3d_f64::mass_properties::MassProperties;
+use parry3d_f64::math::{Pose, Vector as PV};
 use parry3d_f64::query::{PointQuery, PointQueryWithLocation};
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
 use std::collections::HashMap;
@@ -84,6 +85,32 @@ pub fn signed_volume(v: &[V3], faces: &[[u32; 3]]) -> f64 {
         .iter()
         .map(|f| v[f[0] as usize].dot(&v[f[1] as usize].cross(&v[f[2] as usize])) / 6.0)
         .sum()
+}
+
+/// Mass properties of the solid bounded by `components` at unit density (1 kg/m³, object
+/// frame, metres): parry's surface integrals (divergence theorem) summed over the components.
+/// An open mesh can give a non-positive mass or inertia; then the solid box of `bbox` stands in
+/// (centred on it). One rule for the torque origin of the energy ([`crate::object::Object::mass_center`])
+/// and for the body the hold test pushes (`sim::hold::HoldObject`).
+pub fn solid_mass_properties(components: &[MeshComponent], bbox: &(V3, V3)) -> MassProperties {
+    let mut mprops = MassProperties::default();
+    for c in components {
+        mprops += MassProperties::from_trimesh(1.0, c.mesh.vertices(), c.mesh.indices());
+    }
+    let mass = mprops.mass();
+    let inertia = mprops.principal_inertia();
+    let sane = !components.is_empty()
+        && mass.is_finite()
+        && mass > 0.0
+        && [inertia.x, inertia.y, inertia.z]
+            .iter()
+            .all(|x| x.is_finite() && *x > 0.0);
+    if sane {
+        return mprops;
+    }
+    let e = (bbox.1 - bbox.0) * 0.5;
+    let c = (bbox.0 + bbox.1) * 0.5;
+    MassProperties::from_cuboid(1.0, to_p(&e.map(|x| x.max(1e-4)))).transform_by(&Pose::from_translation(to_p(&c)))
 }
 
 impl MeshComponent {

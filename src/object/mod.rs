@@ -69,8 +69,13 @@ pub struct Object {
     /// Dense surface samples: point, outward normal, part.
     pub samples: Vec<(V3, V3, usize)>,
     pub bbox: (V3, V3),
-    /// Area-weighted surface centroid (used as the torque origin of force closure).
+    /// Area-weighted surface centroid (m, object frame; Q1's torque origin in `eval`).
     pub center: V3,
+    /// Centre of mass of the solid at uniform density (m, object frame): the torque origin of
+    /// the energy's force terms, the load check and the squeeze, and the point the hold test
+    /// pushes ([`mesh::solid_mass_properties`]; open meshes whose integrals fail: the bounding
+    /// box's centre). Point clouds have no solid: the mean of their points.
+    pub mass_center: V3,
     /// Enclosed volume in m³ (meshes that are watertight; `None` otherwise).
     pub volume: Option<f64>,
 }
@@ -413,6 +418,7 @@ impl Object {
             })
             .collect();
         let center = samples.iter().map(|s| s.0).sum::<V3>() / samples.len().max(1) as f64;
+        let mass_center = mesh::from_p(mesh::solid_mass_properties(&components, &bbox).local_com);
         Ok(Object {
             name,
             source: source.into(),
@@ -424,6 +430,7 @@ impl Object {
             samples,
             bbox,
             center,
+            mass_center,
             volume: watertight.then_some(volume),
         })
     }
@@ -517,6 +524,7 @@ impl Object {
             samples,
             bbox,
             center,
+            mass_center: center,
             volume: None,
         })
     }

@@ -216,32 +216,11 @@ impl HoldObject {
                 "the hold test needs a mesh object (point clouds: give a gt mesh)".into(),
             ));
         };
-        let mut meshes = Vec::new();
-        let mut mprops = MassProperties::default();
-        for c in components {
-            let v = c.mesh.vertices().to_vec();
-            let i = c.mesh.indices().to_vec();
-            let m = MassProperties::from_trimesh(1.0, &v, &i);
-            mprops += m;
-            meshes.push(SharedShape::new(c.mesh.clone()));
-        }
-        if meshes.is_empty() {
+        if components.is_empty() {
             return Err(Error::Geometry("object has no mesh".into()));
         }
-        let mass = mprops.mass();
-        let inertia = mprops.principal_inertia();
-        let sane = mass.is_finite()
-            && mass > 0.0
-            && [inertia.x, inertia.y, inertia.z]
-                .iter()
-                .all(|x| x.is_finite() && *x > 0.0);
-        if !sane {
-            // open mesh: a solid box of the bounding box, centred on it
-            let e = (obj.bbox.1 - obj.bbox.0) * 0.5;
-            let c = (obj.bbox.0 + obj.bbox.1) * 0.5;
-            mprops = MassProperties::from_cuboid(1.0, pv(&e.map(|x| x.max(1e-4))))
-                .transform_by(&Pose::from_translation(pv(&c)));
-        }
+        let meshes = components.iter().map(|c| SharedShape::new(c.mesh.clone())).collect();
+        let mut mprops = crate::object::mesh::solid_mass_properties(components, &obj.bbox);
         mprops.set_mass(p.mass, true);
         Ok(HoldObject { meshes, mprops })
     }
@@ -807,6 +786,33 @@ mod tests {
             rotation: M3::identity(),
             joints: vec![a, b],
         }
+    }
+
+    /// The torque origin of the energy is the solid's centre of mass, the point the hold test
+    /// pushes — not the surface centroid: a 4 cm cube and an 8 × 8 × 0.2 cm plate 10 cm away
+    /// have their volume-weighted centre at x = 12.8 · 10 / 76.8 ≈ 1.67 cm and their
+    /// area-weighted one at 134.4 · 10 / 230.4 ≈ 5.83 cm.
+    #[test]
+    fn the_torque_origin_is_the_pushed_centre_of_mass() {
+        let cube = cuboid(V3::zeros(), V3::repeat(0.02));
+        let plate = cuboid(V3::new(0.1, 0.0, 0.0), V3::new(0.001, 0.04, 0.04));
+        let obj = Object::from_part_meshes(
+            "two",
+            std::path::Path::new("<test>"),
+            [("cube", &cube), ("plate", &plate)],
+        )
+        .unwrap();
+        let com = V3::new(0.128 / 7.68, 0.0, 0.0);
+        assert!((obj.mass_center - com).norm() < 1e-9, "{:?}", obj.mass_center);
+        assert!((obj.center.x - 1.344 / 23.04).abs() < 2e-3, "{:?}", obj.center);
+        let held = HoldObject::new(&obj, &HoldParams::default()).unwrap();
+        assert!((vp(held.mprops.local_com) - obj.mass_center).norm() < 1e-12);
+        assert!((held.mass() - 0.1).abs() < 1e-12);
+        let req = crate::object::parts::resolve(&obj, &["cube".into()], &[], None).unwrap();
+        let m =
+            crate::energy::EnergyModel::new(HandModel::default_hand(), &obj, &req, crate::config::Config::default())
+                .unwrap();
+        assert_eq!(m.center, obj.mass_center);
     }
 
     /// Open 0.15 rad, touching with the fingers parallel (the objects are 5.4 cm thick, the
