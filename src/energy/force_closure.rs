@@ -1,7 +1,8 @@
 //! Force closure (DexGraspNet): `E_fc = ‖nᵀG‖² = ‖Σᵢ nᵢ‖² + ‖Σᵢ rᵢ × nᵢ‖²`, the squared
 //! net wrench of unit normal forces at the selected contacts, with `nᵢ = ∇S(xᵢ)/|∇S(xᵢ)|`
 //! the object's outward normal (gradient of the signed-distance grid S) and
-//! `rᵢ = xᵢ − c` (m) from the object's centre of mass `c` ([`crate::object::Object::mass_center`]). Units: force part dimensionless, torque part m².
+//! `rᵢ = xᵢ − c` (m) from the object's centre of mass `c`
+//! ([`crate::object::Object::mass_center`]). Units: force part dimensionless, torque part m².
 //! Zero when the unit normal forces balance (e.g. two antipodal contacts on a sphere).
 //!
 //! Gradient, with `F = Σ nᵢ`, `T = Σ rᵢ × nᵢ`, `Pᵢ = (I − nᵢnᵢᵀ) Hᵢ / |∇S|` (H: Hessian of S):
