@@ -14,9 +14,9 @@
 //! with `W` the 6 × 8k wrench matrix (columns `sᵢ [gᵢₖ; (xᵢ − c) × gᵢₖ / L]`, torque over the
 //! length `L` (m) of [`EnergyModel::torque_length`], so every row is in N), `(Sλ)ᵢ = Σₖ λᵢₖ`
 //! the normal forces and ρ = `energy.cone_rho` the price of pressing. Solved exactly by
-//! Lawson–Hanson NNLS on the normal equations ([`nnls_normal`]; one Gram matrix `WᵀW` for
-//! the six loads). About 0 when the contacts hold every load with moderate
-//! forces; `cone_load²` for a load no force in the cones can resist.
+//! Lawson–Hanson NNLS on the normal equations ([`super::contact_forces::nnls_normal`]; one
+//! Gram matrix `WᵀW` for the six loads). About 0 when the contacts hold every load with
+//! moderate forces; `cone_load²` for a load no force in the cones can resist.
 //!
 //! Gradient (envelope theorem: λ* is optimal and its constraints do not depend on the pose,
 //! so `dE_d/dx = ∂E_d/∂x` at fixed λ*), with the residual `e = W λ* + w_d = [e_f; e_τ]`,
@@ -26,7 +26,8 @@
 //! `∂gᵢₖ/∂nᵢ` (tangents included), `∂nᵢ/∂xᵢ = (I − nᵢnᵢᵀ) H/|∇S|` (H: Hessian of S),
 //! `∂sᵢ/∂nᵢ = −hᵢ`, `∂sᵢ/∂hᵢ = −nᵢ` (hᵢ turns with its link). The gradient is exact where the
 //! active set of λ* does not change; it is checked against finite differences.
-pub use super::contact_forces::{CONE_EDGES, nnls, nnls_normal, nnls_tol, tangents};
+pub use super::contact_forces::{CONE_EDGES, nnls, tangents};
+use super::contact_forces::{nnls_normal, nnls_tol};
 use super::{EnergyModel, Sink};
 use crate::hand::Fk;
 use crate::math::{M3, V3};
