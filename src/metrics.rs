@@ -63,6 +63,11 @@ pub struct QuickMetrics {
     /// the loop (`validity.hold_check`: candidates that passed the load and settle checks).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hold_test: Option<bool>,
+    /// With `hold_test`: the push directions (+x, −x, +y, −y, +z, −z, in that order) the
+    /// object held before the first failure, 0–6
+    /// ([`crate::sim::hold::HoldResult::directions_held`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold_directions: Option<u8>,
 }
 
 /// Precomputed hand surface samples per link (joint frame) for metrics.
@@ -211,6 +216,7 @@ pub fn quick_metrics(
             settle_mm: None,
             settle_deg: None,
             hold_test: None,
+            hold_directions: None,
         },
         contacts,
     )

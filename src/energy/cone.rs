@@ -31,7 +31,6 @@ use super::contact_forces::{nnls_normal, nnls_tol};
 use super::{EnergyModel, Sink};
 use crate::hand::Fk;
 use crate::math::{M3, V3};
-use nalgebra::{DMatrix, DVector};
 
 /// The six loads: unit forces along ±x, ±y, ±z (scaled by `energy.cone_load`).
 pub const LOAD_DIRECTIONS: [[f64; 3]; 6] = crate::math::SIGNED_AXES;
@@ -87,52 +86,74 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
         });
     }
     let cols = nc * CONE_EDGES;
-    let sr = rho.sqrt();
-    let mut a = DMatrix::zeros(6 + nc, cols);
-    let mut gens = Vec::with_capacity(cols);
     // (cos φₖ, sin φₖ) of the pyramid's edges
     let trig: [(f64, f64); CONE_EDGES] = std::array::from_fn(|k| {
         let phi = std::f64::consts::TAU * k as f64 / CONE_EDGES as f64;
         (phi.cos(), phi.sin())
     });
-    for (i, c) in cs.iter().enumerate() {
-        for (k, &(cos, sin)) in trig.iter().enumerate() {
+    // the columns of W (force; torque / L), each scaled by its contact's sᵢ
+    let mut wc: Vec<[f64; 6]> = Vec::with_capacity(cols);
+    let mut gens = Vec::with_capacity(cols);
+    for c in &cs {
+        for &(cos, sin) in &trig {
             let g = -c.n + (c.t1 * cos + c.t2 * sin) * mu;
             let tq = c.r.cross(&g) / len;
-            let col = i * CONE_EDGES + k;
-            for d in 0..3 {
-                a[(d, col)] = c.s * g[d];
-                a[(3 + d, col)] = c.s * tq[d];
-            }
-            a[(6 + i, col)] = sr;
+            wc.push([c.s * g.x, c.s * g.y, c.s * g.z, c.s * tq.x, c.s * tq.y, c.s * tq.z]);
             gens.push((g, (cos, sin)));
         }
     }
+    // one Gram matrix `WᵀW + ρ SᵀS` for the six loads (SᵀS: 1 between columns of one contact)
+    let mut gram = vec![0.0; cols * cols];
+    for i in 0..cols {
+        for j in 0..=i {
+            let mut v: f64 = (0..6).map(|r| wc[i][r] * wc[j][r]).sum();
+            if i / CONE_EDGES == j / CONE_EDGES {
+                v += rho;
+            }
+            gram[i * cols + j] = v;
+            gram[j * cols + i] = v;
+        }
+    }
+    // ‖[W; √ρ S]‖_F for the tolerance
+    let a_norm = (wc.iter().flatten().map(|v| v * v).sum::<f64>() + rho * cols as f64).sqrt();
+    let tol = nnls_tol(a_norm, load);
     let mut total = 0.0;
     // per contact: ∂E/∂n, ∂E/∂r, ∂E/∂s
     let mut dn = vec![V3::zeros(); nc];
     let mut dr = vec![V3::zeros(); nc];
     let mut ds = vec![0.0; nc];
-    // one Gram matrix for the six loads; `Aᵀb` has only the load's three rows
-    let gram = a.tr_mul(&a);
-    let tol = nnls_tol(a.norm(), load);
     let mut h = vec![0.0; cols];
     for dir in LOAD_DIRECTIONS {
-        let mut b = DVector::zeros(6 + nc);
+        // the load w_d = load·dir (force rows only); h = Wᵀ(−w_d)
+        for (hj, col) in h.iter_mut().zip(&wc) {
+            *hj = -load * (0..3).map(|d| col[d] * dir[d]).sum::<f64>();
+        }
+        let lam = nnls_normal(&gram, &h, tol);
+        // residual e = W λ + w_d and the pressing part ρ Σᵢ (Σₖ λᵢₖ)²
+        let mut e = [0.0; 6];
         for d in 0..3 {
-            b[d] = -dir[d] * load;
+            e[d] = load * dir[d];
         }
-        for (j, hj) in h.iter_mut().enumerate() {
-            *hj = (0..3).map(|d| a[(d, j)] * b[d]).sum();
+        let mut press = 0.0;
+        for (i, li) in lam.chunks(CONE_EDGES).enumerate() {
+            let mut sum = 0.0;
+            for (k, &l) in li.iter().enumerate() {
+                if l != 0.0 {
+                    let col = &wc[i * CONE_EDGES + k];
+                    for r in 0..6 {
+                        e[r] += col[r] * l;
+                    }
+                    sum += l;
+                }
+            }
+            press += sum * sum;
         }
-        let lam = DVector::from_vec(nnls_normal(gram.as_slice(), &h, tol));
-        let res = &a * &lam - &b;
-        total += res.norm_squared();
+        total += e.iter().map(|v| v * v).sum::<f64>() + rho * press;
         if sink.is_none() {
             continue;
         }
-        let ef = V3::new(res[0], res[1], res[2]);
-        let et = V3::new(res[3], res[4], res[5]);
+        let ef = V3::new(e[0], e[1], e[2]);
+        let et = V3::new(e[3], e[4], e[5]);
         for (i, c) in cs.iter().enumerate() {
             for k in 0..CONE_EDGES {
                 let l = lam[i * CONE_EDGES + k];
@@ -162,4 +183,73 @@ pub fn eval(m: &EnergyModel, fk: &Fk, contacts: &[usize], mut sink: Sink) -> f64
         }
     }
     total * scale
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::hand::HandModel;
+    use crate::object::{parts, procedural::demo_object};
+    use crate::optim::init::{HullSampler, initial_pose};
+    use nalgebra::{DMatrix, DVector};
+    use rand::{SeedableRng, rngs::StdRng};
+
+    /// The structured Gram matrix and residual give the value of the problem written out as
+    /// one dense NNLS per load: `‖[W; √ρ S] λ − [−w_d; 0]‖²` by [`nnls`].
+    #[test]
+    fn the_term_equals_the_dense_problem_solved_per_load() {
+        let obj = demo_object().unwrap();
+        let req = parts::resolve(&obj, &["handle".into()], &[], None).unwrap();
+        let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, Config::default()).unwrap();
+        let hull = HullSampler::new(&obj, &req, 0.0).unwrap();
+        let mut ip = m.config.init.clone();
+        ip.standoff = [-0.02, 0.0];
+        let mut rng = StdRng::seed_from_u64(3);
+        let p = &m.config.energy;
+        let (mu, rho, load, len) = (p.cone_mu, p.cone_rho, p.cone_load, m.torque_length);
+        let nh = m.hand.contacts.len();
+        let mut pressing = 0;
+        for trial in 0..8 {
+            let pose = initial_pose(&m.hand, &hull, &ip, &mut rng);
+            let fk = m.hand.fk_params(&pose.to_params(), &pose.rotation);
+            let contacts: Vec<usize> = (0..4 + trial % 2).map(|k| (k * nh / 5 + trial) % nh).collect();
+            let nc = contacts.len();
+            let cols = nc * CONE_EDGES;
+            let mut a = DMatrix::zeros(6 + nc, cols);
+            for (i, &c) in contacts.iter().enumerate() {
+                let cc = &m.hand.contacts[c];
+                let x = fk.point(cc.joint, &cc.point);
+                let (n, _) = m.normal_and_jacobian(&x);
+                let (t1, t2) = tangents(&n);
+                let s = (-(fk.rot[cc.joint] * cc.normal).dot(&n)).max(0.0);
+                for k in 0..CONE_EDGES {
+                    let phi = std::f64::consts::TAU * k as f64 / CONE_EDGES as f64;
+                    let g = -n + (t1 * phi.cos() + t2 * phi.sin()) * mu;
+                    let tq = (x - m.center).cross(&g) / len;
+                    for d in 0..3 {
+                        a[(d, i * CONE_EDGES + k)] = s * g[d];
+                        a[(3 + d, i * CONE_EDGES + k)] = s * tq[d];
+                    }
+                    a[(6 + i, i * CONE_EDGES + k)] = rho.sqrt();
+                }
+            }
+            let mut want = 0.0;
+            for dir in LOAD_DIRECTIONS {
+                let mut b = DVector::zeros(6 + nc);
+                for d in 0..3 {
+                    b[d] = -dir[d] * load;
+                }
+                let lam = nnls(&a, &b);
+                pressing += lam.iter().any(|&l| l > 0.0) as usize;
+                want += (&a * &lam - &b).norm_squared() / 6.0;
+            }
+            let got = eval(&m, &fk, &contacts, None);
+            assert!(
+                (got - want).abs() <= 1e-9 * want.max(1e-3),
+                "trial {trial}: {got} vs {want}"
+            );
+        }
+        assert!(pressing > 10, "{pressing} loads met by pressing contacts");
+    }
 }

@@ -35,7 +35,8 @@ pub fn nnls_tol(a_norm: f64, b_norm: f64) -> f64 {
 /// only the Gram matrix `G = AᵀA` (n × n, either storage order: it is symmetric) and `h = Aᵀb`,
 /// so that several right-hand sides share one `G` (the cone term's six loads). Each outer step
 /// frees the variable of largest gradient `w = h − G x` above `tol` ([`nnls_tol`]); the
-/// passive sub-problem `G_PP s = h_P` is solved by Cholesky with a 1e-12 ridge, and a step
+/// passive sub-problem `G_PP s = h_P` is solved by Cholesky with a 1e-12 ridge (the factor
+/// grows by one row, O(p²), as a variable enters, and is rebuilt when one leaves), and a step
 /// that would make a passive variable negative stops where the first one reaches zero.
 ///
 /// Bounded: at most `3·n` outer iterations (one variable enters the passive set each) and
@@ -46,46 +47,53 @@ pub fn nnls_normal(g: &[f64], h: &[f64], tol: f64) -> Vec<f64> {
     let mut x = vec![0.0; n];
     let mut s = vec![0.0; n];
     let mut passive = vec![false; n];
+    // the passive set in the order its variables entered, and the Cholesky factor L of
+    // G_PP + 1e-12 I in that order (row-major, row stride n); `ok`: the factorization held
     let mut idx: Vec<usize> = Vec::with_capacity(n);
     let mut l = vec![0.0; n * n];
     let mut y = vec![0.0; n];
-    // s = the passive sub-problem's solution (zero outside the passive set; all zero when its
-    // Cholesky factorization fails)
-    let solve = |passive: &[bool], idx: &mut Vec<usize>, l: &mut [f64], y: &mut [f64], s: &mut [f64]| {
-        idx.clear();
-        idx.extend((0..n).filter(|&j| passive[j]));
-        let p = idx.len();
-        s.iter_mut().for_each(|v| *v = 0.0);
-        for i in 0..p {
-            for j in 0..=i {
-                let mut sum = g[idx[i] * n + idx[j]];
-                for k in 0..j {
-                    sum -= l[i * p + k] * l[j * p + k];
+    let mut ok = true;
+    // append row `i` (variable idx[i]) to L, rows 0..i given
+    let add_row = |idx: &[usize], l: &mut [f64], i: usize| -> bool {
+        let gi = &g[idx[i] * n..(idx[i] + 1) * n];
+        for j in 0..=i {
+            let mut sum = gi[idx[j]];
+            for k in 0..j {
+                sum -= l[i * n + k] * l[j * n + k];
+            }
+            if i == j {
+                sum += 1e-12;
+                if sum <= 0.0 || !sum.is_finite() {
+                    return false;
                 }
-                if i == j {
-                    sum += 1e-12;
-                    if sum <= 0.0 || !sum.is_finite() {
-                        return;
-                    }
-                    l[i * p + i] = sum.sqrt();
-                } else {
-                    l[i * p + j] = sum / l[j * p + j];
-                }
+                l[i * n + i] = sum.sqrt();
+            } else {
+                l[i * n + j] = sum / l[j * n + j];
             }
         }
+        true
+    };
+    // s = the passive sub-problem's solution (zero outside the passive set; all zero when
+    // the factorization failed)
+    let solve = |idx: &[usize], l: &[f64], ok: bool, y: &mut [f64], s: &mut [f64]| {
+        s.iter_mut().for_each(|v| *v = 0.0);
+        if !ok {
+            return;
+        }
+        let p = idx.len();
         for i in 0..p {
             let mut v = h[idx[i]];
             for k in 0..i {
-                v -= l[i * p + k] * y[k];
+                v -= l[i * n + k] * y[k];
             }
-            y[i] = v / l[i * p + i];
+            y[i] = v / l[i * n + i];
         }
         for i in (0..p).rev() {
             let mut v = y[i];
             for k in i + 1..p {
-                v -= l[k * p + i] * y[k];
+                v -= l[k * n + i] * y[k];
             }
-            y[i] = v / l[i * p + i];
+            y[i] = v / l[i * n + i];
         }
         for (k, &j) in idx.iter().enumerate() {
             s[j] = y[k];
@@ -112,8 +120,10 @@ pub fn nnls_normal(g: &[f64], h: &[f64], tol: f64) -> Vec<f64> {
             break;
         };
         passive[j] = true;
+        idx.push(j);
+        ok = ok && add_row(&idx, &mut l, idx.len() - 1);
         for _ in 0..n {
-            solve(&passive, &mut idx, &mut l, &mut y, &mut s);
+            solve(&idx, &l, ok, &mut y, &mut s);
             if (0..n).all(|k| !passive[k] || s[k] > 0.0) {
                 x.copy_from_slice(&s);
                 break;
@@ -129,6 +139,12 @@ pub fn nnls_normal(g: &[f64], h: &[f64], tol: f64) -> Vec<f64> {
                     passive[k] = false;
                     x[k] = 0.0;
                 }
+            }
+            // the variables that left: factor the rest again, in their order
+            let before = idx.len();
+            idx.retain(|&k| passive[k]);
+            if idx.len() != before {
+                ok = (0..idx.len()).all(|i| add_row(&idx, &mut l, i));
             }
         }
     }

@@ -9,7 +9,10 @@ use crate::math::V3;
 pub fn eval(m: &EnergyModel, centres: &[V3], mut sink: Sink) -> f64 {
     let mut e = 0.0;
     for (s, c) in m.hand.spheres.iter().zip(centres) {
-        let (d, g) = m.sdf.eval(c);
+        // spheres the grid's block bound shows to be clear contribute nothing
+        let Some((d, g)) = m.sdf.eval_below(c, s.radius) else {
+            continue;
+        };
         let p = s.radius - d;
         if p > 0.0 {
             e += p;

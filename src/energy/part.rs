@@ -11,7 +11,9 @@ pub fn eval(m: &EnergyModel, centres: &[V3], mut sink: Sink) -> f64 {
     let delta = m.config.energy.part_margin;
     let mut e = 0.0;
     for (s, c) in m.hand.spheres.iter().zip(centres) {
-        let (d, g) = off.eval(c);
+        let Some((d, g)) = off.eval_below(c, delta + s.radius) else {
+            continue;
+        };
         let p = delta + s.radius - d;
         if p > 0.0 {
             e += p;

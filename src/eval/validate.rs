@@ -45,10 +45,12 @@ pub fn settle_screen<'a>(
             v.hold_check && v.settled(s.displacement_m * 1e3, s.rotation_deg)
         })
         .ok()?;
+        let test = test.map(|r| r.ok());
         Some(Screened {
             settle_m: s.displacement_m,
             settle_deg: s.rotation_deg,
-            held: test.map(|r| r.is_ok_and(|r| r.held)),
+            held: test.as_ref().map(|r| r.as_ref().is_some_and(|r| r.held)),
+            directions_held: test.map(|r| r.map_or(0, |r| r.directions_held() as u8)),
         })
     }
 }

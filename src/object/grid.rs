@@ -13,6 +13,9 @@ pub const COARSE: usize = 4;
 /// Distance (m) from every surface beyond which grid nodes are interpolated from the coarse pass.
 pub const BAND: f64 = 0.01;
 
+/// Cells per block axis of [`Grid::lower_bound`].
+pub const BLOCK: usize = 4;
+
 /// A scalar field on a regular grid (metres).
 #[derive(Debug, Clone)]
 pub struct Grid {
@@ -20,6 +23,11 @@ pub struct Grid {
     pub spacing: f64,
     pub dims: [usize; 3],
     data: Vec<f32>,
+    /// Per block of [`BLOCK`]³ cells: the smallest node value on the block's nodes (its
+    /// boundary nodes included), a lower bound of the interpolant on the block.
+    block_min: Vec<f32>,
+    /// Blocks per axis.
+    bdims: [usize; 3],
 }
 
 impl Grid {
@@ -101,12 +109,51 @@ impl Grid {
                     .collect()
             })
             .collect();
-        std::array::from_fn(|c| Grid {
-            origin: lo,
+        std::array::from_fn(|c| {
+            Self::from_data(
+                lo,
+                spacing,
+                dims,
+                rows.iter().flat_map(|r| r.iter().map(move |v| v[c] as f32)).collect(),
+            )
+        })
+    }
+
+    /// A grid from its node values (x fastest), with its block bounds.
+    fn from_data(origin: V3, spacing: f64, dims: [usize; 3], data: Vec<f32>) -> Grid {
+        // cells per axis: dims − 1; a block covers cells [B·BLOCK, (B+1)·BLOCK) and nodes
+        // [B·BLOCK, (B+1)·BLOCK] (clipped to the grid)
+        let bdims = dims.map(|d| (d - 1).div_ceil(BLOCK));
+        let mut block_min = vec![f32::INFINITY; bdims[0] * bdims[1] * bdims[2]];
+        for k in 0..dims[2] {
+            for j in 0..dims[1] {
+                for i in 0..dims[0] {
+                    let v = data[i + dims[0] * (j + dims[1] * k)];
+                    // the blocks whose node range holds this node: one or two per axis
+                    let range = |n: usize, a: usize| {
+                        let hi = (n / BLOCK).min(bdims[a] - 1);
+                        let lo = if n.is_multiple_of(BLOCK) && n > 0 { n / BLOCK - 1 } else { hi };
+                        lo..=hi
+                    };
+                    for bk in range(k, 2) {
+                        for bj in range(j, 1) {
+                            for bi in range(i, 0) {
+                                let m = &mut block_min[bi + bdims[0] * (bj + bdims[1] * bk)];
+                                *m = m.min(v);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Grid {
+            origin,
             spacing,
             dims,
-            data: rows.iter().flat_map(|r| r.iter().map(move |v| v[c] as f32)).collect(),
-        })
+            data,
+            block_min,
+            bdims,
+        }
     }
 
     /// Number of nodes.
@@ -121,6 +168,39 @@ impl Grid {
     #[inline]
     fn at(&self, i: usize, j: usize, k: usize) -> f64 {
         self.data[i + self.dims[0] * (j + self.dims[1] * k)] as f64
+    }
+
+    /// A lower bound of [`Self::eval`]'s value at `p` from one lookup: the smallest node
+    /// value of the block of cells holding `p` (clamped into the grid box), plus `p`'s
+    /// distance to the box along the axes outside it (a trilinear interpolant is a convex
+    /// combination of its cell's corners; outside the box the field adds `|p − clamp(p)|`,
+    /// at least the largest single-axis excess).
+    #[inline]
+    pub fn lower_bound(&self, p: &V3) -> f64 {
+        let h = self.spacing;
+        let mut b = [0usize; 3];
+        let mut out = 0.0f64;
+        for a in 0..3 {
+            let x = (p[a] - self.origin[a]) / h;
+            let maxc = (self.dims[a] - 1) as f64;
+            let xc = x.clamp(0.0, maxc);
+            out = out.max((x - xc).abs() * h);
+            // the cell of `eval_impl` (base clipped to dims − 2), then its block
+            let cell = (xc as usize).min(self.dims[a] - 2);
+            b[a] = cell / BLOCK;
+        }
+        self.block_min[b[0] + self.bdims[0] * (b[1] + self.bdims[1] * b[2])] as f64 + out
+    }
+
+    /// [`Self::eval`] where the value may lie below `threshold`; `None` where
+    /// [`Self::lower_bound`] shows it is at least `threshold` (with 1 nm to spare, so that
+    /// the interpolant's round-off cannot take a skipped value below it).
+    #[inline]
+    pub fn eval_below(&self, p: &V3, threshold: f64) -> Option<(f64, V3)> {
+        if self.lower_bound(p) >= threshold + 1e-9 {
+            return None;
+        }
+        Some(self.eval(p))
     }
 
     /// Value and gradient at `p`.
@@ -220,6 +300,33 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The block bound never exceeds the interpolant, inside or outside the box, and it is
+    /// close enough to skip points far from the surface.
+    #[test]
+    fn the_block_bound_is_below_the_value_and_skips_far_points() {
+        use rand::{RngExt, SeedableRng, rngs::StdRng};
+        let f = |p: &V3| p.norm() - 0.05;
+        // 0.0021 spacing: the last block is partial on every axis
+        let g = Grid::build(V3::repeat(-0.1), V3::new(0.1, 0.09, 0.08), 0.0021, f);
+        let mut rng = StdRng::seed_from_u64(5);
+        let mut skipped = 0;
+        for _ in 0..20000 {
+            let p = V3::from_fn(|_, _| rng.random_range(-0.14..0.14));
+            let (v, grad) = g.eval(&p);
+            let lb = g.lower_bound(&p);
+            assert!(lb <= v + 1e-12, "{p}: bound {lb} above {v}");
+            match g.eval_below(&p, 0.01) {
+                Some(e) => assert_eq!(e, (v, grad)),
+                None => {
+                    assert!(v >= 0.01);
+                    skipped += 1;
+                }
+            }
+        }
+        // 0.01 above the surface: most of the box (the sphere is small) is skipped
+        assert!(skipped > 15000, "{skipped}");
+    }
     #[test]
     fn sphere_sdf_is_accurate_and_gradient_exact() {
         let f = |p: &V3| p.norm() - 0.05;

@@ -302,7 +302,17 @@ pub struct Screened {
     pub settle_deg: f64,
     /// The whole hold test's outcome, when the screen ran it (only on settled candidates).
     pub held: Option<bool>,
+    /// With `held`: how many push directions held before the first failure
+    /// ([`crate::sim::hold::HoldResult::directions_held`], 0–6).
+    pub directions_held: Option<u8>,
 }
+
+/// Settled candidates that failed the articulated hold test after holding at least this many
+/// of its push directions fill a request before those that did not settle; those that failed
+/// sooner come after them. Chosen on development objects (a sweep of 7, every valid
+/// candidate put through MuJoCo: 18 of 25 with 2–5 directions held there, 3 of 20 with 0–1,
+/// against 107 of 249 that passed the load check without settling; `experiments/README.md`).
+pub const FILL_MIN_DIRECTIONS: usize = 2;
 
 /// The candidate budget per requested grasp: `validity.max_candidates_factor_hold_check`
 /// where a settle screen runs with `validity.hold_check` (it rejects more candidates), else
@@ -409,6 +419,7 @@ pub fn synthesize_with(
                     r.metrics.settle_mm = s.map(|s| s.settle_m * 1e3);
                     r.metrics.settle_deg = s.map(|s| s.settle_deg);
                     r.metrics.hold_test = s.and_then(|s| s.held);
+                    r.metrics.hold_directions = s.and_then(|s| s.directions_held);
                     r.metrics.holds =
                         s.is_some_and(|s| v.settled(s.settle_m * 1e3, s.settle_deg) && s.held != Some(false));
                 }
@@ -457,14 +468,25 @@ pub fn synthesize_with(
         })
         .cloned()
         .collect();
-    // predicted to hold first, then (the fill) those that settled but failed the hold test
-    // (`validity.hold_check`), those that passed the load check but not the settle check,
-    // then the rest; each group by energy
+    // predicted to hold first, then (the fill) those that settled and held at least
+    // `FILL_MIN_DIRECTIONS` push directions of the hold test before failing it (most held
+    // first), those that passed the load check but not the settle check, the settled ones
+    // that failed the hold test sooner, then the rest; each group by energy
     let settled = |g: &GraspResult| match (g.metrics.settle_mm, g.metrics.settle_deg) {
         (Some(d), Some(a)) => v.settled(d, a),
         _ => false,
     };
-    let tier = |g: &GraspResult| (!g.metrics.holds, !settled(g), g.metrics.load_residual > max_lr);
+    let tier = |g: &GraspResult| {
+        let dirs = g.metrics.hold_directions.map_or(0, usize::from);
+        let group = match (g.metrics.holds, settled(g), g.metrics.load_residual <= max_lr) {
+            (true, _, _) => 0,
+            (false, true, _) if dirs >= FILL_MIN_DIRECTIONS => 1,
+            (false, false, true) => 2,
+            (false, true, _) => 3,
+            (false, false, false) => 4,
+        };
+        (group, std::cmp::Reverse(dirs))
+    };
     valid.sort_by(|a, b| {
         tier(a)
             .cmp(&tier(b))
@@ -491,6 +513,7 @@ mod tests {
     use super::*;
     use crate::config::Config;
     use crate::hand::HandModel;
+    use std::sync::Mutex;
 
     /// A cup with 1.2 mm walls, thinner than a finger (and than the distance grid's spacing).
     fn thin_cup() -> Object {
@@ -499,25 +522,29 @@ mod tests {
     }
 
     /// A screen that also runs the hold test (`validity.hold_check`): `metrics.holds` needs
-    /// it to hold; of the rest, those that settled but failed it fill the request before
-    /// those that did not settle.
+    /// it to hold; of the rest, those that settled and held at least [`FILL_MIN_DIRECTIONS`]
+    /// push directions fill the request first (most directions first), then those that did
+    /// not settle, then the settled ones that failed sooner.
     #[test]
-    fn a_failed_hold_test_is_not_holding_and_fills_before_the_unsettled() {
+    fn a_failed_hold_test_is_not_holding_and_the_fill_follows_the_directions_held() {
         let obj = thin_cup();
         let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
         // a budget at which fewer candidates settle than are requested (the fill needs both)
         let mut c = Config::default();
         c.validity.max_candidates_factor_hold_check = 8;
         let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, c).unwrap();
-        // every third candidate settles and fails the hold test, the others do not settle
+        // every third candidate settles and fails the hold test after 0–5 directions, the
+        // others do not settle
         let settles = |c: usize| c.is_multiple_of(3);
-        let settled = AtomicUsize::new(0);
+        let dirs = |c: usize| ((c / 3) % 6) as u8;
+        let seen = Mutex::new(Vec::new());
         let screen = |g: &GraspResult| {
-            settled.fetch_add(settles(g.candidate) as usize, Ordering::Relaxed);
+            seen.lock().unwrap().push(g.candidate);
             Some(Screened {
                 settle_m: if settles(g.candidate) { 0.0 } else { 1.0 },
                 settle_deg: 0.0,
                 held: settles(g.candidate).then_some(false),
+                directions_held: settles(g.candidate).then(|| dirs(g.candidate)),
             })
         };
         let o = Options {
@@ -526,24 +553,37 @@ mod tests {
         };
         let syn = synthesize_with(&m, &obj, &req, &o, &|_, _| {}).unwrap();
         assert_eq!(syn.holding, 0);
-        let kinds: Vec<bool> = syn
+        // 0: settled, ≥ 2 directions; 1: not settled; 2: settled, fewer
+        let group = |c: usize| match (settles(c), dirs(c) as usize >= FILL_MIN_DIRECTIONS) {
+            (true, true) => 0,
+            (false, _) => 1,
+            (true, false) => 2,
+        };
+        let got: Vec<usize> = syn
             .grasps
             .iter()
             .filter(|g| g.metrics.settle_mm.is_some())
-            .map(|g| settles(g.candidate))
+            .map(|g| g.candidate)
             .collect();
-        let settled = settled.load(Ordering::Relaxed);
-        assert!(settled > 0 && kinds.contains(&false), "{settled} settled; {kinds:?}");
-        assert!(kinds.windows(2).all(|w| w[0] >= w[1]), "settled first: {kinds:?}");
-        // every settled candidate is returned before any that did not settle
-        assert_eq!(
-            kinds.iter().filter(|&&k| k).count(),
-            settled.min(kinds.len()),
-            "{kinds:?}"
+        let groups: Vec<usize> = got.iter().map(|&c| group(c)).collect();
+        assert!(groups.contains(&0) && groups.contains(&1), "{groups:?}");
+        assert!(groups.windows(2).all(|w| w[0] <= w[1]), "fill order: {groups:?}");
+        let first: Vec<u8> = got.iter().filter(|&&c| group(c) == 0).map(|&c| dirs(c)).collect();
+        assert!(
+            first.windows(2).all(|w| w[0] >= w[1]),
+            "most directions first: {first:?}"
         );
+        // every screened candidate of group 0 is returned before any of the others
+        let seen = seen.into_inner().unwrap();
+        let g0 = seen.iter().filter(|&&c| group(c) == 0).count();
+        assert_eq!(first.len(), g0.min(got.len()), "{groups:?}");
         for g in syn.grasps.iter().filter(|g| g.metrics.settle_mm.is_some()) {
             assert!(!g.metrics.holds);
             assert_eq!(g.metrics.hold_test, settles(g.candidate).then_some(false));
+            assert_eq!(
+                g.metrics.hold_directions,
+                settles(g.candidate).then(|| dirs(g.candidate))
+            );
         }
     }
 
@@ -580,6 +620,7 @@ mod tests {
                 settle_m: 1.0,
                 settle_deg: 90.0,
                 held: None,
+                directions_held: None,
             })
         };
         let o = Options {
@@ -617,6 +658,7 @@ mod tests {
                 settle_m: 0.0,
                 settle_deg: 0.0,
                 held: None,
+                directions_held: None,
             })
         };
         let o = Options {

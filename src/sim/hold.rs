@@ -188,6 +188,21 @@ pub struct HoldResult {
     pub pregrasp_depth_m: f64,
 }
 
+impl HoldResult {
+    /// How many push directions, in the test's order (+x, −x, +y, −y, +z, −z), the object
+    /// held before the first failure: 6 when it held, 0 when the pregrasp or +x failed.
+    pub fn directions_held(&self) -> usize {
+        if self.held {
+            return SIGNED_AXES.len();
+        }
+        self.displacement_m
+            .iter()
+            .filter(|d| d.is_some())
+            .count()
+            .saturating_sub(1)
+    }
+}
+
 /// The object as the hold test uses it: its meshes and mass properties.
 #[derive(Clone)]
 pub struct HoldObject {
@@ -884,6 +899,17 @@ mod tests {
         assert!(!slipped.held, "a frictionless pinch held: {slipped:?}");
         // the first push (+x, toward the palm) already moves it by more than 2 cm
         assert!(slipped.displacement_m[0].unwrap() > 0.02, "{slipped:?}");
+        assert_eq!(held.directions_held(), 6);
+        // the directions run before the failing one
+        let run = slipped.displacement_m.iter().flatten().count();
+        assert_eq!(slipped.directions_held(), run - 1, "{slipped:?}");
+        // a failure at the third direction (+y) leaves two held
+        let third = HoldResult {
+            held: false,
+            displacement_m: [Some(0.001), Some(0.002), Some(0.07), None, None, None],
+            ..held
+        };
+        assert_eq!(third.directions_held(), 2);
     }
 
     #[test]
