@@ -443,6 +443,19 @@ impl Config {
             ));
         }
         let e = &self.energy;
+        if !(e.rank_eps.is_finite() && e.rank_eps > 0.0 && e.part_margin.is_finite() && e.part_margin >= 0.0) {
+            return Err(Error::Config(
+                "energy.rank_eps must be finite and > 0 (the rank term divides by it), energy.part_margin finite and ≥ 0".into(),
+            ));
+        }
+        if let Some([nx, ny, nz, h]) = e.table {
+            let n = (nx * nx + ny * ny + nz * nz).sqrt();
+            if !(h.is_finite() && (n - 1.0).abs() <= 1e-6) {
+                return Err(Error::Config(format!(
+                    "energy.table [{nx}, {ny}, {nz}, {h}]: the plane n·x = h needs a unit normal n and a finite h"
+                )));
+            }
+        }
         if !([e.cone_mu, e.cone_rho, e.cone_load]
             .iter()
             .all(|v| v.is_finite() && *v >= 0.0))
@@ -498,7 +511,10 @@ mod tests {
     #[test]
     fn defaults_validate_and_new_ranges_are_checked() {
         Config::default().validate().unwrap();
-        let bad: [fn(&mut Config); 9] = [
+        let mut c = Config::default();
+        c.energy.table = Some([0.6, 0.0, 0.8, 0.02]);
+        c.validate().unwrap();
+        let bad: [fn(&mut Config); 14] = [
             |c| c.init.axis_align = 1.5,
             |c| c.init.axis_min_ratio = 0.5,
             |c| c.weights.cone = -1.0,
@@ -508,6 +524,11 @@ mod tests {
             |c| c.stages.retreat_m = vec![f64::INFINITY],
             |c| c.stages.path_samples = 0,
             |c| c.validity.max_settle_deg = f64::NAN,
+            |c| c.energy.rank_eps = 0.0,
+            |c| c.energy.part_margin = f64::NAN,
+            |c| c.energy.table = Some([0.0, 0.0, 0.0, 0.0]),
+            |c| c.energy.table = Some([0.0, 0.0, 2.0, 0.01]),
+            |c| c.energy.table = Some([0.0, 0.0, 1.0, f64::INFINITY]),
         ];
         for (i, f) in bad.iter().enumerate() {
             let mut c = Config::default();

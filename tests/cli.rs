@@ -219,6 +219,99 @@ fn same_seed_same_output_whatever_the_thread_count() {
     assert_ne!(strip_timing(&std::fs::read_to_string(&out).unwrap()), outs[0]);
 }
 
+/// Numbers that make no geometry: a table plane without a normal, a scale that is not a
+/// positive number (or one for the embedded demo, which is in metres), a rank threshold of 0.
+#[test]
+fn meaningless_numbers_fail_cleanly() {
+    let d = tmp("numbers");
+    let out = d.join("g.json");
+    let o = out.to_str().unwrap();
+    let cup = repo("objects/procedural/mug_00");
+    let cup = cup.to_str().unwrap();
+    expect_error(&["grasp", "--table", "0,0,0,0", "--out", o], &out, "must not be zero");
+    expect_error(
+        &["grasp", cup, "--scale", "nan", "--out", o],
+        &out,
+        "scale must be a positive number",
+    );
+    expect_error(
+        &["grasp", cup, "--scale=-1", "--out", o],
+        &out,
+        "scale must be a positive number",
+    );
+    expect_error(&["grasp", "--scale", "0.5", "--out", o], &out, "needs an object file");
+    let cfg = d.join("rank.json");
+    std::fs::write(&cfg, r#"{"energy": {"rank_eps": 0}}"#).unwrap();
+    expect_error(
+        &["grasp", "--config", cfg.to_str().unwrap(), "--out", o],
+        &out,
+        "rank_eps",
+    );
+    let cfg = d.join("table.json");
+    std::fs::write(&cfg, r#"{"energy": {"table": [0, 0, 0, 0.1]}}"#).unwrap();
+    expect_error(
+        &["grasp", "--config", cfg.to_str().unwrap(), "--out", o],
+        &out,
+        "unit normal",
+    );
+}
+
+/// `eval` without `--object` scores the grasps against the object their file names, and
+/// refuses one that does not match it (moved, changed, rescaled) or another hand's file.
+#[test]
+fn eval_uses_the_object_and_hand_the_file_names() {
+    let d = tmp("evalsrc");
+    let g = d.join("g.json");
+    let o = bin()
+        .args(["grasp", "--num", "1", "--seed", "2", "--out"])
+        .arg(&g)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let e = d.join("g.eval.json");
+    let eval = |file: &Path| {
+        bin()
+            .arg("eval")
+            .arg(file)
+            .arg("--no-physics")
+            .arg("--out")
+            .arg(&e)
+            .output()
+            .unwrap()
+    };
+    let o = eval(&g);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&e).unwrap()).unwrap();
+    assert_eq!(v["eval_object"], "<embedded demo mug>");
+    std::fs::remove_file(&e).unwrap();
+    let edit = |name: &str, f: &dyn Fn(&mut serde_json::Value)| {
+        let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&g).unwrap()).unwrap();
+        f(&mut v);
+        let p = d.join(name);
+        std::fs::write(&p, v.to_string()).unwrap();
+        p
+    };
+    // the file names a mesh: that one is loaded (here the wrong one for these grasps)
+    let other = repo("objects/procedural/mug_00");
+    let moved = edit("moved.json", &|v| {
+        v["object"]["source"] = other.to_str().unwrap().into()
+    });
+    let o = eval(&moved);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("not the one these grasps were made for"), "{err}");
+    assert!(!e.exists());
+    let gone = edit("gone.json", &|v| v["object"]["source"] = "/nonexistent/mug.stl".into());
+    let o = eval(&gone);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is not found; pass --object"));
+    let hand = edit("hand.json", &|v| v["hand"]["name"] = "another-hand".into());
+    let o = eval(&hand);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("made with the hand 'another-hand'"));
+    assert!(!e.exists());
+}
+
 #[test]
 fn bad_inputs_fail_cleanly() {
     let d = tmp("bad");

@@ -10,9 +10,11 @@ pub struct EvalArgs {
     /// A grasps.json written by `dexgrasp grasp`.
     pub grasps: PathBuf,
     /// The object to evaluate against (a mesh for physics; for a cloud run, its mesh).
-    /// Omitted: the embedded demo mug.
+    /// Omitted: the object the grasps file names (`object.source`; the embedded demo mug for
+    /// grasps made on it), checked against the file's bounding box.
     #[arg(long)]
     pub object: Option<PathBuf>,
+    /// Multiply the object's coordinates by this (as `grasp --scale`).
     #[arg(long, default_value_t = 1.0)]
     pub scale: f64,
     /// Output (default: <grasps stem>.eval.json next to the input).
@@ -31,7 +33,11 @@ pub struct EvalArgs {
 pub fn run(a: EvalArgs) -> Result<()> {
     let (text, file) = super::read_grasp_file(&a.grasps)?;
     let hand = super::load_hand(a.hand.as_deref())?;
-    let obj = super::load_object(a.object.as_deref(), a.scale)?;
+    super::check_hand(&file, &hand, &a.grasps)?;
+    let obj = match &a.object {
+        Some(p) => super::load_object(Some(p), a.scale)?,
+        None => super::object_of_file(&file, &a.grasps, a.scale)?,
+    };
     let mut params = super::load_eval_params(a.config.as_deref())?;
     if a.no_physics {
         params.physics = false;

@@ -81,7 +81,18 @@ pub fn run(a: GraspArgs) -> Result<()> {
         if t.len() != 4 || !t.iter().all(|x| x.is_finite()) {
             bail!("--table needs four numbers nx,ny,nz,h");
         }
-        config.energy.table = Some([t[0], t[1], t[2], t[3]]);
+        // the plane n·x = h with a unit normal (energy.table); a zero normal is no plane
+        let n = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+        if !(n > 1e-9 && n.is_finite()) {
+            bail!(
+                "--table {},{},{},{}: the normal nx,ny,nz must not be zero",
+                t[0],
+                t[1],
+                t[2],
+                t[3]
+            );
+        }
+        config.energy.table = Some([t[0] / n, t[1] / n, t[2] / n, t[3] / n]);
     }
     let hand = super::load_hand(a.hand.as_deref())?;
     let obj = match a.depth.input(a.object.is_some())? {

@@ -165,8 +165,80 @@ impl DepthArgs {
 pub fn load_object(path: Option<&std::path::Path>, scale: f64) -> Result<dexgrasp::object::Object> {
     Ok(match path {
         Some(p) => dexgrasp::object::Object::load(p, scale)?,
-        None => dexgrasp::object::procedural::demo_object()?,
+        None => {
+            // the embedded mug is in metres: a scale for it is a mistake, not a no-op
+            if scale != 1.0 {
+                anyhow::bail!("--scale {scale} needs an object file (the embedded demo mug is in metres)");
+            }
+            dexgrasp::object::procedural::demo_object()?
+        }
     })
+}
+
+/// The object a grasps file was made for: `object.source` (a path as `grasp` was given it,
+/// tried as is and then beside the grasps file; the embedded demo mug by its name), loaded
+/// at `scale` and checked against the file's recorded bounding box, so that a moved, changed
+/// or rescaled object is an error rather than a silent mismatch.
+pub fn object_of_file(
+    file: &dexgrasp::output::GraspFile,
+    grasps: &std::path::Path,
+    scale: f64,
+) -> Result<dexgrasp::object::Object> {
+    let rec = &file.object;
+    let demo = dexgrasp::object::procedural::demo_object()?;
+    let obj = if rec.source == demo.source.display().to_string() {
+        load_object(None, scale)?
+    } else {
+        let given = std::path::PathBuf::from(&rec.source);
+        let beside = grasps.parent().map(|d| d.join(&given));
+        let path = match beside {
+            Some(b) if !given.exists() && given.is_relative() && b.exists() => b,
+            _ => given,
+        };
+        if !path.exists() {
+            anyhow::bail!(
+                "{}: its object {} is not found; pass --object",
+                grasps.display(),
+                rec.source
+            );
+        }
+        load_object(Some(&path), scale)?
+    };
+    let (lo, hi) = obj.bbox;
+    let size = (hi - lo).norm().max(1e-6);
+    let off = (0..3)
+        .map(|k| (lo[k] - rec.bbox_min[k]).abs().max((hi[k] - rec.bbox_max[k]).abs()))
+        .fold(0.0f64, f64::max);
+    if off > 1e-6 * size + 1e-9 {
+        anyhow::bail!(
+            "{}: the object at {} is not the one these grasps were made for (its bounding box is {:.1} mm off: changed, or loaded at another --scale?); pass --object and --scale",
+            grasps.display(),
+            obj.source.display(),
+            off * 1e3
+        );
+    }
+    Ok(obj)
+}
+
+/// A grasps file made with another hand (its name or DoFs differ) is an error: its joint
+/// values would be read against the wrong DoFs.
+pub fn check_hand(
+    file: &dexgrasp::output::GraspFile,
+    hand: &dexgrasp::hand::HandModel,
+    grasps: &std::path::Path,
+) -> Result<()> {
+    let names: Vec<String> = hand.dofs.iter().map(|d| d.name.clone()).collect();
+    if file.hand.name != hand.name || file.hand.dof_names != names {
+        anyhow::bail!(
+            "{} was made with the hand '{}' ({} DoFs), not '{}' ({} DoFs): pass that hand with --hand",
+            grasps.display(),
+            file.hand.name,
+            file.hand.dof_names.len(),
+            hand.name,
+            names.len()
+        );
+    }
+    Ok(())
 }
 
 /// A grasps.json: its text and the parsed file.

@@ -6,7 +6,8 @@ use std::path::PathBuf;
 pub struct ViewArgs {
     /// A grasps.json written by `dexgrasp grasp`.
     pub grasps: PathBuf,
-    /// The object (default: the file's recorded source, or the embedded demo mug).
+    /// The object (default: the file's recorded source, or the embedded demo mug, checked
+    /// against the file's bounding box).
     #[arg(long)]
     pub object: Option<PathBuf>,
     #[arg(long, default_value_t = 1.0)]
@@ -27,13 +28,12 @@ pub fn run(a: ViewArgs) -> Result<()> {
     }
     let (_, file) = super::read_grasp_file(&a.grasps)?;
     let hand = super::load_hand(a.hand.as_deref())?;
-    // without --object: the file's recorded source ("<…>" marks the embedded demo)
-    let recorded = std::path::PathBuf::from(&file.object.source);
-    let path = a
-        .object
-        .as_deref()
-        .or((!file.object.source.starts_with('<')).then_some(recorded.as_path()));
-    let obj = super::load_object(path, a.scale)?;
+    super::check_hand(&file, &hand, &a.grasps)?;
+    // without --object: the file's recorded source, checked against its bounding box
+    let obj = match &a.object {
+        Some(p) => super::load_object(Some(p), a.scale)?,
+        None => super::object_of_file(&file, &a.grasps, a.scale)?,
+    };
     let v = super::viz::open(a.rerun.as_deref(), a.spawn)?.context("no recording")?;
     super::viz::log_file(&v, &hand, &obj, &file.grasps)?;
     if let Some(f) = &a.rerun {

@@ -290,6 +290,7 @@ impl HandModel {
                     radius,
                 },
             };
+            check_link(&rl.joint, &shape, &v(rl.palmar), rl.tip.map(v))?;
             links.push(Link {
                 joint,
                 finger: rl.finger,
@@ -517,6 +518,58 @@ fn tangent_axes(n: &V3) -> (V3, V3) {
     (u, w)
 }
 
+/// Largest link radius and capsule length accepted from a hand file (m): a hand, not a crane.
+/// With the smallest radius, [`MIN_LINK_RADIUS`], they bound the sphere rule's spheres per link
+/// (length over half a radius) to 1000.
+pub const MAX_LINK_SIZE: f64 = 0.5;
+/// Smallest link radius accepted from a hand file (m).
+pub const MIN_LINK_RADIUS: f64 = 1e-3;
+
+/// A link of a hand file that the sampling rules can use: finite coordinates, a capsule
+/// radius in [[`MIN_LINK_RADIUS`], [`MAX_LINK_SIZE`]] and axis of non-zero length up to
+/// [`MAX_LINK_SIZE`], box half extents and radius in [0, [`MAX_LINK_SIZE`]], a non-zero
+/// palmar direction.
+fn check_link(joint: &str, shape: &Shape, palmar: &V3, tip: Option<V3>) -> Result<()> {
+    let finite = |v: &V3| v.iter().all(|x| x.is_finite());
+    let radius_ok = |r: f64| (MIN_LINK_RADIUS..=MAX_LINK_SIZE).contains(&r);
+    let problem = match shape {
+        Shape::Capsule { a, b, radius } => {
+            let len = (b - a).norm();
+            if !(finite(a) && finite(b) && radius_ok(*radius)) {
+                Some(format!(
+                    "capsule radius {radius} m must be {MIN_LINK_RADIUS} to {MAX_LINK_SIZE} m, ends finite"
+                ))
+            } else if !(len > 1e-6 && len <= MAX_LINK_SIZE) {
+                Some(format!(
+                    "capsule axis length {len} m must be > 0 and ≤ {MAX_LINK_SIZE} m"
+                ))
+            } else {
+                None
+            }
+        }
+        Shape::RoundedBox { center, half, radius } => {
+            // a sharp box (radius 0) is a box: no rule divides by its radius
+            let size_ok = |x: &f64| (0.0..=MAX_LINK_SIZE).contains(x);
+            if !(finite(center) && finite(half) && half.iter().all(size_ok) && size_ok(radius)) {
+                Some(format!(
+                    "rounded box: half extents and radius must be 0 to {MAX_LINK_SIZE} m (got radius {radius})"
+                ))
+            } else {
+                None
+            }
+        }
+    };
+    let problem = problem.or_else(|| {
+        let n = palmar.norm();
+        (!(n > 0.5 && n.is_finite())).then(|| format!("palmar direction {palmar:?} must be a finite non-zero vector"))
+    });
+    let problem = problem.or_else(|| tip.filter(|t| !finite(t)).map(|_| "tip must be finite".to_string()));
+    match problem {
+        Some(p) => Err(Error::Hand(format!("link on joint '{joint}': {p}"))),
+        None => Ok(()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -541,5 +594,45 @@ mod tests {
     fn bad_hand_file_is_an_error() {
         assert!(HandModel::from_json_str("{}").is_err());
         assert!(HandModel::from_json_str("not json").is_err());
+    }
+
+    /// A zero radius used to make the sphere rule loop toward `usize::MAX` spheres; zero-length
+    /// axes and palmar directions, huge links and non-finite numbers are errors naming the link.
+    #[test]
+    fn degenerate_links_are_errors() {
+        let base: serde_json::Value = serde_json::from_str(DEFAULT_HAND_JSON).unwrap();
+        type Edit = fn(&mut serde_json::Value);
+        let cases: [(&str, Edit); 7] = [
+            ("capsule radius", |l| l["shape"]["capsule"]["radius"] = 0.0.into()),
+            ("capsule radius", |l| l["shape"]["capsule"]["radius"] = 2.0.into()),
+            ("axis length", |l| {
+                l["shape"]["capsule"]["b"] = serde_json::json!([0, 0, 0])
+            }),
+            ("axis length", |l| {
+                l["shape"]["capsule"]["b"] = serde_json::json!([-3, 0, 0])
+            }),
+            ("palmar", |l| l["palmar"] = serde_json::json!([0, 0, 0])),
+            ("axis length", |l| {
+                l["shape"]["capsule"]["a"] = serde_json::json!([0, 0, 1e300])
+            }),
+            ("capsule radius", |l| l["shape"]["capsule"]["radius"] = (-0.01).into()),
+        ];
+        for (needle, f) in cases {
+            let mut h = base.clone();
+            f(&mut h["links"][1]);
+            let text = h.to_string();
+            let t0 = std::time::Instant::now();
+            match HandModel::from_json_str(&text) {
+                Ok(_) => panic!("accepted ({needle})"),
+                Err(e) => assert!(
+                    e.to_string().contains(needle) && e.to_string().contains("index1"),
+                    "{e}"
+                ),
+            }
+            assert!(t0.elapsed().as_secs_f64() < 1.0);
+        }
+        let mut h = base.clone();
+        h["links"][0]["shape"]["rounded_box"]["radius"] = (-0.001).into();
+        assert!(HandModel::from_json_str(&h.to_string()).is_err());
     }
 }

@@ -132,7 +132,11 @@ impl Grid {
                     // the blocks whose node range holds this node: one or two per axis
                     let range = |n: usize, a: usize| {
                         let hi = (n / BLOCK).min(bdims[a] - 1);
-                        let lo = if n.is_multiple_of(BLOCK) && n > 0 { n / BLOCK - 1 } else { hi };
+                        let lo = if n.is_multiple_of(BLOCK) && n > 0 {
+                            n / BLOCK - 1
+                        } else {
+                            hi
+                        };
                         lo..=hi
                     };
                     for bk in range(k, 2) {
