@@ -254,6 +254,15 @@ fn meaningless_numbers_fail_cleanly() {
         &out,
         "unit normal",
     );
+    // a weight that overflows the energy: no candidate can be scored, so none is valid (it
+    // used to be written with `"energy": null`, which `eval` and `view` cannot read)
+    let cfg = d.join("overflow.json");
+    std::fs::write(&cfg, r#"{"weights": {"fc": 1e308}}"#).unwrap();
+    expect_error(
+        &["grasp", "--num", "1", "--config", cfg.to_str().unwrap(), "--out", o],
+        &out,
+        "no valid grasp",
+    );
 }
 
 /// `eval` without `--object` scores the grasps against the object their file names, and

@@ -163,6 +163,22 @@ fn generate_plan_and_bench_on_small_scenes() {
     }
     run_ok(&["plan", "--scene", s0.to_str().unwrap(), "--target", &target, "--out", o]);
     assert_eq!(json(&out)["mode"], "perception");
+    // a grasp synthesis that fails (here: a configuration it refuses) fails the plan; it
+    // used to be read as "no grasp" and the plan came back "blocked"
+    {
+        use dexgrasp::plan::planner::GraspLibrary;
+        use dexgrasp::plan::scene::Scene;
+        use dexgrasp::plan::world::{Mode, ModelCache, PlannerConfig, SceneState, plan_scene};
+        let (scene, dir) = Scene::read(&s0).unwrap();
+        let state = SceneState::load(scene, &dir, &ModelCache::default()).unwrap();
+        let cfg = PlannerConfig::default();
+        let mut bad = dexgrasp::config::Config::default();
+        bad.energy.rank_eps = 0.0;
+        let lib = GraspLibrary::new(dexgrasp::hand::HandModel::default_hand(), bad, cfg.plan.clone());
+        let t: u16 = target.parse().unwrap();
+        let err = plan_scene(&state, None, t, Mode::Oracle, Some(&lib), &cfg, true).unwrap_err();
+        assert!(err.to_string().contains("rank_eps"), "{err}");
+    }
     // bench: files UNOBench reads, oracle perfect on every level it has
     let bench = d.join("bench");
     let stdout = bin()

@@ -15,7 +15,8 @@
 //! length `L` (m) of [`EnergyModel::torque_length`], so every row is in N), `(Sλ)ᵢ = Σₖ λᵢₖ`
 //! the normal forces and ρ = `energy.cone_rho` the price of pressing. Solved exactly by
 //! Lawson–Hanson NNLS on the normal equations ([`super::contact_forces::nnls_normal`]; one
-//! Gram matrix `WᵀW` for the six loads). About 0 when the contacts hold every load with
+//! Gram matrix `WᵀW + ρ SᵀS` for the six loads, built from W's six rows, and the residual
+//! summed over the non-zero forces only). About 0 when the contacts hold every load with
 //! moderate forces; `cone_load²` for a load no force in the cones can resist.
 //!
 //! Gradient (envelope theorem: λ* is optimal and its constraints do not depend on the pose,

@@ -207,6 +207,13 @@ pub fn run_candidate_from(
     }
     let (mut metrics, contacts) = measured.unwrap_or_else(|| measure(&pose));
     metrics.load_residual = super::stages::load_residual(&contacts, &m.center, m.torque_length, st);
+    // a state the energy cannot score (an overflowing weight, a non-finite pose) is never
+    // valid: its numbers cannot be trusted, nor written (JSON has no NaN or infinity)
+    let finite = energy.is_finite()
+        && terms.values().iter().all(|t| t.is_finite())
+        && q.iter().all(|x| x.is_finite())
+        && metrics.load_residual.is_finite();
+    metrics.valid &= finite;
     metrics.holds = metrics.valid && metrics.load_residual <= m.config.validity.max_load_residual;
     GraspResult {
         candidate: i,
@@ -463,7 +470,7 @@ pub fn synthesize_with(
         .iter()
         .filter(|g| match accept {
             // raw starts are all returned unless an acceptance test decides
-            None => raw || g.metrics.valid,
+            None => (raw && g.energy.is_finite()) || g.metrics.valid,
             Some(_) => g.metrics.valid && g.accepted == Some(true),
         })
         .cloned()

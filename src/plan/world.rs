@@ -341,6 +341,9 @@ pub fn plan_scene(
         .collect();
     let wobjs = state.world_objects();
     let mut grasp_ms = 0.0;
+    // the first error of a grasp synthesis: the plan fails with it (an object without a
+    // holding grasp is "blocked", an error is not)
+    let mut failure: Option<Error> = None;
     let mut grasps = |id: u16, removed: &std::collections::BTreeSet<u16>| {
         let Some(lib) = lib else {
             // graph-only planning: every object counts as graspable
@@ -372,7 +375,13 @@ pub fn plan_scene(
             Some(g) => g,
             None => {
                 let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
-                let g = lib.scene_grasps(me, &all, &state.scene.bin, num).unwrap_or_default();
+                let g = match lib.scene_grasps(me, &all, &state.scene.bin, num) {
+                    Ok(g) => g,
+                    Err(e) => {
+                        failure.get_or_insert(e);
+                        return None;
+                    }
+                };
                 library().insert((id, num), (me.pose, g.clone()));
                 g
             }
@@ -401,6 +410,9 @@ pub fn plan_scene(
         &cfg.plan,
         if first_only { 1 } else { usize::MAX },
     );
+    if let Some(e) = failure {
+        return Err(e);
+    }
     let order_ms = t1.elapsed().as_secs_f64() * 1e3 - grasp_ms;
     if lib.is_none() {
         for s in &mut steps {
