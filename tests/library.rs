@@ -304,3 +304,29 @@ fn a_rendered_depth_view_lands_on_the_mesh() {
     eprintln!("distance to the mesh: median {median} m, p95 {p95} m; half a pixel off: p95 {p95_off} m");
     assert!(p95_off > 2.0 * p95, "{p95_off} vs {p95}");
 }
+
+/// A parts sidecar with a misspelt key is an error naming it (it used to be ignored, and the
+/// whole mesh became its default part).
+#[test]
+fn a_misspelt_sidecar_key_is_an_error() {
+    let d = std::env::temp_dir().join(format!("dexgrasp_sidecar_{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let mesh = d.join("tet.obj");
+    std::fs::write(
+        &mesh,
+        "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+    )
+    .unwrap();
+    let side = d.join("tet.parts.json");
+    let region = r#"{"part": "tip", "min": [0.01, -1, -1], "max": [1, 1, 1]}"#;
+    std::fs::write(&side, format!(r#"{{"default": "body", "regions": [{region}]}}"#)).unwrap();
+    let ok = Object::load(&mesh, 1.0).unwrap();
+    assert_eq!(ok.parts.len(), 2, "{:?}", ok.parts);
+    std::fs::write(&side, format!(r#"{{"default": "body", "regons": [{region}]}}"#)).unwrap();
+    let Err(e) = Object::load(&mesh, 1.0) else {
+        panic!("a misspelt key was accepted");
+    };
+    let e = e.to_string();
+    assert!(e.contains("regons") && e.contains("tet.parts.json"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}

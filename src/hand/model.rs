@@ -140,7 +140,9 @@ pub struct HandModel {
     pub palm_link: usize,
 }
 
+// hand files reject unknown keys: a misspelt optional key must not be silently ignored
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawDof {
     name: String,
     axis: [f64; 3],
@@ -148,6 +150,7 @@ struct RawDof {
     open: f64,
 }
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawJoint {
     name: String,
     parent: Option<String>,
@@ -155,7 +158,7 @@ struct RawJoint {
     dofs: Vec<RawDof>,
 }
 #[derive(Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 enum RawShape {
     Capsule {
         a: [f64; 3],
@@ -169,6 +172,7 @@ enum RawShape {
     },
 }
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawLink {
     joint: String,
     finger: Finger,
@@ -177,19 +181,36 @@ struct RawLink {
     tip: Option<[f64; 3]>,
 }
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawContactRule {
+    /// Free text describing the rule (read, not used).
+    #[serde(default, rename = "doc")]
+    _doc: Option<String>,
     axial_fractions: Vec<f64>,
     angles_deg: Vec<f64>,
     palm_grid: [usize; 2],
 }
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawSphereRule {
+    #[serde(default, rename = "doc")]
+    _doc: Option<String>,
     self_radius_factor: f64,
     palm_grid: [usize; 2],
 }
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawHand {
     name: String,
+    /// Descriptive metadata (read, not used): "right", the units, the frame, the licence.
+    #[serde(default, rename = "side")]
+    _side: Option<String>,
+    #[serde(default, rename = "units")]
+    _units: Option<String>,
+    #[serde(default, rename = "frame")]
+    _frame: Option<String>,
+    #[serde(default, rename = "licence")]
+    _licence: Option<String>,
     joints: Vec<RawJoint>,
     links: Vec<RawLink>,
     contact_rule: RawContactRule,
@@ -634,5 +655,20 @@ mod tests {
         let mut h = base.clone();
         h["links"][0]["shape"]["rounded_box"]["radius"] = (-0.001).into();
         assert!(HandModel::from_json_str(&h.to_string()).is_err());
+        // unknown keys, at any level, are errors naming the key (a misspelt optional key
+        // used to be ignored)
+        let mut h = base.clone();
+        h["tips"] = true.into();
+        let e = HandModel::from_json_str(&h.to_string()).unwrap_err().to_string();
+        assert!(e.contains("tips"), "{e}");
+        for (path, key) in [(1usize, "tip_radius"), (2, "axis_scale")] {
+            let mut h = base.clone();
+            match path {
+                1 => h["links"][1]["tip_radius"] = 0.01.into(),
+                _ => h["joints"][1]["dofs"][0]["axis_scale"] = 1.0.into(),
+            }
+            let e = HandModel::from_json_str(&h.to_string()).unwrap_err().to_string();
+            assert!(e.contains(key), "{e}");
+        }
     }
 }

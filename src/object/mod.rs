@@ -80,13 +80,16 @@ pub struct Object {
     pub volume: Option<f64>,
 }
 
+// a misspelt key (`regons`) must not silently leave the whole mesh one part
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct Region {
     part: String,
     min: [f64; 3],
     max: [f64; 3],
 }
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct PartsSidecar {
     default: Option<String>,
     #[serde(default)]
