@@ -120,20 +120,19 @@ fn bench_resumes_without_redoing_objects() {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    // copies of two procedural objects, so that one can be changed
+    for o in ["mug_01", "bottle_01"] {
+        std::fs::create_dir_all(d.join(o)).unwrap();
+        for f in std::fs::read_dir(repo.join("objects/procedural").join(o)).unwrap() {
+            let f = f.unwrap().path();
+            std::fs::copy(&f, d.join(o).join(f.file_name().unwrap())).unwrap();
+        }
+    }
     let set = d.join("set.txt");
-    std::fs::write(
-        &set,
-        format!(
-            "{} handle\n{} body\n",
-            repo.join("objects/procedural/mug_01").display(),
-            repo.join("objects/procedural/bottle_01").display()
-        ),
-    )
-    .unwrap();
+    std::fs::write(&set, "mug_01 handle\nbottle_01 body\n").unwrap();
     let out = d.join("run");
-    let hand = HandModel::default_hand();
     let cfg = dexgrasp::config::Config::default();
-    let run = || {
+    let run_with = |hand: &HandModel| {
         dexgrasp::eval::bench::bench(
             &set,
             &out,
@@ -141,12 +140,14 @@ fn bench_resumes_without_redoing_objects() {
             1,
             &cfg,
             &params(),
-            &hand,
+            hand,
             &Default::default(),
             &|_, _, _| {},
         )
         .unwrap()
     };
+    let hand = HandModel::default_hand();
+    let run = || run_with(&hand);
     let s1 = run();
     assert_eq!(s1.objects, 2);
     for f in [
@@ -169,4 +170,21 @@ fn bench_resumes_without_redoing_objects() {
     assert_eq!(r0["time_s"], 123.0);
     assert!(out.join("objects/0001.json").exists());
     assert_eq!(s1.grasps, s2.grasps);
+    // a changed object file is synthesized again (it used to reuse the stale result)
+    let body = d.join("mug_01/body.obj");
+    let text = std::fs::read_to_string(&body).unwrap();
+    std::fs::write(&body, format!("# edited\n{text}")).unwrap();
+    run();
+    let r0: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&f0).unwrap()).unwrap();
+    assert_ne!(r0["time_s"], 123.0, "a changed mesh reused its stale result");
+    // so is every object under another hand
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&f0).unwrap()).unwrap();
+    v["time_s"] = serde_json::json!(123.0);
+    std::fs::write(&f0, v.to_string()).unwrap();
+    let mut other: serde_json::Value = serde_json::from_str(dexgrasp::hand::model::DEFAULT_HAND_JSON).unwrap();
+    other["links"][1]["shape"]["capsule"]["radius"] = 0.0095.into();
+    run_with(&HandModel::from_json_str(&other.to_string()).unwrap());
+    let r0: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&f0).unwrap()).unwrap();
+    assert_ne!(r0["time_s"], 123.0, "another hand reused the default hand's result");
+    let _ = std::fs::remove_dir_all(&d);
 }

@@ -1,7 +1,7 @@
 //! `dexgrasp bench`: synthesis on every object of a set, with per-object results written
 //! as soon as each object finishes (`DIR/objects/<k>.json`), so a killed run resumes
 //! without redoing finished objects (a result is reused only for the same object, part,
-//! grasp count, seed and settings). Then `summary.json`, `per_object.csv`, `report.md` and
+//! grasp count, seed, settings, hand, program version and object file contents). Then `summary.json`, `per_object.csv`, `report.md` and
 //! PNG plots. Every returned grasp is evaluated with [`super::evaluate`] (physics included).
 //!
 //! Figures (all from exact distances, see [`crate::metrics`]):
@@ -25,8 +25,8 @@ use std::time::Instant;
 /// Per-object result.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ObjectResult {
-    /// Hash of (num, seed, config, evaluation settings): a cached result is reused only
-    /// under the same key.
+    /// Hash of (num, seed, config, evaluation settings, proposer, hand, program version, the
+    /// object's file contents): a cached result is reused only under the same key.
     #[serde(default)]
     pub key: String,
     pub index: usize,
@@ -181,6 +181,47 @@ fn run_one(
     })
 }
 
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// FNV-1a (64 bit) of `bytes`, continuing from `h`.
+fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// The resume key of one set entry: the run's key and the bytes of every file the object is
+/// read from (the file and its `<stem>.parts.json`, or every file of a part folder in name
+/// order; the `gt=` mesh), so that a changed object is synthesized again.
+fn entry_key(run: u64, e: &SetEntry) -> String {
+    let mut files = Vec::new();
+    if e.path.is_dir() {
+        let mut names: Vec<_> = std::fs::read_dir(&e.path)
+            .map(|d| d.filter_map(|f| f.ok().map(|f| f.path())).collect())
+            .unwrap_or_default();
+        names.sort();
+        files.extend(names);
+    } else {
+        files.push(e.path.clone());
+        let stem = e
+            .path
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
+        files.push(e.path.with_file_name(format!("{stem}.parts.json")));
+    }
+    files.extend(e.gt.clone());
+    let mut h = run;
+    for f in files {
+        h = fnv1a(h, f.to_string_lossy().as_bytes());
+        // an unreadable file: its loading fails (and is not cached) anyway
+        h = fnv1a(h, &std::fs::read(&f).unwrap_or_default());
+    }
+    format!("{h:016x}")
+}
+
 /// Run (or resume) a bench; returns the summary. `progress(done, total, name)`.
 #[allow(clippy::too_many_arguments)]
 pub fn bench(
@@ -199,19 +240,15 @@ pub fn bench(
     }
     let entries = read_set(set)?;
     let key = {
-        // FNV-1a over the settings' JSON
+        // the settings' JSON, the proposer, the hand (every number of the model) and the
+        // program's version; each object adds its files' bytes (`entry_key`)
         let text = serde_json::to_string(&(num, seed, cfg, eval)).unwrap_or_default();
-        // the hull initialization keeps the keys of earlier runs
         let text = match (init.proposer, init.refine_steps) {
             (None, None) => text,
             _ => format!("{text}|{}|{:?}", init.name(), init.refine_steps),
         };
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in text.bytes() {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-        format!("{h:016x}")
+        let text = format!("{text}|{hand:?}|{}", env!("CARGO_PKG_VERSION"));
+        fnv1a(FNV_OFFSET, text.as_bytes())
     };
     let dir = out.join("objects");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
@@ -221,12 +258,12 @@ pub fn bench(
         let cached = std::fs::read_to_string(&f)
             .ok()
             .and_then(|t| serde_json::from_str::<ObjectResult>(&t).ok())
-            .filter(|r| r.name == e.name && r.part == e.part && r.key == key);
+            .filter(|r| r.name == e.name && r.part == e.part && r.key == entry_key(key, e));
         let r = match cached {
             Some(r) => r,
             None => {
                 let mut r = run_one(e, k, num, seed, cfg, eval, hand, init);
-                r.key = key.clone();
+                r.key = entry_key(key, e);
                 write_atomic(&f, serde_json::to_string_pretty(&r).unwrap_or_default().as_bytes())?;
                 r
             }
