@@ -21,15 +21,34 @@ use super::model::HandModel;
 use crate::math::{M3, V3, exp_so3, left_jacobian, skew};
 use nalgebra::DMatrix;
 
-/// A hand pose in the object frame.
+/// A hand pose in the object frame. Serialized as `{translation: [3], rotation: [[3] × 3]
+/// (rows, as grasps.json's `wrist.rotation`), joints: [rad]}`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HandPose {
     /// Wrist joint position, object frame (m).
     pub translation: V3,
     /// Wrist rotation: canonical hand frame → object frame.
+    #[serde(with = "rows")]
     pub rotation: M3,
     /// Joint angles (rad), [`HandModel::dofs`] order.
     pub joints: Vec<f64>,
+}
+
+/// A 3 × 3 matrix as its three rows (nalgebra's own serde writes a flat column-major array,
+/// which read as rows is the transpose).
+mod rows {
+    use crate::math::M3;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(m: &M3, s: S) -> Result<S::Ok, S::Error> {
+        let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
+        rows.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<M3, D::Error> {
+        let r = <[[f64; 3]; 3]>::deserialize(d)?;
+        Ok(M3::from_fn(|i, j| r[i][j]))
+    }
 }
 
 impl HandPose {
@@ -212,6 +231,27 @@ impl GradAcc {
 mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng, rngs::StdRng};
+
+    /// A pose's rotation is written as rows, as grasps.json writes it (the bench's per-object
+    /// files used to carry nalgebra's column-major array: the transpose when read as rows),
+    /// and reads back bit for bit.
+    #[test]
+    fn a_pose_rotation_is_written_row_major() {
+        let r = exp_so3(&V3::new(0.3, -0.5, 0.9));
+        let p = HandPose {
+            translation: V3::new(0.01, 0.02, 0.03),
+            rotation: r,
+            joints: vec![0.1, 0.2],
+        };
+        let v = serde_json::to_value(&p).unwrap();
+        for i in 0..3 {
+            for j in 0..3 {
+                assert_eq!(v["rotation"][i][j].as_f64().unwrap(), r[(i, j)], "({i}, {j})");
+            }
+        }
+        let back: HandPose = serde_json::from_value(v).unwrap();
+        assert_eq!(back, p);
+    }
 
     fn random_q(hand: &HandModel, rng: &mut StdRng) -> Vec<f64> {
         let mut q: Vec<f64> = (0..6).map(|_| rng.random_range(-0.5..0.5)).collect();
