@@ -34,6 +34,22 @@ fn expect_error(args: &[&str], out: &Path, needle: &str) {
     }
 }
 
+/// `grasp --config` with this JSON (plus `extra` arguments) fails with `needle`, as
+/// [`expect_error`]; the config file is written beside `out`.
+fn expect_config_error(json: &str, extra: &[&str], out: &Path, needle: &str) {
+    let cfg = out.with_file_name("config.json");
+    std::fs::write(&cfg, json).unwrap();
+    let mut args = vec![
+        "grasp",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    expect_error(&args, out, needle);
+}
+
 fn strip_timing(json: &str) -> String {
     let mut v: serde_json::Value = serde_json::from_str(json).unwrap();
     v.as_object_mut().unwrap().remove("timing");
@@ -240,29 +256,11 @@ fn meaningless_numbers_fail_cleanly() {
         "scale must be a positive number",
     );
     expect_error(&["grasp", "--scale", "0.5", "--out", o], &out, "needs an object file");
-    let cfg = d.join("rank.json");
-    std::fs::write(&cfg, r#"{"energy": {"rank_eps": 0}}"#).unwrap();
-    expect_error(
-        &["grasp", "--config", cfg.to_str().unwrap(), "--out", o],
-        &out,
-        "rank_eps",
-    );
-    let cfg = d.join("table.json");
-    std::fs::write(&cfg, r#"{"energy": {"table": [0, 0, 0, 0.1]}}"#).unwrap();
-    expect_error(
-        &["grasp", "--config", cfg.to_str().unwrap(), "--out", o],
-        &out,
-        "unit normal",
-    );
+    expect_config_error(r#"{"energy": {"rank_eps": 0}}"#, &[], &out, "rank_eps");
+    expect_config_error(r#"{"energy": {"table": [0, 0, 0, 0.1]}}"#, &[], &out, "unit normal");
     // a weight that overflows the energy: no candidate can be scored, so none is valid (it
     // used to be written with `"energy": null`, which `eval` and `view` cannot read)
-    let cfg = d.join("overflow.json");
-    std::fs::write(&cfg, r#"{"weights": {"fc": 1e308}}"#).unwrap();
-    expect_error(
-        &["grasp", "--num", "1", "--config", cfg.to_str().unwrap(), "--out", o],
-        &out,
-        "no valid grasp",
-    );
+    expect_config_error(r#"{"weights": {"fc": 1e308}}"#, &["--num", "1"], &out, "no valid grasp");
 }
 
 /// `eval` without `--object` scores the grasps against the object their file names, and
@@ -492,13 +490,7 @@ fn bad_inputs_fail_cleanly() {
         "no part 'blade'",
     );
     // bad config
-    let cfg = d.join("c.json");
-    std::fs::write(&cfg, "{\"weights\": {\"nope\": 1}}").unwrap();
-    expect_error(
-        &["grasp", "--config", cfg.to_str().unwrap(), "--out", o],
-        &out,
-        "malformed config",
-    );
+    expect_config_error("{\"weights\": {\"nope\": 1}}", &[], &out, "malformed config");
 }
 
 #[test]

@@ -185,8 +185,7 @@ pub fn object_of_file(
     scale: f64,
 ) -> Result<dexgrasp::object::Object> {
     let rec = &file.object;
-    let demo = dexgrasp::object::procedural::demo_object()?;
-    let obj = if rec.source == demo.source.display().to_string() {
+    let obj = if rec.source == dexgrasp::object::procedural::DEMO_SOURCE {
         load_object(None, scale)?
     } else {
         let given = std::path::PathBuf::from(&rec.source);

@@ -255,15 +255,16 @@ pub fn bench(
     let mut results = Vec::new();
     for (k, e) in entries.iter().enumerate() {
         let f = dir.join(format!("{k:04}.json"));
+        let ek = entry_key(key, e);
         let cached = std::fs::read_to_string(&f)
             .ok()
             .and_then(|t| serde_json::from_str::<ObjectResult>(&t).ok())
-            .filter(|r| r.name == e.name && r.part == e.part && r.key == entry_key(key, e));
+            .filter(|r| r.name == e.name && r.part == e.part && r.key == ek);
         let r = match cached {
             Some(r) => r,
             None => {
                 let mut r = run_one(e, k, num, seed, cfg, eval, hand, init);
-                r.key = entry_key(key, e);
+                r.key = ek;
                 write_atomic(&f, serde_json::to_string_pretty(&r).unwrap_or_default().as_bytes())?;
                 r
             }

@@ -418,6 +418,8 @@ pub fn generate_library(out: &Path, per_category: usize, seed: u64) -> Result<Ve
 
 /// Seed of the embedded demo object.
 pub const DEMO_SEED: u64 = 7_000;
+/// `Object::source` of the embedded demo object (what grasps files record for it).
+pub const DEMO_SOURCE: &str = "<embedded demo mug>";
 
 /// The embedded default object: a procedural mug (parts `body`, `handle`) generated in
 /// memory, identical to `objects/procedural/mug_00`.
@@ -426,7 +428,7 @@ pub fn demo_object() -> Result<super::Object> {
     let (parts, _) = generate("mug", &mut rng)?;
     super::Object::from_part_meshes(
         "demo_mug",
-        Path::new("<embedded demo mug>"),
+        Path::new(DEMO_SOURCE),
         parts.iter().map(|(k, m)| (k.as_str(), m)),
     )
 }
