@@ -236,8 +236,71 @@ fn bad_scene_input_fails_cleanly() {
     ]);
     let s0 = scenes.join("00000");
     let s = s0.to_str().unwrap();
+    // resuming: the same run keeps the scene; another seed (or set, or settings) in the same
+    // folder is refused instead of mixing with it; a folder cut short is generated again
+    let generate = |seed: &str| {
+        bin()
+            .args(["scene", "generate", "--set", set.to_str().unwrap(), "--num-scenes", "1"])
+            .args(["--count", "6", "--seed", seed, "--out", scenes.to_str().unwrap()])
+            .output()
+            .unwrap()
+    };
+    let gt0 = std::fs::read(s0.join("gt.json")).unwrap();
+    let rec0 = std::fs::read(s0.join("generation.json")).unwrap();
+    assert!(generate("5").status.success());
+    assert_eq!(std::fs::read(s0.join("gt.json")).unwrap(), gt0);
+    let o6 = generate("6");
+    let err = String::from_utf8_lossy(&o6.stderr);
+    assert_eq!(o6.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("generated with other settings") && err.contains("00000"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(s0.join("generation.json")).unwrap(),
+        rec0,
+        "refused run must not write"
+    );
+    std::fs::remove_file(s0.join("generation.json")).unwrap();
+    std::fs::write(s0.join("gt.json"), "{").unwrap();
+    assert!(generate("5").status.success());
+    assert_eq!(std::fs::read(s0.join("gt.json")).unwrap(), gt0);
+    assert_eq!(std::fs::read(s0.join("generation.json")).unwrap(), rec0);
     let out = d.join("plan.json");
     let o = out.to_str().unwrap();
+    // a misspelt key in scene.json is refused, not ignored
+    let good = std::fs::read_to_string(s0.join("scene.json")).unwrap();
+    let mut typo = json(&s0.join("scene.json"));
+    typo["objects"][0]["colour"] = serde_json::json!("red");
+    std::fs::write(s0.join("scene.json"), typo.to_string()).unwrap();
+    run_err(
+        &["plan", "--scene", s, "--target", "1", "--out", o],
+        "unknown field `colour`",
+    );
+    let mut typo = json(&s0.join("scene.json"));
+    typo["objects"][0].as_object_mut().unwrap().remove("colour");
+    typo["camera"]["fov"] = serde_json::json!(60);
+    std::fs::write(s0.join("scene.json"), typo.to_string()).unwrap();
+    run_err(
+        &["plan", "--scene", s, "--target", "1", "--out", o],
+        "unknown field `fov`",
+    );
+    std::fs::write(s0.join("scene.json"), good).unwrap();
+    // a misspelt generation setting is refused too
+    let cfg = d.join("gen.json");
+    std::fs::write(&cfg, r#"{"spawn_hieght": 0.3}"#).unwrap();
+    run_err(
+        &["scene", "generate", "--set", set.to_str().unwrap(), "--num-scenes", "1"]
+            .into_iter()
+            .chain([
+                "--out",
+                d.join("other").to_str().unwrap(),
+                "--config",
+                cfg.to_str().unwrap(),
+            ])
+            .collect::<Vec<_>>(),
+        "unknown field `spawn_hieght`",
+    );
     // missing scene, missing images, unknown target, ambiguous name
     run_err(
         &[

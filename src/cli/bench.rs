@@ -1,6 +1,5 @@
 use anyhow::Result;
 use clap::Args;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -38,7 +37,6 @@ pub struct BenchArgs {
 pub fn run(a: BenchArgs) -> Result<()> {
     let cfg = super::load_config(a.config.as_deref())?;
     let hand = super::load_hand(a.hand.as_deref())?;
-    let tty = std::io::stderr().is_terminal();
     let mut ev = super::load_eval_params(a.eval_config.as_deref())?;
     if a.no_physics {
         ev.physics = false;
@@ -48,14 +46,12 @@ pub fn run(a: BenchArgs) -> Result<()> {
         proposer: proposer.as_ref().map(|p| p.0.as_ref()),
         refine_steps: a.refine_steps,
     };
+    let bar = super::Bar::new("bench", "objects");
     let s = dexgrasp::eval::bench::bench(&a.set, &a.out, a.num, a.seed, &cfg, &ev, &hand, &init, &|d, t, n| {
-        if tty {
-            eprint!("\rbench: {d}/{t} {n:<40}");
-            if d == t {
-                eprintln!();
-            }
-        }
+        bar.set(d, t);
+        bar.message(n.to_string());
     })?;
+    drop(bar);
     if let Some(mut v) = super::viz::open(a.rerun.as_deref(), false)? {
         let entries = dexgrasp::eval::set::read_set(&a.set)?;
         for (k, e) in entries.iter().enumerate() {

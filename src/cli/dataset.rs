@@ -86,15 +86,9 @@ pub fn run(cmd: DatasetCmd) -> Result<()> {
             let mut files = HeldOut::test_sets_in(&dir)?;
             files.extend(a.held_out.iter().cloned());
             let held = HeldOut::from_files(&files)?;
-            let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
-            let m = generate(&a.set, &a.out, &hand, &config, &p, &held, &|d, t| {
-                if tty {
-                    eprint!("\rdataset: {d}/{t} units");
-                    if d == t {
-                        eprintln!();
-                    }
-                }
-            })?;
+            let bar = super::Bar::new("dataset", "units");
+            let m = generate(&a.set, &a.out, &hand, &config, &p, &held, &|d, t| bar.set(d, t))?;
+            drop(bar);
             for (u, why) in &m.failed {
                 eprintln!("warning: unit {u} failed: {why}");
             }

@@ -144,7 +144,8 @@ pub fn run(a: GraspArgs) -> Result<()> {
         refine_steps: a.refine_steps,
         ..dexgrasp::optim::Options::new(a.num, a.seed)
     };
-    let progress = super::progress("grasp");
+    let bar = super::Bar::new("grasp", "candidates");
+    let progress = super::progress(&bar);
     let (syn, held) = match &sim {
         Some(sim) => {
             let v = dexgrasp::eval::validate::synthesize_validated(
@@ -164,6 +165,8 @@ pub fn run(a: GraspArgs) -> Result<()> {
             Default::default(),
         ),
     };
+    drop(progress);
+    drop(bar);
     let optimize_s = t2.elapsed().as_secs_f64();
     if syn.grasps.is_empty() {
         if a.validate {

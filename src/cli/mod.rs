@@ -14,7 +14,6 @@ mod viz;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use std::io::IsTerminal;
 
 #[derive(Parser)]
 #[command(
@@ -279,17 +278,42 @@ pub fn load_eval_params(path: Option<&std::path::Path>) -> Result<dexgrasp::eval
     Ok(params)
 }
 
-/// A progress printer on stderr, silent when stderr is not a terminal.
-pub fn progress(label: &'static str) -> impl Fn(usize, usize) + Sync {
-    let tty = std::io::stderr().is_terminal();
-    move |done, total| {
-        if tty {
-            eprint!("\r{label}: {done}/{total} candidates");
-            if done == total {
-                eprintln!();
-            }
+/// A progress bar on stderr (indicatif), drawn only when stderr is a terminal; cleared when
+/// finished or dropped, so the command's own summary line follows it.
+pub struct Bar(indicatif::ProgressBar);
+
+impl Bar {
+    /// `label`: the command; `unit`: what `done / total` counts.
+    pub fn new(label: &str, unit: &str) -> Bar {
+        let b = indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
+        let template = format!("{{prefix}}: [{{bar:30}}] {{pos}}/{{len}} {unit} {{msg}} ({{elapsed}})");
+        if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+            b.set_style(style.progress_chars("=> "));
         }
+        b.set_prefix(label.to_string());
+        Bar(b)
     }
+    /// `done` of `total`.
+    pub fn set(&self, done: usize, total: usize) {
+        self.0.set_length(total as u64);
+        self.0.set_position(done as u64);
+    }
+    /// Text after the counts (e.g. the current object).
+    pub fn message(&self, m: String) {
+        self.0.set_message(m);
+    }
+}
+
+impl Drop for Bar {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// The candidate progress callback of grasp synthesis (`done`, at most `total`: synthesis
+/// stops early once it has its grasps; the bar is cleared then).
+pub fn progress(bar: &Bar) -> impl Fn(usize, usize) + Sync + '_ {
+    move |done, total| bar.set(done, total)
 }
 
 /// A proposer by name: `hull` (None: the geometric initialization), `cvae` / `diffusion`

@@ -146,7 +146,12 @@ pub fn run(a: PlanArgs) -> Result<()> {
 pub fn run_bench_cmd(a: PlanBenchArgs) -> Result<()> {
     let cfg = planner_config(a.config.as_deref())?;
     let lib = library(a.hand.as_deref(), &cfg)?;
-    let s = run_bench(&a.scenes, &a.out, &cfg, Some(&lib), a.execute, &|m| eprintln!("{m}"))?;
+    let bar = super::Bar::new("plan-bench", "");
+    let s = run_bench(&a.scenes, &a.out, &cfg, Some(&lib), a.execute, &|stage, d, t| {
+        bar.set(d, t);
+        bar.message(stage.to_string());
+    })?;
+    drop(bar);
     print!("{}", dexgrasp::plan::bench::report(&s));
     Ok(())
 }

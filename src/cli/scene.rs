@@ -1,6 +1,6 @@
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
-use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
+use dexgrasp::plan::generate::{GenParams, generate_or_resume, load_sources, run_key};
 use dexgrasp::plan::world::ModelCache;
 use rayon::prelude::*;
 use std::path::PathBuf;
@@ -26,7 +26,8 @@ pub struct GenerateArgs {
     /// Number of the first scene (folder names and UNOBench image ids are start, start+1, …).
     #[arg(long, default_value_t = 0)]
     pub start: u64,
-    /// Output folder; scenes go to OUT/<number> (existing complete scenes are kept).
+    /// Output folder; scenes go to OUT/<number> (a scene already there from the same
+    /// settings, seed, objects and program version is kept; one from others is an error).
     #[arg(long)]
     pub out: PathBuf,
     /// JSON overriding generation settings (bin, camera, timing, ground-truth thresholds).
@@ -63,30 +64,22 @@ pub fn run(cmd: SceneCmd) -> Result<()> {
     }
     let cache = ModelCache::default();
     let sources = load_sources(&a.set, &cache)?;
+    let run = run_key(&a.set, &p, a.seed)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let done = std::sync::atomic::AtomicUsize::new(0);
+    let bar = super::Bar::new("scene generate", "scenes");
     let levels = (0..a.num_scenes)
         .into_par_iter()
         .map(|k| -> Result<Vec<String>> {
             let id = a.start + k as u64;
             let dir = a.out.join(format!("{id:05}"));
-            let gt_path = dir.join("gt.json");
-            let gt = if gt_path.is_file() && dir.join("scene.json").is_file() {
-                dexgrasp::plan::generate::read_gt(&dir)?
-            } else {
-                let seed = dexgrasp::optim::driver::candidate_seed(a.seed, id as usize);
-                let placed = drop_objects(&sources, &p, seed)?;
-                let g = assemble(&sources, &placed, &p, &dir)?;
-                write_scene(&dir, &g)?;
-                g.gt
-            };
+            let gt = generate_or_resume(&sources, &p, run, a.seed, id, &dir)?;
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if n.is_multiple_of(25) || n == a.num_scenes {
-                eprintln!("scenes: {n}/{}", a.num_scenes);
-            }
+            bar.set(n, a.num_scenes);
             Ok(gt.queries.iter().map(|q| q.difficulty.clone()).collect())
         })
         .collect::<Result<Vec<_>>>()?;
+    drop(bar);
     let mut count = std::collections::BTreeMap::new();
     for l in levels.iter().flatten() {
         *count.entry(l.clone()).or_insert(0usize) += 1;

@@ -70,15 +70,12 @@ pub fn run(a: TrainArgs) -> Result<()> {
         data.units,
         data.objects.len()
     );
-    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let bar = super::Bar::new("train", "epochs");
     let (loaded, log) = train(&data, &hand, &p, &|e| {
-        if tty {
-            eprint!("\repoch {} / {}: loss {:.4}", e.epoch + 1, p.epochs, e.total);
-            if e.epoch + 1 == p.epochs {
-                eprintln!();
-            }
-        }
+        bar.set(e.epoch + 1, p.epochs);
+        bar.message(format!("loss {:.4}", e.total));
     })?;
+    drop(bar);
     let mut extra = std::collections::BTreeMap::new();
     extra.insert("train".into(), serde_json::to_string(&p)?);
     extra.insert("objects".into(), serde_json::to_string(&data.objects)?);

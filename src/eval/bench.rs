@@ -11,7 +11,7 @@
 //! - over all candidates tried: the share that passed the validity thresholds (yield);
 //! - speed: returned grasps / (grid build + optimization time), pooled over objects.
 use super::evaluate::{EvalParams, EvalSummary, Evaluator, GraspEval};
-use super::set::{SetEntry, read_set};
+use super::set::{FNV_OFFSET, SetEntry, fnv1a, read_set};
 use crate::config::Config;
 use crate::energy::EnergyModel;
 use crate::error::{Error, Result};
@@ -181,45 +181,10 @@ fn run_one(
     })
 }
 
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-
-/// FNV-1a (64 bit) of `bytes`, continuing from `h`.
-fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
-
 /// The resume key of one set entry: the run's key and the bytes of every file the object is
-/// read from (the file and its `<stem>.parts.json`, or every file of a part folder in name
-/// order; the `gt=` mesh), so that a changed object is synthesized again.
+/// read from ([`SetEntry::content_hash`]), so that a changed object is synthesized again.
 fn entry_key(run: u64, e: &SetEntry) -> String {
-    let mut files = Vec::new();
-    if e.path.is_dir() {
-        let mut names: Vec<_> = std::fs::read_dir(&e.path)
-            .map(|d| d.filter_map(|f| f.ok().map(|f| f.path())).collect())
-            .unwrap_or_default();
-        names.sort();
-        files.extend(names);
-    } else {
-        files.push(e.path.clone());
-        let stem = e
-            .path
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_default();
-        files.push(e.path.with_file_name(format!("{stem}.parts.json")));
-    }
-    files.extend(e.gt.clone());
-    let mut h = run;
-    for f in files {
-        h = fnv1a(h, f.to_string_lossy().as_bytes());
-        // an unreadable file: its loading fails (and is not cached) anyway
-        h = fnv1a(h, &std::fs::read(&f).unwrap_or_default());
-    }
-    format!("{h:016x}")
+    format!("{:016x}", e.content_hash(run))
 }
 
 /// Run (or resume) a bench; returns the summary. `progress(done, total, name)`.

@@ -61,3 +61,51 @@ pub fn read_set(path: &Path) -> Result<Vec<SetEntry>> {
     }
     Ok(out)
 }
+
+/// FNV-1a (64 bit) start value.
+pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// FNV-1a (64 bit) of `bytes`, continuing from `h` (resume keys; not cryptographic).
+pub fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+impl SetEntry {
+    /// Every file the object is read from: the file and its `<stem>.parts.json`, or every
+    /// file of a part folder in name order; then the `gt=` mesh.
+    pub fn files(&self) -> Vec<PathBuf> {
+        let mut files = Vec::new();
+        if self.path.is_dir() {
+            let mut names: Vec<_> = std::fs::read_dir(&self.path)
+                .map(|d| d.filter_map(|f| f.ok().map(|f| f.path())).collect())
+                .unwrap_or_default();
+            names.sort();
+            files.extend(names);
+        } else {
+            files.push(self.path.clone());
+            let stem = self
+                .path
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_default();
+            files.push(self.path.with_file_name(format!("{stem}.parts.json")));
+        }
+        files.extend(self.gt.clone());
+        files
+    }
+
+    /// `h` continued with the names and bytes of [`SetEntry::files`], so that a resume key
+    /// changes when the object does (an unreadable file adds its name only: loading it
+    /// fails anyway).
+    pub fn content_hash(&self, mut h: u64) -> u64 {
+        for f in self.files() {
+            h = fnv1a(h, f.to_string_lossy().as_bytes());
+            h = fnv1a(h, &std::fs::read(&f).unwrap_or_default());
+        }
+        h
+    }
+}

@@ -172,14 +172,15 @@ fn jsonl<T: Serialize>(v: &[T]) -> Result<String> {
 /// Run the benchmark; writes `unobench_gt.json`, `unobench_pred.jsonl` (perception),
 /// `unobench_pred_oracle.jsonl`, `timing.csv`, `executions.jsonl`, `summary.json` and
 /// `report.md` into `out`. `execute_per_level` queries of each level (the first ones in
-/// scene order) are executed in closed loop when `lib` is given.
+/// scene order) are executed in closed loop when `lib` is given. `progress(stage, done,
+/// total)` after each scene (stage `metrics`) and each execution (`execution`).
 pub fn run_bench(
     scenes: &Path,
     out: &Path,
     cfg: &PlannerConfig,
     lib: Option<&GraspLibrary>,
     execute_per_level: usize,
-    progress: &(dyn Fn(&str) + Sync),
+    progress: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<BenchSummary> {
     let dirs = scene_dirs(scenes)?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
@@ -191,9 +192,7 @@ pub fn run_bench(
         .map(|(i, d)| {
             let r = run_scene(d, i, &cache, cfg).map_err(|e| Error::Scene(format!("{}: {e}", d.display())));
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if n.is_multiple_of(25) || n == dirs.len() {
-                progress(&format!("metrics: {n}/{} scenes", dirs.len()));
-            }
+            progress("metrics", n, dirs.len());
             r
         })
         .collect::<Result<Vec<_>>>()?;
@@ -240,9 +239,7 @@ pub fn run_bench(
                 let state = SceneState::load(scene, &sdir, &cache)?;
                 let ex = execute(state, g.query_object, Mode::Perception, lib, cfg, n)?;
                 let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                if k.is_multiple_of(10) || k == picked.len() {
-                    progress(&format!("execution: {k}/{}", picked.len()));
-                }
+                progress("execution", k, picked.len());
                 Ok(ExecRecord {
                     image_id: g.image_id,
                     query_object: g.query_object,

@@ -24,8 +24,14 @@
 //!   execution re-plans after every removal). Cycles broken as in [`crate::plan::graph`];
 //! - `queries`: every object with at least `min_visible_px` (30) visible pixels, with its
 //!   `occlusion_paths`, `top_objects`, `k_min` and difficulty.
+//!
+//! **Resuming** ([`generate_or_resume`]): each scene folder ends with `generation.json`, the
+//! key of what made it — the program version, the settings, the seed, the scene number and
+//! the bytes of every object file of the set ([`run_key`]). A folder whose key matches is
+//! kept; one without the file (a write cut short) is generated again; one with another key
+//! is an error, so that a changed set, seed or setting never mixes with older scenes.
 use crate::error::{Error, Result};
-use crate::eval::set::read_set;
+use crate::eval::set::{FNV_OFFSET, fnv1a, read_set};
 use crate::math::{M3, V3, exp_so3, log_so3};
 use crate::plan::graph::{Edge, Graph, Query};
 use crate::plan::render::{Placed, Render, render, write_mask, write_png16};
@@ -40,7 +46,7 @@ use std::sync::Arc;
 
 /// Thresholds of the ground truth (see the module docs).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct GtParams {
     pub min_ratio: f64,
     /// Smallest number of 4-neighbour pixel pairs where the two visible masks meet.
@@ -68,7 +74,7 @@ impl Default for GtParams {
 
 /// Generation settings.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct GenParams {
     pub bin: Bin,
     pub camera: Camera,
@@ -107,6 +113,7 @@ impl Default for GenParams {
 
 /// A support contact: `upper` rests on `lower` at `point` (world, m).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Support {
     pub upper: u16,
     pub lower: u16,
@@ -115,6 +122,7 @@ pub struct Support {
 
 /// Occlusion share of one ordered pair.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Occlusion {
     pub occluder: u16,
     pub occluded: u16,
@@ -131,6 +139,7 @@ pub struct Occlusion {
 
 /// Per-object image statistics.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct ObjectStats {
     pub id: u16,
     pub amodal_px: usize,
@@ -141,6 +150,7 @@ pub struct ObjectStats {
 
 /// `gt.json`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct GroundTruth {
     pub thresholds: GtParams,
     pub objects: Vec<ObjectStats>,
@@ -499,6 +509,82 @@ pub fn write_scene(dir: &Path, g: &Generated) -> Result<()> {
         js(serde_json::to_string_pretty(&g.scene))?.as_bytes(),
     )?;
     Ok(())
+}
+
+/// The file that records how a scene folder was made (written last).
+pub const GENERATION_FILE: &str = "generation.json";
+
+/// `generation.json`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GenerationRecord {
+    /// [`scene_key`] in hex.
+    pub key: String,
+    pub seed: u64,
+    /// The scene number (folder name).
+    pub scene: u64,
+    /// Program version that wrote it.
+    pub version: String,
+}
+
+/// The key of a generation run: FNV-1a of the program version, `p` and `seed` as JSON, then
+/// the names and bytes of every file of every object of the set file
+/// ([`crate::eval::set::SetEntry::content_hash`]).
+pub fn run_key(set: &Path, p: &GenParams, seed: u64) -> Result<u64> {
+    let text =
+        serde_json::to_string(&(env!("CARGO_PKG_VERSION"), p, seed)).map_err(|e| Error::Scene(format!("json: {e}")))?;
+    let mut h = fnv1a(FNV_OFFSET, text.as_bytes());
+    for e in read_set(set)? {
+        h = e.content_hash(h);
+    }
+    Ok(h)
+}
+
+/// The key of scene `id` of a run ([`run_key`]).
+pub fn scene_key(run: u64, id: u64) -> String {
+    format!("{:016x}", fnv1a(run, &id.to_le_bytes()))
+}
+
+/// Scene `id` of a run in `dir`: read back when `dir/generation.json` carries the same key,
+/// otherwise dropped (seed [`crate::math::candidate_seed`]`(seed, id)`), rendered and
+/// written, `generation.json` last. A folder made with another key is an
+/// [`Error::Config`] naming it.
+pub fn generate_or_resume(
+    sources: &[SceneSource],
+    p: &GenParams,
+    run: u64,
+    seed: u64,
+    id: u64,
+    dir: &Path,
+) -> Result<GroundTruth> {
+    let key = scene_key(run, id);
+    let rec_path = dir.join(GENERATION_FILE);
+    if rec_path.is_file() {
+        let text = std::fs::read_to_string(&rec_path).map_err(|e| Error::io(&rec_path, e))?;
+        let rec: GenerationRecord = serde_json::from_str(&text)
+            .map_err(|e| Error::malformed("scene generation record", &rec_path, e.to_string()))?;
+        if rec.key != key {
+            return Err(Error::Config(format!(
+                "{}: this scene was generated with other settings, seed, objects or program version \
+                 (key {}, this run {key}); use another --out or remove the folder",
+                dir.display(),
+                rec.key
+            )));
+        }
+        return read_gt(dir);
+    }
+    let placed = drop_objects(sources, p, crate::math::candidate_seed(seed, id as usize))?;
+    let g = assemble(sources, &placed, p, dir)?;
+    write_scene(dir, &g)?;
+    let rec = GenerationRecord {
+        key,
+        seed,
+        scene: id,
+        version: env!("CARGO_PKG_VERSION").into(),
+    };
+    let text = serde_json::to_string_pretty(&rec).map_err(|e| Error::Scene(format!("json: {e}")))?;
+    crate::output::write_atomic(&rec_path, text.as_bytes())?;
+    Ok(g.gt)
 }
 
 /// Read `gt.json` of a scene folder.

@@ -30,6 +30,7 @@ pub fn severity(ratio: f64) -> &'static str {
 
 /// One obstruction.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Edge {
     /// The object in front (to remove first).
     pub occluder: u16,
@@ -70,6 +71,7 @@ pub const LEVELS: [&str; 4] = ["No-Occ", "Easy", "Medium", "Hard"];
 
 /// An obstruction graph over object ids.
 #[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Graph {
     pub nodes: Vec<u16>,
     pub edges: Vec<Edge>,
@@ -77,6 +79,7 @@ pub struct Graph {
 
 /// The target-centric answer for one query.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Query {
     pub target: u16,
     /// Paths, each from a top-level obstructor down to the target.

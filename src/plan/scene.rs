@@ -36,6 +36,7 @@ pub const SCENE_SCHEMA: &str = "dexgrasp.scene/1";
 /// An open box: inner floor `inner[0] × inner[1]` (x × y, m) at z = 0, walls of height
 /// `height` and thickness `wall` outside the inner area, floor slab of thickness `wall` below.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Bin {
     pub inner: [f64; 2],
     pub height: f64,
@@ -84,6 +85,7 @@ pub fn box_sdf(p: &V3, h: &V3) -> f64 {
 
 /// Pinhole camera (see the module docs for the conventions).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Camera {
     pub width: u32,
     pub height: u32,
@@ -160,6 +162,7 @@ impl Camera {
 
 /// A rigid pose, object frame → world frame.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct ScenePose {
     /// t (m).
     pub translation: [f64; 3],
@@ -192,6 +195,7 @@ impl ScenePose {
 
 /// One object of a scene.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(from = "RawSceneObject")]
 pub struct SceneObject {
     /// Instance id, ≥ 1 (the value of its pixels in `instances.png`).
     pub id: u16,
@@ -203,8 +207,35 @@ pub struct SceneObject {
     pub pose: ScenePose,
 }
 
+/// [`SceneObject`] as read: the pose's fields beside the others, unknown keys rejected
+/// (serde cannot reject them through `flatten`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSceneObject {
+    id: u16,
+    name: String,
+    path: String,
+    translation: [f64; 3],
+    rotation: [[f64; 3]; 3],
+}
+
+impl From<RawSceneObject> for SceneObject {
+    fn from(r: RawSceneObject) -> Self {
+        SceneObject {
+            id: r.id,
+            name: r.name,
+            path: r.path,
+            pose: ScenePose {
+                translation: r.translation,
+                rotation: r.rotation,
+            },
+        }
+    }
+}
+
 /// File names of the rendered images, relative to the scene folder.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct SceneImages {
     /// 16-bit grey PNG, camera-frame depth in millimetres, 0 = no return.
     pub depth: String,
@@ -226,6 +257,7 @@ impl Default for SceneImages {
 
 /// `scene.json`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Scene {
     pub schema: String,
     #[serde(default)]
