@@ -63,6 +63,7 @@
 //! - [`energy`]: one file per energy term, each with value and exact gradient.
 //! - [`optim`]: initialization, annealing, quasi-Newton polish, the batch driver.
 //! - [`output`]: the versioned `grasps.json` schema.
+//! - [`atomic`]: every file written whole or not at all (temporary file, then rename).
 //! - [`sim`]: physics — the articulated hold test (DexGraspBench protocol) and the rigid
 //!   legacy tests.
 //! - [`eval`]: object sets, the field's metrics, `bench`.
@@ -73,6 +74,7 @@
 //!   and the diffusion model, training and the bundled checkpoints.
 //! - [`dataset`]: `dataset generate` — holding grasps (three stages) with their clouds over
 //!   random rotations and scales of the development objects; sharded, resumable.
+pub mod atomic;
 pub mod config;
 pub mod dataset;
 pub mod energy;

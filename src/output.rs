@@ -30,16 +30,11 @@
 //! `grasp --validate`, which keeps the grasps that held the articulated hold test; readers of
 //! version 3 without them take them as absent.
 //! Everything except `timing` is byte-identical for the same inputs and seed.
-use crate::error::Result;
-use std::path::Path;
 
 /// Current schema identifier.
 pub const SCHEMA: &str = "dexgrasp.grasps/3";
 
-/// Write bytes atomically: a temporary file in the same folder, then rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    crate::hand::mesh::write_atomic_impl(path, bytes)
-}
+pub use crate::atomic::write_atomic;
 
 use crate::config::Config;
 use crate::energy::{EnergyModel, Terms};

@@ -23,7 +23,6 @@ fn err<E: std::fmt::Display>(e: E) -> Error {
 /// (each through a temporary file, then renamed).
 pub fn write_plots(out: &Path, results: &[ObjectResult], num: usize) -> Result<()> {
     font();
-    let tmp = |n: &str| out.join(format!(".{n}.tmp.png"));
     // 1. penetration depth histogram (mm, 0.25 mm bins up to 5 mm)
     let pens: Vec<f64> = results
         .iter()
@@ -33,8 +32,7 @@ pub fn write_plots(out: &Path, results: &[ObjectResult], num: usize) -> Result<(
                 .map(|g| g.penetration_depth_mm.max(g.object_in_hand_mm))
         })
         .collect();
-    {
-        let p = tmp("penetration_hist");
+    crate::atomic::write_with(&out.join("penetration_hist.png"), |p| {
         let root = BitMapBackend::new(&p, (720, 420)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let bins = 20usize;
@@ -61,10 +59,10 @@ pub fn write_plots(out: &Path, results: &[ObjectResult], num: usize) -> Result<(
         }))
         .map_err(err)?;
         root.present().map_err(err)?;
-    }
+        Ok(())
+    })?;
     // 2. per-object hold-test success
-    {
-        let p = tmp("per_object_success");
+    crate::atomic::write_with(&out.join("per_object_success.png"), |p| {
         let n = results.len().max(1);
         let root = BitMapBackend::new(&p, (900, 460)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
@@ -94,10 +92,10 @@ pub fn write_plots(out: &Path, results: &[ObjectResult], num: usize) -> Result<(
         }))
         .map_err(err)?;
         root.present().map_err(err)?;
-    }
+        Ok(())
+    })?;
     // 3. time vs quality (synthesis seconds vs mean Q1 per object)
-    {
-        let p = tmp("time_vs_quality");
+    crate::atomic::write_with(&out.join("time_vs_quality.png"), |p| {
         let pts: Vec<(f64, f64)> = results
             .iter()
             .filter_map(|r| r.eval.as_ref().map(|e| (r.time_s, e.q1_mean)))
@@ -121,9 +119,7 @@ pub fn write_plots(out: &Path, results: &[ObjectResult], num: usize) -> Result<(
         c.draw_series(pts.iter().map(|&(t, q)| Circle::new((t, q), 4, RED.filled())))
             .map_err(err)?;
         root.present().map_err(err)?;
-    }
-    for n in ["penetration_hist", "per_object_success", "time_vs_quality"] {
-        std::fs::rename(tmp(n), out.join(format!("{n}.png"))).map_err(|e| Error::io(out.join(n), e))?;
-    }
+        Ok(())
+    })?;
     Ok(())
 }

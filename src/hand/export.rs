@@ -402,7 +402,7 @@ pub fn export(hand: &HandModel, format: Format, p: &ExportParams, dir: &Path) ->
         })
         .collect();
     let path = dir.join(format!("{stem}.{}", format.extension()));
-    super::mesh::write_atomic_impl(&path, text.as_bytes())?;
+    crate::atomic::write_atomic(&path, text.as_bytes())?;
     Ok(path)
 }
 

@@ -1,10 +1,9 @@
 //! Posed hand triangle meshes (every link a closed surface) and PLY writing.
 use super::kinematics::Fk;
 use super::model::{HandModel, Shape};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::math::V3;
 use std::collections::HashMap;
-use std::io::Write;
 use std::path::Path;
 
 /// A triangle mesh (vertices in metres, counter-clockwise outward faces).
@@ -130,29 +129,6 @@ pub fn write_ply(path: &Path, mesh: &TriMeshData) -> Result<()> {
         s.push_str(&format!("3 {} {} {}\n", f[0], f[1], f[2]));
     }
     crate::output::write_atomic(path, s.as_bytes())
-}
-
-/// Write bytes with a temp file in the same folder, then rename.
-pub(crate) fn write_atomic_impl(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let res = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    res.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(path, e)
-    })
 }
 
 #[cfg(test)]

@@ -419,9 +419,8 @@ pub fn plot_log(log: &TrainLog, path: &Path) -> Result<()> {
         ("contact (cm)", |e| e.contact_cm, GREEN),
         ("KL / noise", |e| e.kl_or_noise, MAGENTA),
     ];
-    let tmp = path.with_extension("tmp.png");
-    {
-        let root = BitMapBackend::new(&tmp, (800, 500)).into_drawing_area();
+    crate::atomic::write_with(path, |tmp| {
+        let root = BitMapBackend::new(tmp, (800, 500)).into_drawing_area();
         let err = |e: &dyn std::fmt::Display| Error::Plot(format!("{}: {e}", path.display()));
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let vals: Vec<f64> = log
@@ -463,6 +462,6 @@ pub fn plot_log(log: &TrainLog, path: &Path) -> Result<()> {
             .draw()
             .map_err(|e| err(&e))?;
         root.present().map_err(|e| err(&e))?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+        Ok(())
+    })
 }
