@@ -862,3 +862,70 @@ fn dataset_train_and_propose() {
         "junk.safetensors",
     );
 }
+
+/// The subcommand paths listed under "Commands:" in `dexgrasp <path> --help`, recursively.
+fn subcommands(path: &[String]) -> Vec<Vec<String>> {
+    let o = bin().args(path).arg("--help").output().unwrap();
+    assert!(o.status.success(), "{path:?} --help failed");
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    let mut out = vec![path.to_vec()];
+    let Some(list) = text.split("Commands:").nth(1) else {
+        return out;
+    };
+    for line in list.lines().skip(1).take_while(|l| !l.trim().is_empty()) {
+        let name = line.split_whitespace().next().unwrap_or("");
+        if !name.is_empty() && name != "help" {
+            let mut p = path.to_vec();
+            p.push(name.to_string());
+            out.extend(subcommands(&p));
+        }
+    }
+    out
+}
+
+#[test]
+fn every_flag_of_every_command_has_help_text() {
+    let all = subcommands(&[]);
+    assert!(all.len() >= 12, "{all:?}");
+    // `  -x, --flag <VALUE>   help [default: …]`, or the help on the next, deeper line
+    let is_help = |t: &str| {
+        let t = t.trim();
+        !t.is_empty() && !t.starts_with('-') && !t.starts_with("[default") && !t.starts_with("[possible")
+    };
+    for path in all {
+        let o = bin().args(&path).arg("--help").output().unwrap();
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, line) in lines.iter().enumerate() {
+            let rest = line.trim_start();
+            if !rest.starts_with('-') {
+                continue;
+            }
+            let mut words = rest.split_whitespace().peekable();
+            while words.peek().is_some_and(|w| w.starts_with('-') || w.starts_with('<')) {
+                words.next();
+            }
+            let same_line = words.collect::<Vec<_>>().join(" ");
+            let next = lines.get(i + 1).copied().unwrap_or("");
+            let next_deeper = next.len() - next.trim_start().len() > line.len() - rest.len();
+            assert!(
+                is_help(&same_line) || (same_line.is_empty() && next_deeper && is_help(next)),
+                "dexgrasp {} --help: no help text for '{rest}'",
+                path.join(" ")
+            );
+        }
+        // every positional argument too
+        if let Some(args) = text.split("Arguments:").nth(1) {
+            for line in args.lines().skip(1).take_while(|l| !l.trim().is_empty()) {
+                let mut w = line.split_whitespace();
+                w.next();
+                assert!(
+                    is_help(&w.collect::<Vec<_>>().join(" ")),
+                    "dexgrasp {} --help: no help text for '{}'",
+                    path.join(" "),
+                    line.trim()
+                );
+            }
+        }
+    }
+}

@@ -7,23 +7,28 @@ pub struct BenchArgs {
     /// Set file: one `<path> [part]` per line, relative to the file.
     #[arg(long)]
     pub set: PathBuf,
+    /// Grasps requested per object.
     #[arg(long, default_value_t = 32)]
     pub num: usize,
+    /// Seed of every object's synthesis.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Output folder (summary.json, per_object.csv, report.md, objects/, plots); a run
+    /// there with the same settings resumes.
     #[arg(long)]
     pub out: PathBuf,
+    /// JSON overriding any synthesis setting (`config::Config`, as `grasp --config`).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    #[arg(long)]
-    pub hand: Option<PathBuf>,
+    #[command(flatten)]
+    pub hand: super::HandArg,
     /// Skip the physics tests.
     #[arg(long)]
     pub no_physics: bool,
-    /// Log every object and its grasps to this rerun file (.rrd), under bench/<k>/.
-    #[arg(long)]
-    pub rerun: Option<PathBuf>,
-    /// JSON overriding evaluation settings (voxel pitch, Q1 friction, physics constants).
+    #[command(flatten)]
+    pub rerun: super::RerunArgs,
+    /// JSON overriding evaluation settings (`eval::evaluate::EvalParams`: voxel pitch, Q1
+    /// friction, hold test; unknown keys rejected).
     #[arg(long)]
     pub eval_config: Option<PathBuf>,
     /// Initial poses: hull, cvae, diffusion (bundled) or a checkpoint file (see `grasp`).
@@ -36,7 +41,7 @@ pub struct BenchArgs {
 
 pub fn run(a: BenchArgs) -> Result<()> {
     let cfg = super::load_config(a.config.as_deref())?;
-    let hand = super::load_hand(a.hand.as_deref())?;
+    let hand = a.hand.load()?;
     let mut ev = super::load_eval_params(a.eval_config.as_deref())?;
     if a.no_physics {
         ev.physics = false;
@@ -52,7 +57,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         bar.message(n.to_string());
     })?;
     drop(bar);
-    if let Some(mut v) = super::viz::open(a.rerun.as_deref(), false)? {
+    if let Some(mut v) = super::viz::open(a.rerun.file.as_deref(), a.rerun.spawn)? {
         let entries = dexgrasp::eval::set::read_set(&a.set)?;
         for (k, e) in entries.iter().enumerate() {
             let f = a.out.join("objects").join(format!("{k:04}.json"));

@@ -24,6 +24,7 @@ pub struct GenerateArgs {
     /// Cloud points per unit.
     #[arg(long, default_value_t = 1024)]
     pub points: usize,
+    /// Seed; each unit's draw and synthesis depend on it and the unit's index alone.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Output folder (units/, manifest*.json).
@@ -39,12 +40,11 @@ pub struct GenerateArgs {
     /// the set file is always included).
     #[arg(long)]
     pub held_out: Vec<PathBuf>,
-    /// JSON file overriding any configuration value.
+    /// JSON overriding any synthesis setting (`config::Config`, as `grasp --config`).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Hand model JSON (default: the embedded open hand).
-    #[arg(long)]
-    pub hand: Option<PathBuf>,
+    #[command(flatten)]
+    pub hand: super::HandArg,
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize)> {
@@ -69,7 +69,7 @@ pub fn run(cmd: DatasetCmd) -> Result<()> {
     match cmd {
         DatasetCmd::Generate(a) => {
             let config = super::load_config(a.config.as_deref())?;
-            let hand = super::load_hand(a.hand.as_deref())?;
+            let hand = a.hand.load()?;
             let p = GenerateParams {
                 per_object: a.per_object,
                 variants: a.variants,

@@ -14,29 +14,29 @@ pub struct EvalArgs {
     /// grasps made on it), checked against the file's bounding box.
     #[arg(long)]
     pub object: Option<PathBuf>,
-    /// Multiply the object's coordinates by this (as `grasp --scale`).
-    #[arg(long, default_value_t = 1.0)]
-    pub scale: f64,
+    #[command(flatten)]
+    pub scale: super::ScaleArg,
     /// Output (default: <grasps stem>.eval.json next to the input).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Skip the physics tests.
     #[arg(long)]
     pub no_physics: bool,
-    /// JSON overriding evaluation settings (EvalParams).
+    /// JSON overriding evaluation settings (`eval::evaluate::EvalParams`: voxel pitch, Q1
+    /// friction, hold test; unknown keys rejected).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    #[arg(long)]
-    pub hand: Option<PathBuf>,
+    #[command(flatten)]
+    pub hand: super::HandArg,
 }
 
 pub fn run(a: EvalArgs) -> Result<()> {
     let (text, file) = super::read_grasp_file(&a.grasps)?;
-    let hand = super::load_hand(a.hand.as_deref())?;
+    let hand = a.hand.load()?;
     super::check_hand(&file, &hand, &a.grasps)?;
     let obj = match &a.object {
-        Some(p) => super::load_object(Some(p), a.scale)?,
-        None => super::object_of_file(&file, &a.grasps, a.scale)?,
+        Some(p) => super::load_object(Some(p), a.scale.value)?,
+        None => super::object_of_file(&file, &a.grasps, a.scale.value)?,
     };
     let mut params = super::load_eval_params(a.config.as_deref())?;
     if a.no_physics {

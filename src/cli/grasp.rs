@@ -22,6 +22,7 @@ pub struct GraspArgs {
     /// Number of grasps to return.
     #[arg(long, default_value_t = 32)]
     pub num: usize,
+    /// Seed; the same seed gives the same bytes with any thread count.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Output JSON (schema dexgrasp.grasps/3).
@@ -30,21 +31,16 @@ pub struct GraspArgs {
     /// Write each grasp's posed hand as PLY (object frame, metres) into this folder.
     #[arg(long)]
     pub export_meshes: Option<PathBuf>,
-    /// JSON file overriding any configuration value.
+    /// JSON overriding any synthesis setting (`config::Config`: energy, weights, anneal,
+    /// validity, stages; unknown keys rejected).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Hand model JSON (default: the embedded open hand).
-    #[arg(long)]
-    pub hand: Option<PathBuf>,
-    /// Multiply object coordinates by this (e.g. 0.001 for millimetres).
-    #[arg(long, default_value_t = 1.0)]
-    pub scale: f64,
-    /// Log the object and grasps to this rerun file (.rrd).
-    #[arg(long)]
-    pub rerun: Option<PathBuf>,
-    /// Stream to a rerun viewer (the `rerun` executable must be on PATH).
-    #[arg(long)]
-    pub spawn: bool,
+    #[command(flatten)]
+    pub hand: super::HandArg,
+    #[command(flatten)]
+    pub scale: super::ScaleArg,
+    #[command(flatten)]
+    pub rerun: super::RerunArgs,
     /// Also log the optimizer trace of the first N candidates (with --rerun / --spawn).
     #[arg(long, default_value_t = 0)]
     pub trace: usize,
@@ -94,10 +90,10 @@ pub fn run(a: GraspArgs) -> Result<()> {
         }
         config.energy.table = Some([t[0] / n, t[1] / n, t[2] / n, t[3] / n]);
     }
-    let hand = super::load_hand(a.hand.as_deref())?;
+    let hand = a.hand.load()?;
     let obj = match a.depth.input(a.object.is_some())? {
-        Some(d) => dexgrasp::object::Object::from_depth(&d, a.scale)?,
-        None => super::load_object(a.object.as_deref(), a.scale)?,
+        Some(d) => dexgrasp::object::Object::from_depth(&d, a.scale.value)?,
+        None => super::load_object(a.object.as_deref(), a.scale.value)?,
     };
     for w in &obj.warnings {
         eprintln!("warning: {w}");
@@ -116,7 +112,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let model = EnergyModel::new(hand, &obj, &req, config)?;
     let grid_s = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
-    let viz = super::viz::open(a.rerun.as_deref(), a.spawn)?;
+    let viz = super::viz::open(a.rerun.file.as_deref(), a.rerun.spawn)?;
     if let Some(v) = &viz {
         // logged before the optimization so rerun encodes and writes it in the background
         super::viz::log_object(v, &obj)?;
@@ -124,7 +120,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let trace = if viz.is_some() { a.trace } else { 0 };
     // --validate: the articulated hold test is the driver's acceptance test
     let vobj = match &a.validate_object {
-        Some(p) => Some(super::load_object(Some(p), a.scale)?),
+        Some(p) => Some(super::load_object(Some(p), a.scale.value)?),
         None => None,
     };
     let vobj = vobj.as_ref().unwrap_or(&obj);

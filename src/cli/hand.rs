@@ -20,16 +20,15 @@ pub enum HandCmd {
         /// Output folder; the file is `<hand name>.xml` or `.urdf`.
         #[arg(long)]
         out: PathBuf,
-        /// Hand model JSON (default: the embedded open hand).
-        #[arg(long)]
-        hand: Option<PathBuf>,
+        #[command(flatten)]
+        hand: super::HandArg,
     },
 }
 
 pub fn run(cmd: HandCmd) -> Result<()> {
     match cmd {
         HandCmd::Export { format, out, hand } => {
-            let hand = super::load_hand(hand.as_deref())?;
+            let hand = hand.load()?;
             let f = match format {
                 ExportFormat::Mjcf => Format::Mjcf,
                 ExportFormat::Urdf => Format::Urdf,

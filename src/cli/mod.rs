@@ -13,7 +13,8 @@ mod view;
 mod viz;
 
 use anyhow::Result;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(
@@ -93,6 +94,42 @@ pub fn run() -> Result<()> {
 }
 
 /// The hand from `--hand FILE`, or the embedded default.
+/// `--hand`, shared by every command that builds or reads grasps.
+#[derive(Args, Debug, Clone, Default)]
+pub struct HandArg {
+    /// Hand model JSON (the format of `hand_models/dexhand.json`, documented in
+    /// `src/hand/model.rs`); default: the embedded open MANO-style hand.
+    #[arg(long = "hand", value_name = "FILE")]
+    pub file: Option<PathBuf>,
+}
+
+impl HandArg {
+    /// The hand: the file's, or the embedded one.
+    pub fn load(&self) -> Result<dexgrasp::hand::HandModel> {
+        load_hand(self.file.as_deref())
+    }
+}
+
+/// `--scale`, shared by the commands that load an object.
+#[derive(Args, Debug, Clone)]
+pub struct ScaleArg {
+    /// Multiply the object's coordinates by this (e.g. 0.001 for a file in millimetres);
+    /// finite and > 0.
+    #[arg(long = "scale", default_value_t = 1.0)]
+    pub value: f64,
+}
+
+/// `--rerun --spawn`, shared by the commands that log to rerun.
+#[derive(Args, Debug, Clone, Default)]
+pub struct RerunArgs {
+    /// Log what the command shows to this rerun recording (.rrd).
+    #[arg(long = "rerun", value_name = "FILE.rrd")]
+    pub file: Option<PathBuf>,
+    /// Stream to a rerun viewer (the `rerun` executable must be on PATH).
+    #[arg(long)]
+    pub spawn: bool,
+}
+
 pub fn load_hand(path: Option<&std::path::Path>) -> Result<dexgrasp::hand::HandModel> {
     Ok(match path {
         Some(p) => dexgrasp::hand::HandModel::load(p)?,

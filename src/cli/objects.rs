@@ -7,24 +7,31 @@ use std::path::PathBuf;
 pub enum ObjectsCmd {
     /// Print size, parts and watertightness.
     Info {
+        /// Mesh file, part folder or point cloud.
         object: PathBuf,
-        #[arg(long, default_value_t = 1.0)]
-        scale: f64,
+        #[command(flatten)]
+        scale: super::ScaleArg,
     },
     /// Generate the procedural part-labelled library.
     Generate {
+        /// Output folder (one part folder per instance, `<category>_<k>`).
         #[arg(long, default_value = "objects/procedural")]
         out: PathBuf,
+        /// Instances per category.
         #[arg(long, default_value_t = 6)]
         per_category: usize,
+        /// Seed of the shapes (the committed library is seed 7).
         #[arg(long, default_value_t = 7)]
         seed: u64,
     },
     /// Sample a labelled point cloud (PLY + parts sidecar) from a mesh object.
     SampleCloud {
+        /// Mesh file or part folder.
         object: PathBuf,
+        /// Output PLY (the parts sidecar `<stem>.parts.json` goes beside it).
         #[arg(long)]
         out: PathBuf,
+        /// Points sampled on the surface (area-weighted).
         #[arg(long, default_value_t = 8000)]
         points: usize,
         /// Keep only points facing this view direction x,y,z (a one-view partial cloud).
@@ -33,6 +40,7 @@ pub enum ObjectsCmd {
         /// Leave the normals out (they are then estimated when loading).
         #[arg(long)]
         no_normals: bool,
+        /// Seed of the sampling.
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
@@ -40,7 +48,9 @@ pub enum ObjectsCmd {
     /// mask.png, intrinsics.json (OpenCV) and camera_pose.json (camera → object frame) in OUT,
     /// ready for `grasp --depth`.
     Render {
+        /// Mesh file or part folder.
         object: PathBuf,
+        /// Output folder.
         #[arg(long)]
         out: PathBuf,
         /// Camera distance from the object's bounding-box centre (m).
@@ -52,11 +62,13 @@ pub enum ObjectsCmd {
         /// Camera elevation above the xy plane (degrees).
         #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
         elevation: f64,
-        /// Image size (pixels) and focal length (pixels).
+        /// Image width (pixels).
         #[arg(long, default_value_t = 320)]
         width: u32,
+        /// Image height (pixels).
         #[arg(long, default_value_t = 240)]
         height: u32,
+        /// Focal length (pixels; fx = fy, principal point at the image centre).
         #[arg(long, default_value_t = 300.0)]
         focal: f64,
         /// Gaussian depth noise (mm).
@@ -68,6 +80,7 @@ pub enum ObjectsCmd {
         /// Share of returns dropped.
         #[arg(long, default_value_t = 0.0)]
         dropout: f64,
+        /// Seed of the noise, outliers and dropout.
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Also write the view as a labelled cloud, view.ply (object frame, normals facing the
@@ -80,7 +93,7 @@ pub enum ObjectsCmd {
 pub fn run(cmd: ObjectsCmd) -> Result<()> {
     match cmd {
         ObjectsCmd::Info { object, scale } => {
-            let o = Object::load(&object, scale)?;
+            let o = Object::load(&object, scale.value)?;
             print!("{}", o.info());
         }
         ObjectsCmd::Generate {

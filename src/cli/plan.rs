@@ -25,18 +25,13 @@ pub struct PlanArgs {
     /// Output plan (schema dexgrasp.plan/1); with --execute the run goes to execution.json beside it.
     #[arg(long, default_value = "plan.json")]
     pub out: PathBuf,
-    /// JSON overriding planner settings (perceive, gt, plan).
+    /// JSON overriding planner settings (`plan::world::PlannerConfig`: perceive, gt, plan).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Hand model JSON (default: the embedded open hand).
-    #[arg(long)]
-    pub hand: Option<PathBuf>,
-    /// Log the scene, images, graph and grasps to this rerun file (.rrd).
-    #[arg(long)]
-    pub rerun: Option<PathBuf>,
-    /// Stream to a rerun viewer (the `rerun` executable must be on PATH).
-    #[arg(long)]
-    pub spawn: bool,
+    #[command(flatten)]
+    pub hand: super::HandArg,
+    #[command(flatten)]
+    pub rerun: super::RerunArgs,
 }
 
 #[derive(Args)]
@@ -44,15 +39,17 @@ pub struct PlanBenchArgs {
     /// Folder of scene folders (as written by `scene generate`).
     #[arg(long)]
     pub scenes: PathBuf,
+    /// Output folder (UNOBench files, timing.csv, executions.jsonl, summary.json, report.md).
     #[arg(long)]
     pub out: PathBuf,
     /// Closed-loop executions per difficulty level (0: metrics only).
     #[arg(long, default_value_t = 0)]
     pub execute: usize,
+    /// JSON overriding planner settings (`plan::world::PlannerConfig`: perceive, gt, plan).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    #[arg(long)]
-    pub hand: Option<PathBuf>,
+    #[command(flatten)]
+    pub hand: super::HandArg,
 }
 
 fn planner_config(path: Option<&Path>) -> Result<PlannerConfig> {
@@ -65,9 +62,9 @@ fn planner_config(path: Option<&Path>) -> Result<PlannerConfig> {
     })
 }
 
-fn library(hand: Option<&Path>, cfg: &PlannerConfig) -> Result<GraspLibrary> {
+fn library(hand: &super::HandArg, cfg: &PlannerConfig) -> Result<GraspLibrary> {
     Ok(GraspLibrary::new(
-        super::load_hand(hand)?,
+        hand.load()?,
         dexgrasp::config::Config::default(),
         cfg.plan.clone(),
     ))
@@ -85,7 +82,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
     };
     let cache = ModelCache::default();
     let state = SceneState::load(scene, &dir, &cache)?;
-    let lib = library(a.hand.as_deref(), &cfg)?;
+    let lib = library(&a.hand, &cfg)?;
     let plan = plan_scene(
         &state,
         obs.as_ref().map(|(d, i)| (d.as_slice(), i.as_slice())),
@@ -96,7 +93,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
         false,
     )?;
     write_atomic(&a.out, serde_json::to_string_pretty(&plan)?.as_bytes())?;
-    if let Some(v) = super::viz::open(a.rerun.as_deref(), a.spawn)? {
+    if let Some(v) = super::viz::open(a.rerun.file.as_deref(), a.rerun.spawn)? {
         let (depth, inst) = match &obs {
             Some((d, i)) => (d.clone(), i.clone()),
             None => {
@@ -145,7 +142,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
 
 pub fn run_bench_cmd(a: PlanBenchArgs) -> Result<()> {
     let cfg = planner_config(a.config.as_deref())?;
-    let lib = library(a.hand.as_deref(), &cfg)?;
+    let lib = library(&a.hand, &cfg)?;
     let bar = super::Bar::new("plan-bench", "");
     let s = run_bench(&a.scenes, &a.out, &cfg, Some(&lib), a.execute, &|stage, d, t| {
         bar.set(d, t);

@@ -16,11 +16,13 @@ pub struct GenerateArgs {
     /// Set file: one object per line (`<path> [part]`, relative to the file; parts ignored).
     #[arg(long)]
     pub set: PathBuf,
+    /// Scenes to generate.
     #[arg(long, default_value_t = 10)]
     pub num_scenes: usize,
     /// Objects per scene, `MIN-MAX` or one number.
     #[arg(long, default_value = "8-20")]
     pub count: String,
+    /// Seed; scene k is seeded from it and its number alone (any thread count).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Number of the first scene (folder names and UNOBench image ids are start, start+1, …).
@@ -30,7 +32,8 @@ pub struct GenerateArgs {
     /// settings, seed, objects and program version is kept; one from others is an error).
     #[arg(long)]
     pub out: PathBuf,
-    /// JSON overriding generation settings (bin, camera, timing, ground-truth thresholds).
+    /// JSON overriding generation settings (`plan::generate::GenParams`: bin, camera, timing,
+    /// ground-truth thresholds; unknown keys rejected).
     #[arg(long)]
     pub config: Option<PathBuf>,
 }

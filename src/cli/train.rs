@@ -16,21 +16,24 @@ pub struct TrainArgs {
     /// go beside it.
     #[arg(long)]
     pub out: PathBuf,
+    /// Epochs (default: `TrainParams`' or the config's).
     #[arg(long)]
     pub epochs: Option<usize>,
+    /// Batch size (default: `TrainParams`' or the config's).
     #[arg(long)]
     pub batch: Option<usize>,
+    /// Seed of initialization, batching and augmentation (deterministic on CPU).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// JSON file overriding any training setting (learn::train::TrainParams).
+    /// JSON overriding any training setting (`learn::train::TrainParams`; unknown keys
+    /// rejected).
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// cpu (default) or cuda.
     #[arg(long, default_value = "cpu")]
     pub device: String,
-    /// Hand model JSON (default: the embedded open hand).
-    #[arg(long)]
-    pub hand: Option<PathBuf>,
+    #[command(flatten)]
+    pub hand: super::HandArg,
 }
 
 pub fn run(a: TrainArgs) -> Result<()> {
@@ -61,7 +64,7 @@ pub fn run(a: TrainArgs) -> Result<()> {
     if let Some(s) = a.seed {
         p.seed = s;
     }
-    let hand = super::load_hand(a.hand.as_deref())?;
+    let hand = a.hand.load()?;
     let data = TrainData::load(&a.data)?;
     eprintln!(
         "training {} on {} grasps ({} units, {} objects)",
