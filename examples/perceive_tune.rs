@@ -43,7 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 query_object: q.target,
                 occlusion_paths: q.paths.clone(),
                 top_objects: q.top_objects.clone(),
-                new_difficulty: q.difficulty.clone(),
+                new_difficulty: q.difficulty.name().into(),
             })
             .collect();
         let mut per = per;

@@ -113,7 +113,7 @@ pub fn run(a: PlanArgs) -> Result<()> {
         plan.target,
         plan.target_name,
         plan.status,
-        plan.difficulty,
+        plan.difficulty_name(),
         plan.top_objects,
         plan.paths.len(),
         order.join(", "),

@@ -73,24 +73,26 @@ pub fn run(cmd: SceneCmd) -> Result<()> {
     let bar = super::Bar::new("scene generate", "scenes");
     let levels = (0..a.num_scenes)
         .into_par_iter()
-        .map(|k| -> Result<Vec<String>> {
+        .map(|k| -> Result<Vec<dexgrasp::plan::graph::Difficulty>> {
             let id = a.start + k as u64;
             let dir = a.out.join(format!("{id:05}"));
             let gt = generate_or_resume(&sources, &p, run, a.seed, id, &dir)?;
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             bar.set(n, a.num_scenes);
-            Ok(gt.queries.iter().map(|q| q.difficulty.clone()).collect())
+            Ok(gt.queries.iter().map(|q| q.difficulty).collect())
         })
         .collect::<Result<Vec<_>>>()?;
     drop(bar);
     let mut count = std::collections::BTreeMap::new();
     for l in levels.iter().flatten() {
-        *count.entry(l.clone()).or_insert(0usize) += 1;
+        *count.entry(*l).or_insert(0usize) += 1;
     }
+    let count: Vec<String> = count.iter().map(|(l, n)| format!("{l} {n}")).collect();
     eprintln!(
-        "{} scenes in {}; queries per level: {count:?}",
+        "{} scenes in {}; queries per level: {}",
         a.num_scenes,
-        a.out.display()
+        a.out.display(),
+        count.join(", ")
     );
     Ok(())
 }

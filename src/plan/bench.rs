@@ -123,7 +123,7 @@ fn run_scene(dir: &Path, index: usize, cache: &ModelCache, cfg: &PlannerConfig) 
             query_object: q.target,
             occlusion_paths: q.paths.clone(),
             top_objects: q.top_objects.clone(),
-            new_difficulty: q.difficulty.clone(),
+            new_difficulty: q.difficulty.name().into(),
         })
         .collect();
     let plan_ms = match queries.first() {

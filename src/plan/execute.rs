@@ -12,7 +12,7 @@
 //! pass.
 use crate::error::Result;
 use crate::plan::generate::graph_from_render;
-use crate::plan::planner::GraspLibrary;
+use crate::plan::planner::{GraspLibrary, Role};
 use crate::plan::world::{Mode, PlannerConfig, SceneState, plan_scene};
 use serde::{Deserialize, Serialize};
 
@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 pub struct ExecStep {
     pub object: u16,
     pub name: String,
-    pub role: String,
+    pub role: Role,
     /// Objects that moved more than 1 cm while the bin settled afterwards.
     pub disturbed: Vec<u16>,
 }
@@ -48,7 +48,7 @@ pub fn execute(
 ) -> Result<Execution> {
     let mut steps = Vec::new();
     let end = |success: bool, outcome: String, steps: Vec<ExecStep>| {
-        let removals = steps.iter().filter(|s: &&ExecStep| s.role == "obstructor").count();
+        let removals = steps.iter().filter(|s: &&ExecStep| s.role == Role::Obstructor).count();
         Ok(Execution {
             success,
             outcome,
@@ -79,13 +79,13 @@ pub fn execute(
         let Some(grasp) = &step.grasp else {
             return end(false, format!("blocked: no usable grasp for {}", step.name), steps);
         };
-        if step.role == "target" {
+        if step.role == Role::Target {
             let gt = graph_from_render(&r, &cfg.gt);
             let still = gt.occluders(target);
             steps.push(ExecStep {
                 object: target,
                 name: step.name.clone(),
-                role: "target".into(),
+                role: Role::Target,
                 disturbed: vec![],
             });
             if !still.is_empty() {
@@ -101,7 +101,7 @@ pub fn execute(
         steps.push(ExecStep {
             object: id,
             name,
-            role: "obstructor".into(),
+            role: Role::Obstructor,
             disturbed,
         });
     }

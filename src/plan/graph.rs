@@ -14,17 +14,44 @@
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
-/// Severity word from the occlusion ratio (UNOBench): < 0.10 slightly, < 0.40 partially,
-/// < 0.70 mostly, else heavily.
-pub fn severity(ratio: f64) -> &'static str {
-    if ratio < 0.10 {
-        "slightly"
-    } else if ratio < 0.40 {
-        "partially"
-    } else if ratio < 0.70 {
-        "mostly"
-    } else {
-        "heavily"
+/// How much of an object another hides (UNOBench's words; written as the lowercase word).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Slightly,
+    Partially,
+    Mostly,
+    Heavily,
+}
+
+impl Severity {
+    /// From the occlusion ratio: < 0.10 slightly, < 0.40 partially, < 0.70 mostly, else
+    /// heavily.
+    pub fn of_ratio(ratio: f64) -> Severity {
+        if ratio < 0.10 {
+            Severity::Slightly
+        } else if ratio < 0.40 {
+            Severity::Partially
+        } else if ratio < 0.70 {
+            Severity::Mostly
+        } else {
+            Severity::Heavily
+        }
+    }
+    /// The word as UNOBench writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Severity::Slightly => "slightly",
+            Severity::Partially => "partially",
+            Severity::Mostly => "mostly",
+            Severity::Heavily => "heavily",
+        }
+    }
+}
+
+impl std::fmt::Display for Severity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -38,8 +65,8 @@ pub struct Edge {
     pub occluded: u16,
     /// Share of the occluded object's (estimated) amodal mask that the occluder hides.
     pub ratio: f64,
-    /// [`severity`] of `ratio`.
-    pub severity: String,
+    /// [`Severity::of_ratio`] of `ratio`.
+    pub severity: Severity,
     /// A pixel (u, v) where the two meet in the image, when known.
     pub contact_px: Option<[u32; 2]>,
 }
@@ -50,24 +77,59 @@ impl Edge {
             occluder,
             occluded,
             ratio,
-            severity: severity(ratio).into(),
+            severity: Severity::of_ratio(ratio),
             contact_px,
         }
     }
 }
 
-/// Difficulty level name from `k_min`.
-pub fn difficulty(k_min: usize) -> &'static str {
-    match k_min {
-        0 => "No-Occ",
-        1 => "Easy",
-        2 => "Medium",
-        _ => "Hard",
+/// A query's difficulty level from `k_min` (UNOBench's names: `No-Occ`, `Easy`, `Medium`,
+/// `Hard`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum Difficulty {
+    #[serde(rename = "No-Occ")]
+    NoOcc,
+    Easy,
+    Medium,
+    Hard,
+}
+
+impl Difficulty {
+    /// The four levels in report order.
+    pub const ALL: [Difficulty; 4] = [
+        Difficulty::NoOcc,
+        Difficulty::Easy,
+        Difficulty::Medium,
+        Difficulty::Hard,
+    ];
+    /// 0 No-Occ, 1 Easy, 2 Medium, ≥ 3 Hard.
+    pub fn of_k_min(k_min: usize) -> Difficulty {
+        Difficulty::ALL[k_min.min(3)]
+    }
+    /// The level's name as UNOBench writes it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Difficulty::NoOcc => "No-Occ",
+            Difficulty::Easy => "Easy",
+            Difficulty::Medium => "Medium",
+            Difficulty::Hard => "Hard",
+        }
     }
 }
 
-/// The four levels in report order.
-pub const LEVELS: [&str; 4] = ["No-Occ", "Easy", "Medium", "Hard"];
+impl std::fmt::Display for Difficulty {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The four levels' names in report order ([`Difficulty::ALL`]).
+pub const LEVELS: [&str; 4] = [
+    Difficulty::ALL[0].name(),
+    Difficulty::ALL[1].name(),
+    Difficulty::ALL[2].name(),
+    Difficulty::ALL[3].name(),
+];
 
 /// An obstruction graph over object ids.
 #[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
@@ -89,7 +151,7 @@ pub struct Query {
     /// Top-level set (sorted).
     pub top_objects: Vec<u16>,
     pub k_min: usize,
-    pub difficulty: String,
+    pub difficulty: Difficulty,
 }
 
 /// Most paths enumerated per query.
@@ -251,7 +313,7 @@ impl Graph {
             paths_truncated: truncated,
             top_objects: tops,
             k_min,
-            difficulty: difficulty(k_min).into(),
+            difficulty: Difficulty::of_k_min(k_min),
         }
     }
 
@@ -298,10 +360,10 @@ mod tests {
         let q = gr.query(1);
         assert_eq!(q.paths, vec![vec![3, 2, 4, 1], vec![5, 1]]);
         assert_eq!(q.top_objects, vec![3, 5]);
-        assert_eq!((q.k_min, q.difficulty.as_str()), (1, "Easy"));
+        assert_eq!((q.k_min, q.difficulty), (1, Difficulty::Easy));
         let q = gr.query(4);
         assert_eq!(
-            (q.paths.clone(), q.k_min, q.difficulty.as_str()),
+            (q.paths.clone(), q.k_min, q.difficulty.name()),
             (vec![vec![3, 2, 4]], 2, "Medium")
         );
         let q = gr.query(3);
@@ -320,7 +382,7 @@ mod tests {
         ]);
         let q = gr.query(1);
         assert_eq!(q.k_min, 3);
-        assert_eq!(q.difficulty, "Hard");
+        assert_eq!(q.difficulty, Difficulty::Hard);
         assert_eq!(q.top_objects, vec![5, 6]);
     }
 
@@ -335,9 +397,16 @@ mod tests {
 
     #[test]
     fn severity_words_follow_unobench() {
-        assert_eq!(severity(0.05), "slightly");
-        assert_eq!(severity(0.1), "partially");
-        assert_eq!(severity(0.69), "mostly");
-        assert_eq!(severity(0.7), "heavily");
+        assert_eq!(Severity::of_ratio(0.05).name(), "slightly");
+        assert_eq!(Severity::of_ratio(0.1).name(), "partially");
+        assert_eq!(Severity::of_ratio(0.69).name(), "mostly");
+        assert_eq!(Severity::of_ratio(0.7).name(), "heavily");
+        // written as UNOBench's words
+        assert_eq!(serde_json::to_string(&Severity::Heavily).unwrap(), "\"heavily\"");
+        assert_eq!(serde_json::to_string(&Difficulty::NoOcc).unwrap(), "\"No-Occ\"");
+        for d in Difficulty::ALL {
+            let back: Difficulty = serde_json::from_str(&serde_json::to_string(&d).unwrap()).unwrap();
+            assert_eq!(back, d);
+        }
     }
 }

@@ -26,7 +26,7 @@ use crate::hand::{HandModel, HandPose};
 use crate::math::V3;
 use crate::object::Object;
 use crate::object::parts;
-use crate::plan::graph::{Edge, Graph, severity};
+use crate::plan::graph::{Difficulty, Edge, Graph, Severity};
 use crate::plan::scene::{Bin, ScenePose};
 use crate::sim::hold::{HoldObject, HoldParams, hold_test};
 use rayon::prelude::*;
@@ -259,16 +259,109 @@ pub fn best_grasp(
     })
 }
 
+/// What a removed object is to the plan (written `"obstructor"` / `"target"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Role {
+    Obstructor,
+    Target,
+}
+
+impl Role {
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Obstructor => "obstructor",
+            Role::Target => "target",
+        }
+    }
+}
+
+impl std::fmt::Display for Role {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Planning mode (written `"perception"` / `"oracle"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// Depth, instance masks and camera only.
+    Perception,
+    /// The full 3D scene (the ground-truth graph).
+    Oracle,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Perception => "perception",
+            Mode::Oracle => "oracle",
+        }
+    }
+}
+
+/// How planning ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Status {
+    /// Every step has a usable grasp.
+    #[serde(rename = "ok")]
+    Ok,
+    /// No usable grasp for any accessible obstructor, or for the target.
+    #[serde(rename = "blocked")]
+    Blocked,
+    /// The target is not in view (perception mode): nothing else is planned.
+    #[serde(rename = "target not visible")]
+    TargetNotVisible,
+}
+
+impl Status {
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Blocked => "blocked",
+            Status::TargetNotVisible => "target not visible",
+        }
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// `Option<Difficulty>` written as the level's name, or `"unknown"` (target not in view).
+mod difficulty_or_unknown {
+    use super::Difficulty;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(d: &Option<Difficulty>, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(d.map_or("unknown", |d| d.name()))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Difficulty>, D::Error> {
+        let name = String::deserialize(d)?;
+        if name == "unknown" {
+            return Ok(None);
+        }
+        Difficulty::ALL
+            .into_iter()
+            .find(|l| l.name() == name)
+            .map(Some)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown difficulty '{name}'")))
+    }
+}
+
 /// One step of a plan.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Step {
     pub object: u16,
     pub name: String,
-    /// "obstructor" or "target".
-    pub role: String,
+    pub role: Role,
     /// Largest occlusion ratio it imposes on what is left (0 for the target).
     pub ratio: f64,
-    pub severity: String,
+    pub severity: Severity,
     pub score: f64,
     /// `None` when no grasp of the library fits the scene.
     pub grasp: Option<WorldGrasp>,
@@ -278,8 +371,7 @@ pub struct Step {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Plan {
     pub schema: String,
-    /// "perception" or "oracle".
-    pub mode: String,
+    pub mode: Mode,
     pub target: u16,
     pub target_name: String,
     /// False when the target is not in view (perception mode): nothing else is planned.
@@ -288,13 +380,20 @@ pub struct Plan {
     pub paths: Vec<Vec<u16>>,
     pub top_objects: Vec<u16>,
     pub k_min: usize,
-    pub difficulty: String,
+    /// `None` (written "unknown") when the target is not in view.
+    #[serde(with = "difficulty_or_unknown")]
+    pub difficulty: Option<Difficulty>,
     pub steps: Vec<Step>,
-    /// "ok", "blocked" (no usable grasp for any accessible obstructor, or for the target)
-    /// or "target not visible".
-    pub status: String,
+    pub status: Status,
     /// Graph inference and ordering (ms), and the scene-aware grasp checks (ms).
     pub timing_ms: BTreeMap<String, f64>,
+}
+
+impl Plan {
+    /// The difficulty's name, "unknown" when the target is not in view.
+    pub fn difficulty_name(&self) -> &'static str {
+        self.difficulty.map_or("unknown", |d| d.name())
+    }
 }
 
 /// Ordered removal for `target` in `graph` (acyclic). `grasps(id, removed)` returns the
@@ -342,9 +441,9 @@ pub fn order_removals(
         steps.push(Step {
             object: c,
             name: names(c),
-            role: "obstructor".into(),
+            role: Role::Obstructor,
             ratio: sev,
-            severity: severity(sev).into(),
+            severity: Severity::of_ratio(sev),
             score,
             grasp: Some(gr),
         });
@@ -357,9 +456,9 @@ pub fn order_removals(
         steps.push(Step {
             object: target,
             name: names(target),
-            role: "target".into(),
+            role: Role::Target,
             ratio: 0.0,
-            severity: severity(0.0).into(),
+            severity: Severity::of_ratio(0.0),
             score: gr.as_ref().map_or(0.0, |g| p.w_grasp * g.quality / 2.0),
             grasp: gr,
         });
@@ -413,8 +512,8 @@ mod tests {
         let order: Vec<u16> = steps.iter().map(|s| s.object).collect();
         assert!(!blocked);
         assert_eq!(order, vec![4, 3, 2, 5, 1]);
-        assert_eq!(steps[0].severity, "heavily");
-        assert_eq!(steps.last().map(|s| s.role.as_str()), Some("target"));
+        assert_eq!(steps[0].severity, Severity::Heavily);
+        assert_eq!(steps.last().map(|s| s.role), Some(Role::Target));
         // nothing graspable: blocked, no target step
         let mut none = |_: u16, _: &BTreeSet<u16>| -> Option<WorldGrasp> { None };
         let (steps, blocked) = order_removals(

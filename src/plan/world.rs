@@ -5,7 +5,7 @@ use crate::object::{Geometry, Object};
 use crate::plan::generate::{GtParams, body_pose, graph_from_render, insert_bin, rapier_pose, settle};
 use crate::plan::graph::Graph;
 use crate::plan::perceive::{Observation, PerceiveParams, perceive};
-use crate::plan::planner::{GraspLibrary, LibGrasp, Plan, PlanParams, WorldObject, best_grasp, order_removals};
+use crate::plan::planner::{GraspLibrary, LibGrasp, Plan, PlanParams, Status, WorldObject, best_grasp, order_removals};
 use crate::plan::render::{Placed, Render, read_png16, render};
 use crate::plan::scene::{ObjectCache, Scene, ScenePose};
 use crate::sim::hold::{HoldObject, HoldParams};
@@ -126,23 +126,7 @@ fn same_pose(a: &ScenePose, b: &ScenePose) -> bool {
     (a.t() - b.t()).norm() <= REUSE_MOVE_M && turn <= REUSE_TURN_RAD
 }
 
-/// Planning mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Mode {
-    /// Depth, instance masks and camera only.
-    Perception,
-    /// The full 3D scene (the ground-truth graph).
-    Oracle,
-}
-
-impl Mode {
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Perception => "perception",
-            Mode::Oracle => "oracle",
-        }
-    }
-}
+pub use crate::plan::planner::Mode;
 
 /// Everything the planner is configured with.
 #[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
@@ -316,7 +300,7 @@ pub fn plan_scene(
     if !visible {
         return Ok(Plan {
             schema: PLAN_SCHEMA.into(),
-            mode: mode.name().into(),
+            mode,
             target,
             target_name: tobj.name.clone(),
             target_visible: false,
@@ -324,9 +308,9 @@ pub fn plan_scene(
             paths: vec![],
             top_objects: vec![],
             k_min: 0,
-            difficulty: "unknown".into(),
+            difficulty: None,
             steps: vec![],
-            status: "target not visible".into(),
+            status: Status::TargetNotVisible,
             timing_ms: timing,
         });
     }
@@ -423,7 +407,7 @@ pub fn plan_scene(
     timing.insert("grasps".into(), grasp_ms);
     Ok(Plan {
         schema: PLAN_SCHEMA.into(),
-        mode: mode.name().into(),
+        mode,
         target,
         target_name: tobj.name.clone(),
         target_visible: true,
@@ -431,9 +415,9 @@ pub fn plan_scene(
         paths: q.paths,
         top_objects: q.top_objects,
         k_min: q.k_min,
-        difficulty: q.difficulty,
+        difficulty: Some(q.difficulty),
         steps,
-        status: if blocked { "blocked".into() } else { "ok".into() },
+        status: if blocked { Status::Blocked } else { Status::Ok },
         timing_ms: timing,
     })
 }

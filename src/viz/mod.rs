@@ -145,7 +145,7 @@ impl Viz {
         let anc: Vec<u16> = plan
             .steps
             .iter()
-            .filter(|s| s.role == "obstructor")
+            .filter(|s| s.role == crate::plan::planner::Role::Obstructor)
             .map(|s| s.object)
             .collect();
         for o in &state.objects {
@@ -258,7 +258,7 @@ impl Viz {
             plan.target,
             plan.target_name,
             plan.status,
-            plan.difficulty,
+            plan.difficulty_name(),
             plan.top_objects,
             plan.paths,
             order.join(" → ")
