@@ -5,11 +5,11 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::config::Config;
 use dexgrasp::energy::EnergyModel;
 use dexgrasp::hand::{GradAcc, HandModel};
-use dexgrasp::metrics::MetricContext;
 use dexgrasp::object::parts;
 use dexgrasp::object::procedural::demo_object;
 use dexgrasp::optim::driver::run_candidate;
 use dexgrasp::optim::init::{ContactSlots, HullSampler, initial_pose};
+use dexgrasp::validity::MetricContext;
 use rand::{SeedableRng, rngs::StdRng};
 use std::hint::black_box;
 

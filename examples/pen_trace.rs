@@ -5,11 +5,11 @@
 use dexgrasp::config::Config;
 use dexgrasp::energy::EnergyModel;
 use dexgrasp::hand::HandModel;
-use dexgrasp::metrics::MetricContext;
 use dexgrasp::object::Object;
 use dexgrasp::object::parts::resolve;
 use dexgrasp::optim::driver::run_candidate;
 use dexgrasp::optim::init::{ContactSlots, HullSampler};
+use dexgrasp::validity::MetricContext;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().collect();

@@ -62,6 +62,8 @@
 //!   procedural objects, part requests and prompts.
 //! - [`energy`]: one file per energy term, each with value and exact gradient.
 //! - [`optim`]: initialization, annealing, quasi-Newton polish, the batch driver.
+//! - [`validity`]: the quick per-candidate checks from exact distances (penetration both
+//!   ways, contacts, digits, part share) that decide a candidate's validity.
 //! - [`output`]: the versioned `grasps.json` schema.
 //! - [`atomic`]: every file written whole or not at all (temporary file, then rename).
 //! - [`sim`]: physics — the articulated hold test (DexGraspBench protocol) and the rigid
@@ -83,12 +85,12 @@ pub mod eval;
 pub mod hand;
 pub mod learn;
 pub mod math;
-pub mod metrics;
 pub mod object;
 pub mod optim;
 pub mod output;
 pub mod plan;
 pub mod sim;
+pub mod validity;
 #[cfg(feature = "viz")]
 pub mod viz;
 

@@ -40,10 +40,10 @@ use crate::config::Config;
 use crate::energy::{EnergyModel, Terms};
 use crate::hand::HandModel;
 use crate::hand::mano::ManoParams;
-use crate::metrics::{Contact, QuickMetrics};
 use crate::object::Object;
 use crate::object::parts::PartRequest;
 use crate::optim::{GraspResult, Synthesis};
+use crate::validity::{Contact, QuickMetrics};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

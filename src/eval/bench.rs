@@ -4,7 +4,7 @@
 //! grasp count, seed, settings, hand, program version and object file contents). Then `summary.json`, `per_object.csv`, `report.md` and
 //! PNG plots. Every returned grasp is evaluated with [`super::evaluate`] (physics included).
 //!
-//! Figures (all from exact distances, see [`crate::metrics`]):
+//! Figures (all from exact distances, see [`crate::validity`]):
 //! - over returned grasps: median and mean of max penetration (either direction, mm),
 //!   share with ≥ 3 digits in contact, share with ≥ 80 % of contacts on the target part,
 //!   share with both, joints always within limits;

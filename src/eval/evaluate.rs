@@ -5,12 +5,12 @@ use super::metrics::{Diversity, Voxels, diversity, intersection_volume_cm3, q1_a
 use crate::config::ValidityParams;
 use crate::energy::grid_spacing;
 use crate::hand::{HandModel, HandPose};
-use crate::metrics::{Contact, MetricContext, QuickMetrics, quick_metrics};
 use crate::object::Object;
 use crate::object::grid::Grid;
 use crate::object::parts::PartRequest;
 use crate::sim::hold::{HoldObject, HoldParams, HoldResult, StagePoses, hold_test};
 use crate::sim::rigid::{SimObject, SimParams, SimResult, simulate_grasp};
+use crate::validity::{Contact, MetricContext, QuickMetrics, quick_metrics};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 

@@ -6,7 +6,7 @@
 //!   inside the object and inside the hand, × pitch³.
 //! - **Contact**: a grasp is in contact if any hand point is inside or within 5 mm of the
 //!   object; the contact ratio is the share of grasps in contact. Digits in contact as in
-//!   [`crate::metrics`].
+//!   [`crate::validity`].
 //! - **Part accuracy**: share of contacts on the requested part; share of grasps touching an
 //!   avoided part.
 //! - **Q1 (ε-metric)**: contacts are the links within 5 mm; each gets an 8-edge linearized
@@ -24,8 +24,8 @@
 //!   over DoFs of the joint-angle standard deviation (rad, DexGraspNet).
 use crate::hand::{Fk, HandModel, HandPose};
 use crate::math::V3;
-use crate::metrics::Contact;
 use crate::object::Object;
+use crate::validity::Contact;
 use rand::{RngExt, SeedableRng, rngs::StdRng};
 use serde::{Deserialize, Serialize};
 

@@ -28,8 +28,8 @@ pub use crate::config::StageParams;
 use crate::energy::contact_forces::{ContactForces, internal_forces};
 use crate::hand::{HandModel, HandPose};
 use crate::math::V3;
-use crate::metrics::Contact;
 use crate::object::Object;
+use crate::validity::Contact;
 
 /// The three stages of one grasp and the forces behind the squeeze.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,7 +44,7 @@ pub struct Stages {
     pub force_residual: f64,
 }
 
-pub use crate::metrics::hand_clearance;
+pub use crate::validity::hand_clearance;
 
 /// Margin of the approach from `pre` to `grasp` (wrist translation and joints interpolated
 /// linearly, as the hold test moves them): `min_k [c(s_k) − c_req (1 − s_k)]` over
@@ -125,7 +125,7 @@ pub fn limited_dls(
 /// contact point ([`crate::hand::ContactCandidate`], the points the force terms act at) to
 /// `target_m` (`nᵢᵀ Jᵢ Δθ = target − dᵢ`, `nᵢ` the object's outward normal at the closest
 /// object point), and push every digit link that penetrates back to the surface (same row
-/// with target 0, at the link's deepest sample, [`crate::metrics::link_contacts`]; a
+/// with target 0, at the link's deepest sample, [`crate::validity::link_contacts`]; a
 /// selected link then tilts so that neither its contact point nor its deepest point is in),
 /// recomputing after each step; then up to [`TOUCH_SETTLE_STEPS`] steps that only push out
 /// (selected points deeper than the target, penetrating links). The wrist does not move, so
@@ -138,7 +138,7 @@ pub fn touch(
     hand: &HandModel,
     obj: &Object,
     sdf: &crate::object::grid::Grid,
-    ctx: &crate::metrics::MetricContext,
+    ctx: &crate::validity::MetricContext,
     pose: &HandPose,
     selected: &[usize],
     target_m: f64,
@@ -168,7 +168,7 @@ pub fn touch(
             rows.push(c.normal.transpose() * jac.columns(6, nd));
             rhs.push(want);
         }
-        for (li, x, c) in crate::metrics::link_contacts(hand, &fk, obj, sdf, ctx, 0.0) {
+        for (li, x, c) in crate::validity::link_contacts(hand, &fk, obj, sdf, ctx, 0.0) {
             let link = &hand.links[li];
             if link.finger == crate::hand::Finger::Palm {
                 continue;
@@ -376,7 +376,7 @@ mod tests {
         let mut cfg = crate::config::Config::default();
         cfg.stages.touch_iterations = 0;
         let (obj, hand, m, syn) = demo_handle_grasps(3, cfg);
-        let ctx = crate::metrics::MetricContext::new(&hand, &obj);
+        let ctx = crate::validity::MetricContext::new(&hand, &obj);
         let gap = |pose: &HandPose, sel: &[usize]| -> f64 {
             let fk = hand.fk(pose);
             sel.iter()
@@ -389,7 +389,7 @@ mod tests {
         };
         let depth = |pose: &HandPose| -> f64 {
             let fk = hand.fk(pose);
-            crate::metrics::link_contacts(&hand, &fk, &obj, &m.sdf, &ctx, 0.0)
+            crate::validity::link_contacts(&hand, &fk, &obj, &m.sdf, &ctx, 0.0)
                 .iter()
                 .filter(|(l, _, _)| hand.links[*l].finger != crate::hand::Finger::Palm)
                 .map(|(_, _, c)| -c.distance)

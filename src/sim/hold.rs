@@ -447,7 +447,7 @@ fn world_at(
 /// Deepest point of the hand inside the object (m, ≥ 0), from the object's exact signed
 /// distance at the hand's spheres.
 pub fn penetration_depth(hand: &HandModel, pose: &HandPose, obj: &Object) -> f64 {
-    (-crate::metrics::hand_clearance(hand, pose, obj)).max(0.0)
+    (-crate::validity::hand_clearance(hand, pose, obj)).max(0.0)
 }
 
 /// Move the hand from the pregrasp to the grasp (`approach_steps`) and on to the squeeze

@@ -21,8 +21,8 @@
 use crate::error::{Error, Result};
 use crate::hand::{Fk, HandModel, Shape};
 use crate::math::{V3, log_so3};
-use crate::metrics::Contact;
 use crate::object::{Geometry, Object};
+use crate::validity::Contact;
 use rapier3d_f64::prelude::*;
 use serde::{Deserialize, Serialize};
 

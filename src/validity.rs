@@ -1,5 +1,6 @@
-//! Quick per-grasp metrics from exact distances (not the grids): penetration both ways,
-//! contacts per link, digits in contact, share of contacts on the target part.
+//! Quick per-grasp validity checks from exact distances (not the grids): penetration both
+//! ways, contacts per link, digits in contact, share of contacts on the target part. (The
+//! field's evaluation metrics are [`crate::eval::metrics`].)
 use crate::config::ValidityParams;
 use crate::hand::{Finger, Fk, HandModel};
 use crate::math::V3;
