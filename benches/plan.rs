@@ -5,8 +5,9 @@
 //! graph (a ray-cast render of the 3D scene).
 use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
+use dexgrasp::plan::models::ModelCache;
 use dexgrasp::plan::scene::Scene;
-use dexgrasp::plan::world::{Mode, ModelCache, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
+use dexgrasp::plan::world::{Mode, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
 use std::hint::black_box;
 use std::path::Path;
 

@@ -3,9 +3,10 @@
 //! `cargo run --release --example perceive_diag -- SCENES_DIR`
 use dexgrasp::plan::bench::scene_dirs;
 use dexgrasp::plan::generate::read_gt;
+use dexgrasp::plan::models::ModelCache;
 use dexgrasp::plan::perceive::{Observation, PerceiveParams, perceive};
 use dexgrasp::plan::scene::Scene;
-use dexgrasp::plan::world::{ModelCache, SceneState, read_observation};
+use dexgrasp::plan::world::{SceneState, read_observation};
 use std::collections::BTreeMap;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

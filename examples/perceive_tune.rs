@@ -5,10 +5,11 @@
 use dexgrasp::plan::bench::scene_dirs;
 use dexgrasp::plan::generate::read_gt;
 use dexgrasp::plan::graph::{Edge, Graph};
+use dexgrasp::plan::models::ModelCache;
 use dexgrasp::plan::perceive::{Observation, PerceiveParams, Perception, perceive};
 use dexgrasp::plan::scene::Scene;
 use dexgrasp::plan::unobench::{GtRecord, PredRecord, evaluate, model_output};
-use dexgrasp::plan::world::{ModelCache, SceneState, read_observation};
+use dexgrasp::plan::world::{SceneState, read_observation};
 use std::collections::BTreeMap;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -166,9 +166,10 @@ fn generate_plan_and_bench_on_small_scenes() {
     // a grasp synthesis that fails (here: a configuration it refuses) fails the plan; it
     // used to be read as "no grasp" and the plan came back "blocked"
     {
+        use dexgrasp::plan::models::ModelCache;
         use dexgrasp::plan::planner::GraspLibrary;
         use dexgrasp::plan::scene::Scene;
-        use dexgrasp::plan::world::{Mode, ModelCache, PlannerConfig, SceneState, plan_scene};
+        use dexgrasp::plan::world::{Mode, PlannerConfig, SceneState, plan_scene};
         let (scene, dir) = Scene::read(&s0).unwrap();
         let state = SceneState::load(scene, &dir, &ModelCache::default()).unwrap();
         let cfg = PlannerConfig::default();

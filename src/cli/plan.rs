@@ -3,9 +3,10 @@ use clap::Args;
 use dexgrasp::output::write_atomic;
 use dexgrasp::plan::bench::run_bench;
 use dexgrasp::plan::execute::execute;
+use dexgrasp::plan::models::ModelCache;
 use dexgrasp::plan::planner::GraspLibrary;
 use dexgrasp::plan::scene::Scene;
-use dexgrasp::plan::world::{Mode, ModelCache, PlannerConfig, SceneState, plan_scene, read_observation};
+use dexgrasp::plan::world::{Mode, PlannerConfig, SceneState, plan_scene, read_observation};
 use std::path::{Path, PathBuf};
 
 #[derive(Args)]

@@ -1,7 +1,7 @@
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use dexgrasp::plan::generate::{GenParams, generate_or_resume, load_sources, run_key};
-use dexgrasp::plan::world::ModelCache;
+use dexgrasp::plan::models::ModelCache;
 use rayon::prelude::*;
 use std::path::PathBuf;
 

@@ -11,8 +11,8 @@
 //! the target leaves the view, no accessible object can be grasped, or `max_steps` removals
 //! pass.
 use crate::error::Result;
-use crate::plan::generate::graph_from_render;
 use crate::plan::planner::{GraspLibrary, Role};
+use crate::plan::truth::graph_from_render;
 use crate::plan::world::{Mode, PlannerConfig, SceneState, plan_scene};
 use serde::{Deserialize, Serialize};
 
@@ -97,7 +97,7 @@ pub fn execute(
             return end(true, "target grasped and held".into(), steps);
         }
         let (id, name) = (step.object, step.name.clone());
-        let disturbed = state.remove_and_settle(id, 2.0);
+        let disturbed = state.remove_and_settle(id, 2.0, &cfg.physics);
         steps.push(ExecStep {
             object: id,
             name,

@@ -1,8 +1,11 @@
 //! Obstruction planning in clutter (UNOBench-compatible).
 //!
 //! - [`scene`]: the `scene.json` format (objects with world poses, bin, pinhole camera).
-//! - [`generate`]: bins filled by dropping objects with rapier3d, rendered by ray casting,
-//!   with ground-truth occlusion, supports, paths and difficulty.
+//! - [`models`]: the objects of scenes, loaded once (mesh, rigid body, hold-test body).
+//! - [`physics`]: the bin's rapier3d world (drop and settling), poses both ways.
+//! - [`truth`]: ground-truth occlusion, supports, edges and queries of a rendered scene.
+//! - [`generate`]: bins filled by dropping objects, rendered by ray casting, written with
+//!   their ground truth; resumable.
 //! - [`render`]: the ray-cast renderer and PNG input/output.
 //! - [`graph`]: target-centric obstruction graphs, paths, top-level sets, difficulty.
 //! - [`perceive`]: the graph from depth + instance masks + camera only.
@@ -15,9 +18,12 @@ pub mod bench;
 pub mod execute;
 pub mod generate;
 pub mod graph;
+pub mod models;
 pub mod perceive;
+pub mod physics;
 pub mod planner;
 pub mod render;
 pub mod scene;
+pub mod truth;
 pub mod unobench;
 pub mod world;

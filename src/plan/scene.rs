@@ -24,11 +24,8 @@
 //! (0 is background in `instances.png`).
 use crate::error::{Error, Result};
 use crate::math::{M3, V3};
-use crate::object::Object;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
 
 /// Schema tag of `scene.json`.
 pub const SCENE_SCHEMA: &str = "dexgrasp.scene/1";
@@ -384,35 +381,6 @@ impl Scene {
     pub fn object_path(&self, dir: &Path, o: &SceneObject) -> PathBuf {
         let p = Path::new(&o.path);
         if p.is_absolute() { p.to_path_buf() } else { dir.join(p) }
-    }
-}
-
-/// Objects loaded once per path and shared (scenes reuse the same files many times).
-#[derive(Default)]
-pub struct ObjectCache {
-    map: Mutex<HashMap<PathBuf, Arc<Object>>>,
-}
-
-impl ObjectCache {
-    pub fn get(&self, path: &Path) -> Result<Arc<Object>> {
-        let key = path.canonicalize().map_err(|e| Error::io(path, e))?;
-        if let Some(o) = self
-            .map
-            .lock()
-            .map_err(|_| Error::Scene("cache poisoned".into()))?
-            .get(&key)
-        {
-            return Ok(o.clone());
-        }
-        let obj = Arc::new(Object::load(&key, 1.0)?);
-        if obj.is_cloud() {
-            return Err(Error::Scene(format!(
-                "{}: scenes need mesh objects (a point cloud has no surface to render)",
-                path.display()
-            )));
-        }
-        let mut m = self.map.lock().map_err(|_| Error::Scene("cache poisoned".into()))?;
-        Ok(m.entry(key).or_insert(obj).clone())
     }
 }
 

@@ -1,95 +1,23 @@
 //! A scene in memory: its objects loaded (model, rigid body, hull area) at their poses,
 //! planning on it ([`plan_scene`]) and changing it (remove an object, let the rest settle).
 use crate::error::{Error, Result};
-use crate::object::{Geometry, Object};
-use crate::plan::generate::{GtParams, body_pose, graph_from_render, insert_bin, rapier_pose, settle};
 use crate::plan::graph::Graph;
+use crate::plan::models::{Model, ModelCache};
 use crate::plan::perceive::{Observation, PerceiveParams, perceive};
+use crate::plan::physics::{BinPhysics, body_pose, insert_bin, rapier_pose, settle};
 use crate::plan::planner::{GraspLibrary, LibGrasp, Plan, PlanParams, Status, WorldObject, best_grasp, order_removals};
 use crate::plan::render::{Placed, Render, read_png16, render};
-use crate::plan::scene::{ObjectCache, Scene, ScenePose};
-use crate::sim::hold::{HoldObject, HoldParams};
-use crate::sim::rigid::{SimObject, SimParams};
-use parry3d_f64::math::Vector as PV;
+use crate::plan::scene::{Scene, ScenePose};
+use crate::plan::truth::{GtParams, graph_from_render};
 use rapier3d_f64::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// Schema tag of `plan.json`.
 pub const PLAN_SCHEMA: &str = "dexgrasp.plan/1";
-
-/// A model with what the planner derives from it once.
-pub struct Model {
-    pub path: PathBuf,
-    pub object: Arc<Object>,
-    pub body: SimObject,
-    /// Its body in the articulated hold test ([`crate::sim::hold`]), for library grasps.
-    pub hold: HoldObject,
-    /// Surface area of the convex hull of the model (m²).
-    pub hull_area: f64,
-}
-
-impl Model {
-    /// Expected silhouette area (m²) for perception: Cauchy's mean projected area of the
-    /// convex hull, S/4.
-    pub fn prior_area(&self) -> f64 {
-        self.hull_area / 4.0
-    }
-}
-
-/// Models loaded once per path.
-#[derive(Default)]
-pub struct ModelCache {
-    objects: ObjectCache,
-    map: Mutex<HashMap<PathBuf, Arc<Model>>>,
-}
-
-/// Surface area (m²) of the convex hull of a mesh object's vertices.
-pub fn hull_area(obj: &Object) -> f64 {
-    let Geometry::Mesh { components, .. } = &obj.geometry else {
-        return 0.0;
-    };
-    let pts: Vec<PV> = components
-        .iter()
-        .flat_map(|c| c.mesh.vertices().iter().copied())
-        .collect();
-    let (v, f) = parry3d_f64::transformation::convex_hull(&pts);
-    f.iter()
-        .map(|t| {
-            let (a, b, c) = (v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]);
-            (b - a).cross(c - a).length() / 2.0
-        })
-        .sum()
-}
-
-impl ModelCache {
-    pub fn get(&self, path: &Path) -> Result<Arc<Model>> {
-        let key = path.canonicalize().map_err(|e| Error::io(path, e))?;
-        if let Some(m) = self
-            .map
-            .lock()
-            .map_err(|_| Error::Scene("cache poisoned".into()))?
-            .get(&key)
-        {
-            return Ok(m.clone());
-        }
-        let object = self.objects.get(&key)?;
-        let body = SimObject::new(&object, &SimParams::default())?;
-        let hold = HoldObject::new(&object, &HoldParams::default())?;
-        let m = Arc::new(Model {
-            path: key.clone(),
-            hull_area: hull_area(&object),
-            object,
-            body,
-            hold,
-        });
-        let mut map = self.map.lock().map_err(|_| Error::Scene("cache poisoned".into()))?;
-        Ok(map.entry(key).or_insert(m).clone())
-    }
-}
 
 /// One object of a [`SceneState`].
 #[derive(Clone)]
@@ -135,6 +63,8 @@ pub struct PlannerConfig {
     pub perceive: PerceiveParams,
     pub gt: GtParams,
     pub plan: PlanParams,
+    /// The bin's physics when objects settle after a removal (default: scene generation's).
+    pub physics: BinPhysics,
 }
 
 impl SceneState {
@@ -194,14 +124,15 @@ impl SceneState {
             .collect()
     }
 
-    /// Take an object out and let the others settle (rapier, at most `settle_s` seconds);
-    /// objects that leave the bin are dropped. Returns the ids that moved more than 1 cm.
-    pub fn remove_and_settle(&mut self, id: u16, settle_s: f64) -> Vec<u16> {
+    /// Take an object out and let the others settle (rapier with `physics`, at most
+    /// `settle_s` seconds); objects that leave the bin are dropped. Returns the ids that
+    /// moved more than 1 cm.
+    pub fn remove_and_settle(&mut self, id: u16, settle_s: f64, physics: &BinPhysics) -> Vec<u16> {
         self.objects.retain(|o| o.id != id);
         let mut world = PhysicsWorld::new();
-        world.integration_parameters.dt = 1.0 / 120.0;
+        world.integration_parameters.dt = physics.dt;
         world.gravity = Vector::new(0.0, 0.0, -9.81);
-        insert_bin(&mut world, &self.scene.bin, 0.5);
+        insert_bin(&mut world, &self.scene.bin, physics.friction);
         let handles: Vec<RigidBodyHandle> = self
             .objects
             .iter()
@@ -211,7 +142,7 @@ impl SceneState {
                         RigidBodyBuilder::dynamic().pose(rapier_pose(&o.pose)).ccd_enabled(true),
                         ColliderBuilder::new(o.model.body.shape.clone())
                             .mass(o.model.body.mass)
-                            .friction(0.5),
+                            .friction(physics.friction),
                     )
                     .0
             })
