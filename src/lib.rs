@@ -66,6 +66,7 @@
 //!   ways, contacts, digits, part share) that decide a candidate's validity.
 //! - [`output`]: the versioned `grasps.json` schema.
 //! - [`atomic`]: every file written whole or not at all (temporary file, then rename).
+//! - [`fuzzing`]: every file reader fed raw bytes — the fuzz targets' one table.
 //! - [`sim`]: physics — the articulated hold test (DexGraspBench protocol) and the rigid
 //!   legacy tests.
 //! - [`eval`]: object sets, the field's metrics, `bench`.
@@ -82,6 +83,7 @@ pub mod dataset;
 pub mod energy;
 pub mod error;
 pub mod eval;
+pub mod fuzzing;
 pub mod hand;
 pub mod learn;
 pub mod math;

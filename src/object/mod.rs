@@ -113,6 +113,18 @@ fn sidecar(path: &Path) -> Result<Option<PartsSidecar>> {
         .map_err(|e| Error::malformed("parts sidecar", &side, e.to_string()))
 }
 
+/// The part names a mesh's or cloud's `<stem>.parts.json` sidecar defines (the default
+/// part, the regions' parts, the labels' names), `None` without a sidecar; an error names a
+/// malformed one (unknown keys included).
+pub fn read_parts_sidecar(path: &Path) -> Result<Option<Vec<String>>> {
+    Ok(sidecar(path)?.map(|s| {
+        let mut names: Vec<String> = s.default.into_iter().collect();
+        names.extend(s.regions.into_iter().map(|r| r.part));
+        names.extend(s.labels.into_values());
+        names
+    }))
+}
+
 fn check_finite(pts: &[V3], path: &Path) -> Result<()> {
     if let Some(i) = pts.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
         return Err(Error::Geometry(format!(

@@ -1,0 +1,5 @@
+#![no_main]
+// dexgrasp::fuzzing::TARGETS["pcd"]
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    (dexgrasp::fuzzing::target("pcd").expect("target").run)(data);
+});
