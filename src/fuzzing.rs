@@ -144,7 +144,7 @@ fn config(bytes: &[u8]) -> bool {
 }
 
 fn grasps(bytes: &[u8]) -> bool {
-    serde_json::from_slice::<crate::output::GraspFile>(bytes).is_ok()
+    crate::output::GraspFile::read(&file("grasps.json", bytes)).is_ok()
 }
 
 fn png(bytes: &[u8]) -> bool {

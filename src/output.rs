@@ -35,6 +35,8 @@
 pub const SCHEMA: &str = "dexgrasp.grasps/3";
 
 pub use crate::atomic::write_atomic;
+use crate::error::{Error, Result};
+use std::path::Path;
 
 use crate::config::Config;
 use crate::energy::{EnergyModel, Terms};
@@ -49,6 +51,7 @@ use std::collections::BTreeMap;
 
 /// Object description in the output.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct ObjectRecord {
     pub name: String,
     pub source: String,
@@ -65,6 +68,7 @@ pub struct ObjectRecord {
 
 /// Hand description in the output.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct HandRecord {
     pub name: String,
     pub dof_names: Vec<String>,
@@ -72,6 +76,7 @@ pub struct HandRecord {
 
 /// Wrist pose: canonical hand frame → object frame.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct WristRecord {
     /// Wrist joint position (m).
     pub translation: [f64; 3],
@@ -83,6 +88,7 @@ pub struct WristRecord {
 
 /// One grasp.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct GraspRecord {
     pub rank: usize,
     pub candidate: usize,
@@ -186,6 +192,7 @@ pub struct Validation {
 
 /// Wall-clock figures (the only part that varies between identical runs).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
 pub struct Timing {
     pub total_s: f64,
     pub load_s: f64,
@@ -197,6 +204,7 @@ pub struct Timing {
 
 /// The whole `grasps.json`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct GraspFile {
     pub schema: String,
     pub dexgrasp_version: String,
@@ -220,6 +228,26 @@ pub struct GraspFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub proposer: Option<ProposerRecord>,
     pub timing: Timing,
+}
+
+impl GraspFile {
+    /// Read a `grasps.json`: its text and the parsed file. A file of another schema gets
+    /// that said before the field-by-field parse (unknown keys are rejected).
+    pub fn read(path: &Path) -> Result<(String, GraspFile)> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        if let Ok(v) = serde_json::from_str::<serde_json::Value>(&text)
+            && let Some(sch) = v.get("schema").and_then(|s| s.as_str())
+            && sch != SCHEMA
+        {
+            return Err(Error::malformed(
+                "grasps file",
+                path,
+                format!("schema '{sch}', this dexgrasp reads '{SCHEMA}' (regenerate the file with `dexgrasp grasp`)"),
+            ));
+        }
+        let file = serde_json::from_str(&text).map_err(|e| Error::malformed("grasps file", path, e.to_string()))?;
+        Ok((text, file))
+    }
 }
 
 /// The proposer of a run: `hull` (the geometric initialization) or a learned model.

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 /// One contact: the link's hand-surface point nearest the object, when within the contact distance.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Contact {
     /// Hand surface point, object frame (m).
     pub point: [f64; 3],
@@ -28,6 +29,7 @@ pub struct Contact {
 
 /// Metrics of one grasp.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct QuickMetrics {
     /// max(hand_in_object_mm, object_in_hand_mm).
     pub max_penetration_mm: f64,

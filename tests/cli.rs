@@ -463,6 +463,18 @@ fn bad_inputs_fail_cleanly() {
         &eout,
         "schema 'dexgrasp.grasps/2'",
     );
+    // a misspelt key in a grasps file is refused, not ignored (the fuzz seed is a real file)
+    let mut g: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("fuzz/corpus/grasps/demo.json")).unwrap()).unwrap();
+    g["grasps"][0]["metrics"]["max_penetraton_mm"] = serde_json::json!(0.1);
+    let typo = d.join("typo.json");
+    std::fs::write(&typo, g.to_string()).unwrap();
+    let tout = d.join("typo.eval.json");
+    expect_error(
+        &["eval", typo.to_str().unwrap(), "--out", tout.to_str().unwrap()],
+        &tout,
+        "unknown field `max_penetraton_mm`",
+    );
     // ambiguous prompt
     expect_error(
         &[

@@ -276,24 +276,9 @@ pub fn check_hand(
     Ok(())
 }
 
-/// A grasps.json: its text and the parsed file.
+/// A grasps.json: its text and the parsed file ([`dexgrasp::output::GraspFile::read`]).
 pub fn read_grasp_file(path: &std::path::Path) -> Result<(String, dexgrasp::output::GraspFile)> {
-    use anyhow::Context;
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    // an older or foreign schema gets its own message before the field-by-field parse
-    if let Ok(v) = serde_json::from_str::<serde_json::Value>(&text)
-        && let Some(sch) = v.get("schema").and_then(|s| s.as_str())
-        && sch != dexgrasp::output::SCHEMA
-    {
-        anyhow::bail!(
-            "{}: schema '{sch}', this dexgrasp reads '{}' (regenerate the file with `dexgrasp grasp`)",
-            path.display(),
-            dexgrasp::output::SCHEMA
-        );
-    }
-    let file =
-        serde_json::from_str(&text).with_context(|| format!("{} is not a dexgrasp grasps file", path.display()))?;
-    Ok((text, file))
+    Ok(dexgrasp::output::GraspFile::read(path)?)
 }
 
 /// Evaluation settings from a JSON file, or the defaults.

@@ -56,6 +56,7 @@ const HANDOVER: &[&str] = &["give", "pass", "handover", "hand-over"];
 
 /// Resolved request: which parts contacts should lie on, which they must avoid.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct PartRequest {
     /// Target part names (empty = whole object).
     pub target: Vec<String>,

@@ -73,6 +73,7 @@ pub struct Synthesis {
 
 /// Counts of failed validity checks over all candidates.
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Rejections {
     pub penetration: usize,
     pub too_few_fingers: usize,
