@@ -99,7 +99,7 @@ pub fn run() -> Result<()> {
 pub struct HandArg {
     /// Hand model JSON (the format of `hand_models/dexhand.json`, documented in
     /// `src/hand/model.rs`); default: the embedded open MANO-style hand.
-    #[arg(long = "hand", value_name = "FILE")]
+    #[arg(id = "hand", long = "hand", value_name = "FILE")]
     pub file: Option<PathBuf>,
 }
 
@@ -115,7 +115,7 @@ impl HandArg {
 pub struct ScaleArg {
     /// Multiply the object's coordinates by this (e.g. 0.001 for a file in millimetres);
     /// finite and > 0.
-    #[arg(long = "scale", default_value_t = 1.0)]
+    #[arg(id = "scale", long = "scale", default_value_t = 1.0)]
     pub value: f64,
 }
 
@@ -123,7 +123,7 @@ pub struct ScaleArg {
 #[derive(Args, Debug, Clone, Default)]
 pub struct RerunArgs {
     /// Log what the command shows to this rerun recording (.rrd).
-    #[arg(long = "rerun", value_name = "FILE.rrd")]
+    #[arg(id = "rerun", long = "rerun", value_name = "FILE.rrd")]
     pub file: Option<PathBuf>,
     /// Stream to a rerun viewer (the `rerun` executable must be on PATH).
     #[arg(long)]
@@ -378,5 +378,44 @@ pub fn load_proposer(
     {
         let _ = hand;
         anyhow::bail!("--proposer {name}: this build has no learned proposers (feature `learn` off); use hull")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Cli, Cmd};
+    use clap::Parser;
+    use std::path::PathBuf;
+
+    /// The shared flags land in their own fields whichever other flags are given (two
+    /// flattened fields of one name once shared an id: `--rerun X` was read as `--hand X`;
+    /// clap's own duplicate check runs only in debug builds).
+    #[test]
+    fn shared_flags_do_not_collide() {
+        let p = |args: &[&str]| Cli::try_parse_from([&["dexgrasp"], args].concat()).unwrap().cmd;
+        let some = |s: &str| Some(PathBuf::from(s));
+        let Cmd::Grasp(g) = p(&["grasp", "--rerun", "r.rrd", "--hand", "h.json", "--scale", "0.5"]) else {
+            panic!()
+        };
+        assert_eq!(
+            (g.rerun.file, g.hand.file, g.scale.value),
+            (some("r.rrd"), some("h.json"), 0.5)
+        );
+        let Cmd::Grasp(g) = p(&["grasp", "--rerun", "r.rrd"]) else {
+            panic!()
+        };
+        assert_eq!((g.rerun.file, g.hand.file), (some("r.rrd"), None));
+        let Cmd::View(v) = p(&["view", "g.json", "--rerun", "r.rrd"]) else {
+            panic!()
+        };
+        assert_eq!((v.rerun.file, v.hand.file), (some("r.rrd"), None));
+        let Cmd::Plan(v) = p(&["plan", "--scene", "s", "--target", "1", "--hand", "h.json"]) else {
+            panic!()
+        };
+        assert_eq!((v.rerun.file, v.hand.file), (None, some("h.json")));
+        let Cmd::Bench(b) = p(&["bench", "--set", "s.txt", "--out", "o", "--rerun", "r.rrd"]) else {
+            panic!()
+        };
+        assert_eq!((b.rerun.file, b.hand.file), (some("r.rrd"), None));
     }
 }
