@@ -18,9 +18,10 @@ run() { # name, extra flags…
   "$bin" bench --set "$set" --num "$num" --seed 1 --out "$out/$name" "$@" > /dev/null
   echo "$name: $(( $(date +%s) - s )) s" | tee -a "$out/times.txt"
 }
-run hull
+# learned runs first: load on the machine early (a build finishing) weighs against them
 run cvae_refine --proposer "$cvae" --refine-steps "$refine"
 run diffusion_refine --proposer "$diff" --refine-steps "$refine"
+run hull
 run cvae_raw --proposer "$cvae" --refine-steps 0
 run diffusion_raw --proposer "$diff" --refine-steps 0
 python3 "$here/table.py" "$out"
