@@ -17,12 +17,30 @@ pub struct Target {
 
 /// Every reader, by format.
 pub const TARGETS: [Target; 15] = [
-    Target { name: "ply", run: ply },
-    Target { name: "obj", run: obj },
-    Target { name: "stl", run: stl },
-    Target { name: "npy", run: npy },
-    Target { name: "pcd", run: pcd },
-    Target { name: "xyz", run: xyz },
+    Target {
+        name: "ply",
+        run: |b| mesh_or_cloud("ply", b),
+    },
+    Target {
+        name: "obj",
+        run: |b| mesh_or_cloud("obj", b),
+    },
+    Target {
+        name: "stl",
+        run: |b| mesh_or_cloud("stl", b),
+    },
+    Target {
+        name: "npy",
+        run: |b| mesh_or_cloud("npy", b),
+    },
+    Target {
+        name: "pcd",
+        run: |b| mesh_or_cloud("pcd", b),
+    },
+    Target {
+        name: "xyz",
+        run: |b| mesh_or_cloud("xyz", b),
+    },
     Target {
         name: "parts",
         run: parts,
@@ -75,27 +93,9 @@ fn file(name: &str, bytes: &[u8]) -> PathBuf {
     p
 }
 
+/// Meshes and clouds: the reader picks the format by the extension.
 fn mesh_or_cloud(ext: &str, bytes: &[u8]) -> bool {
     crate::object::io::read_object(&file(&format!("input.{ext}"), bytes)).is_ok()
-}
-
-fn ply(bytes: &[u8]) -> bool {
-    mesh_or_cloud("ply", bytes)
-}
-fn obj(bytes: &[u8]) -> bool {
-    mesh_or_cloud("obj", bytes)
-}
-fn stl(bytes: &[u8]) -> bool {
-    mesh_or_cloud("stl", bytes)
-}
-fn npy(bytes: &[u8]) -> bool {
-    mesh_or_cloud("npy", bytes)
-}
-fn pcd(bytes: &[u8]) -> bool {
-    mesh_or_cloud("pcd", bytes)
-}
-fn xyz(bytes: &[u8]) -> bool {
-    mesh_or_cloud("xyz", bytes)
 }
 
 fn parts(bytes: &[u8]) -> bool {
@@ -107,20 +107,18 @@ fn hand(bytes: &[u8]) -> bool {
     let Ok(h) = crate::hand::HandModel::from_json_str(&String::from_utf8_lossy(bytes)) else {
         return false;
     };
-    {
-        // a hand that loads must also pose: forward kinematics at its open pose, every link's
-        // box
-        let pose = crate::hand::HandPose {
-            translation: crate::math::V3::zeros(),
-            rotation: crate::math::M3::identity(),
-            joints: h.open_pose(),
-        };
-        let fk = h.fk(&pose);
-        for l in &h.links {
-            let _ = crate::hand::geometry::link_aabb(&fk, l, 0.0);
-        }
-        let _ = h.posed_mesh(&fk, 4);
+    // a hand that loads must also pose: forward kinematics at its open pose, every link's
+    // box, the posed mesh
+    let pose = crate::hand::HandPose {
+        translation: crate::math::V3::zeros(),
+        rotation: crate::math::M3::identity(),
+        joints: h.open_pose(),
+    };
+    let fk = h.fk(&pose);
+    for l in &h.links {
+        let _ = crate::hand::geometry::link_aabb(&fk, l, 0.0);
     }
+    let _ = h.posed_mesh(&fk, 4);
     true
 }
 

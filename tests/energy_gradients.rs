@@ -9,6 +9,8 @@ use dexgrasp::optim::init::{ContactSlots, HullSampler, initial_pose};
 use rand::{RngExt, SeedableRng, rngs::StdRng};
 use std::sync::OnceLock;
 
+mod common;
+
 fn zero_weights() -> Weights {
     Weights {
         fc: 0.0,
@@ -82,27 +84,11 @@ fn check_term(set: fn(&mut Weights), pick: fn(&Terms) -> f64, seed: u64) -> usiz
         if e0 > 0.0 {
             active += 1;
         }
-        for i in 0..q.len() {
-            // A kink (relu, cell boundary) inside the step makes one step size wrong; a
-            // wrong gradient is wrong at every step size.
-            let mut last = (0.0, 0.0);
-            let ok = [1e-6, 1e-7, 3e-8].iter().any(|&h| {
-                let mut qp = q.clone();
-                qp[i] += h;
-                let mut qm = q.clone();
-                qm[i] -= h;
-                let ep = m.evaluate(&qp, &r_ref, &contacts, None).total(&m.config.weights);
-                let em = m.evaluate(&qm, &r_ref, &contacts, None).total(&m.config.weights);
-                let fd = (ep - em) / (2.0 * h);
-                let tol = 1e-4 * fd.abs().max(g[i].abs()) + 1e-5 + 1e-15 * e0.abs() / h;
-                last = (fd, h);
-                (fd - g[i]).abs() <= tol
-            });
-            assert!(
-                ok,
-                "param {i}: finite difference {} (h {}) vs analytic {}",
-                last.0, last.1, g[i]
-            );
+        let energy = |q: &[f64]| m.evaluate(q, &r_ref, &contacts, None).total(&m.config.weights);
+        for (i, &gi) in g.iter().enumerate() {
+            if let Err((fd, h)) = common::matches_central_difference(energy, &q, i, gi, e0) {
+                panic!("param {i}: finite difference {fd} (h {h}) vs analytic {gi}");
+            }
         }
     }
     active

@@ -13,6 +13,8 @@ use proptest::test_runner::{Config as PtConfig, RngSeed};
 use rand::{SeedableRng, rngs::StdRng};
 use std::sync::OnceLock;
 
+mod common;
+
 fn config(cases: u32) -> PtConfig {
     PtConfig {
         cases,
@@ -159,19 +161,10 @@ proptest! {
         let e0 = t.total(&m.config.weights);
         prop_assert!(e0.is_finite() && t.values().iter().all(|v| v.is_finite()), "terms {t:?}");
         prop_assert!(g.iter().all(|x| x.is_finite()));
-        for i in 0..q.len() {
-            let mut last = 0.0;
-            let ok = [1e-6, 1e-7, 3e-8].iter().any(|&h| {
-                let (mut qp, mut qm) = (q.clone(), q.clone());
-                qp[i] += h;
-                qm[i] -= h;
-                let fd = (m.evaluate(&qp, &pose.rotation, &contacts, None).total(&m.config.weights)
-                    - m.evaluate(&qm, &pose.rotation, &contacts, None).total(&m.config.weights))
-                    / (2.0 * h);
-                last = fd;
-                (fd - g[i]).abs() <= 1e-4 * fd.abs().max(g[i].abs()) + 1e-5 + 1e-15 * e0.abs() / h
-            });
-            prop_assert!(ok, "object {object}, parameter {i}: finite difference {last} vs analytic {}", g[i]);
+        let energy = |q: &[f64]| m.evaluate(q, &pose.rotation, &contacts, None).total(&m.config.weights);
+        for (i, &gi) in g.iter().enumerate() {
+            let r = common::matches_central_difference(energy, &q, i, gi, e0);
+            prop_assert!(r.is_ok(), "object {object}, parameter {i}: finite difference {r:?} (value, step) vs analytic {gi}");
         }
     }
 }

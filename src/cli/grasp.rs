@@ -141,7 +141,8 @@ pub fn run(a: GraspArgs) -> Result<()> {
         ..dexgrasp::optim::Options::new(a.num, a.seed)
     };
     let bar = super::Bar::new("grasp", "candidates");
-    let progress = super::progress(&bar);
+    // candidates done, at most the budget (synthesis stops early once it has its grasps)
+    let progress = |done, total| bar.set(done, total);
     let (syn, held) = match &sim {
         Some(sim) => {
             let v = dexgrasp::eval::validate::synthesize_validated(
@@ -161,7 +162,6 @@ pub fn run(a: GraspArgs) -> Result<()> {
             Default::default(),
         ),
     };
-    drop(progress);
     drop(bar);
     let optimize_s = t2.elapsed().as_secs_f64();
     if syn.grasps.is_empty() {

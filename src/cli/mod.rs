@@ -332,12 +332,6 @@ impl Drop for Bar {
     }
 }
 
-/// The candidate progress callback of grasp synthesis (`done`, at most `total`: synthesis
-/// stops early once it has its grasps; the bar is cleared then).
-pub fn progress(bar: &Bar) -> impl Fn(usize, usize) + Sync + '_ {
-    move |done, total| bar.set(done, total)
-}
-
 /// A proposer by name: `hull` (None: the geometric initialization), `cvae` / `diffusion`
 /// (the checkpoint built into the binary), or a checkpoint file (.safetensors).
 pub fn load_proposer(

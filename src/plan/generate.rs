@@ -55,16 +55,6 @@ pub struct GenParams {
     pub gt: GtParams,
 }
 
-impl GenParams {
-    /// The drop's physics (execution settles with the same by default).
-    pub fn physics(&self) -> BinPhysics {
-        BinPhysics {
-            dt: self.dt,
-            friction: self.friction,
-        }
-    }
-}
-
 impl Default for GenParams {
     fn default() -> Self {
         GenParams {

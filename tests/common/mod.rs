@@ -1,0 +1,27 @@
+//! Helpers shared by the integration tests that declare `mod common;`.
+
+/// Whether `g`, the analytic derivative of `energy` along parameter `i` at `q`, matches
+/// central differences at one of the steps 1e-6, 1e-7, 3e-8: a kink (relu, grid cell
+/// boundary) inside the step spoils one step size, a wrong gradient is wrong at every size.
+/// Tolerance `1e-4 · max(|fd|, |g|) + 1e-5 + 1e-15 · |e0| / h` (`e0` the energy at `q`: the
+/// round-off of the difference). `Err((fd, h))`: the last difference and step tried.
+pub fn matches_central_difference(
+    energy: impl Fn(&[f64]) -> f64,
+    q: &[f64],
+    i: usize,
+    g: f64,
+    e0: f64,
+) -> Result<(), (f64, f64)> {
+    let mut last = (0.0, 0.0);
+    for h in [1e-6, 1e-7, 3e-8] {
+        let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
+        qp[i] += h;
+        qm[i] -= h;
+        let fd = (energy(&qp) - energy(&qm)) / (2.0 * h);
+        if (fd - g).abs() <= 1e-4 * fd.abs().max(g.abs()) + 1e-5 + 1e-15 * e0.abs() / h {
+            return Ok(());
+        }
+        last = (fd, h);
+    }
+    Err(last)
+}
