@@ -772,6 +772,34 @@ fn dataset_train_and_propose() {
     let err = generate(&[]);
     assert!(err.contains("0 generated now, 1 from an earlier run"), "{err}");
     assert_eq!(std::fs::read(&unit).unwrap(), first);
+    // another setting into the same folder: refused before any work, naming the unit,
+    // the unit and the manifest untouched
+    let manifest = std::fs::read(data.join("manifest.json")).unwrap();
+    let o = bin()
+        .args([
+            "dataset",
+            "generate",
+            "--per-object",
+            "2",
+            "--variants",
+            "1",
+            "--points",
+            "256",
+        ])
+        .args(["--seed", "1", "--candidates-factor", "13", "--set"])
+        .arg(&set)
+        .arg("--out")
+        .arg(&data)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("u00000.safetensors") && e.contains("made by another run"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read(&unit).unwrap(), first);
+    assert_eq!(std::fs::read(data.join("manifest.json")).unwrap(), manifest);
     // Python reads the unit with json + struct alone (no dexgrasp code, no safetensors package)
     let py = "import json,struct,sys\nb=open(sys.argv[1],'rb').read()\nn=struct.unpack('<Q',b[:8])[0]\n\
               h=json.loads(b[8:8+n])\nt=h['grasp_joints']\ns,e=t['data_offsets']\n\

@@ -37,6 +37,11 @@ pub struct BenchArgs {
     /// Anneal only the last N iterations of the schedule; 0: raw starts, all evaluated.
     #[arg(long)]
     pub refine_steps: Option<usize>,
+    /// Only this shard, K/N (objects with index % N == K − 1): writes their results to
+    /// OUT/objects/ and no summary; a run with the same settings without --shard over the
+    /// collected objects/ writes it (experiments/ray/ does this on a cluster).
+    #[arg(long, default_value = "1/1", value_parser = super::parse_shard)]
+    pub shard: (usize, usize),
 }
 
 pub fn run(a: BenchArgs) -> Result<()> {
@@ -52,10 +57,28 @@ pub fn run(a: BenchArgs) -> Result<()> {
         refine_steps: a.refine_steps,
     };
     let bar = super::Bar::new("bench", "objects");
-    let s = dexgrasp::eval::bench::bench(&a.set, &a.out, a.num, a.seed, &cfg, &ev, &hand, &init, &|d, t, n| {
+    let progress = |d: usize, t: usize, n: &str| {
         bar.set(d, t);
         bar.message(n.to_string());
-    })?;
+    };
+    if a.shard != (1, 1) {
+        let t0 = std::time::Instant::now();
+        let r = dexgrasp::eval::bench::bench_objects(
+            &a.set, &a.out, a.shard, a.num, a.seed, &cfg, &ev, &hand, &init, &progress,
+        )?;
+        drop(bar);
+        eprintln!(
+            "shard {}/{}: {} objects ({} failed) in {:.1} s -> {}",
+            a.shard.0,
+            a.shard.1,
+            r.len(),
+            r.iter().filter(|o| o.error.is_some()).count(),
+            t0.elapsed().as_secs_f64(),
+            a.out.join("objects").display()
+        );
+        return Ok(());
+    }
+    let s = dexgrasp::eval::bench::bench(&a.set, &a.out, a.num, a.seed, &cfg, &ev, &hand, &init, &progress)?;
     drop(bar);
     if let Some(mut v) = super::viz::open(a.rerun.file.as_deref(), a.rerun.spawn)? {
         let entries = dexgrasp::eval::set::read_set(&a.set)?;

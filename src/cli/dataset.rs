@@ -1,4 +1,4 @@
-use anyhow::{Context, Result, bail};
+use anyhow::Result;
 use clap::{Args, Subcommand};
 use dexgrasp::dataset::{GenerateParams, HeldOut, generate};
 use std::path::PathBuf;
@@ -34,8 +34,8 @@ pub struct GenerateArgs {
     #[arg(long, default_value_t = 12)]
     pub candidates_factor: usize,
     /// This shard, K/N (units with index % N == K − 1).
-    #[arg(long, default_value = "1/1")]
-    pub shard: String,
+    #[arg(long, default_value = "1/1", value_parser = super::parse_shard)]
+    pub shard: (usize, usize),
     /// Held-out set file whose objects must not appear (repeatable; every *_test.txt beside
     /// the set file is always included).
     #[arg(long)]
@@ -45,24 +45,6 @@ pub struct GenerateArgs {
     pub config: Option<PathBuf>,
     #[command(flatten)]
     pub hand: super::HandArg,
-}
-
-fn parse_shard(s: &str) -> Result<(usize, usize)> {
-    let (k, n) = s
-        .split_once('/')
-        .with_context(|| format!("--shard {s}: expected K/N"))?;
-    let k: usize = k
-        .trim()
-        .parse()
-        .with_context(|| format!("--shard {s}: K is not a number"))?;
-    let n: usize = n
-        .trim()
-        .parse()
-        .with_context(|| format!("--shard {s}: N is not a number"))?;
-    if n == 0 || k == 0 || k > n {
-        bail!("--shard {s}: need 1 ≤ K ≤ N");
-    }
-    Ok((k, n))
 }
 
 pub fn run(cmd: DatasetCmd) -> Result<()> {
@@ -75,7 +57,7 @@ pub fn run(cmd: DatasetCmd) -> Result<()> {
                 variants: a.variants,
                 points: a.points,
                 seed: a.seed,
-                shard: parse_shard(&a.shard)?,
+                shard: a.shard,
                 candidates_factor: a.candidates_factor,
                 ..GenerateParams::default()
             };
@@ -87,20 +69,21 @@ pub fn run(cmd: DatasetCmd) -> Result<()> {
             files.extend(a.held_out.iter().cloned());
             let held = HeldOut::from_files(&files)?;
             let bar = super::Bar::new("dataset", "units");
-            let m = generate(&a.set, &a.out, &hand, &config, &p, &held, &|d, t| bar.set(d, t))?;
+            let g = generate(&a.set, &a.out, &hand, &config, &p, &held, &|d, t| bar.set(d, t))?;
             drop(bar);
+            let m = &g.manifest;
             for (u, why) in &m.failed {
                 eprintln!("warning: unit {u} failed: {why}");
             }
-            let now = m.units.iter().filter(|u| u.generated_now).count();
+            let earlier = m.units.len() - g.generated_now;
             eprintln!(
                 "{} units ({} generated now, {} from an earlier run, {} failed), {} holding grasps in {:.1} s -> {}",
                 m.units.len(),
-                now,
-                m.units.len() - now,
+                g.generated_now,
+                earlier,
                 m.failed.len(),
                 m.total_grasps,
-                m.wall_s,
+                g.wall_s,
                 a.out.display()
             );
             Ok(())

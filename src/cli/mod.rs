@@ -93,6 +93,17 @@ pub fn run() -> Result<()> {
     }
 }
 
+/// `--shard K/N` (1 ≤ K ≤ N): the items with index % N == K − 1.
+pub fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
+    let (k, n) = s.split_once('/').ok_or_else(|| format!("'{s}': expected K/N"))?;
+    let k: usize = k.trim().parse().map_err(|_| format!("'{s}': K is not a number"))?;
+    let n: usize = n.trim().parse().map_err(|_| format!("'{s}': N is not a number"))?;
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("'{s}': need 1 ≤ K ≤ N"));
+    }
+    Ok((k, n))
+}
+
 /// The hand from `--hand FILE`, or the embedded default.
 /// `--hand`, shared by every command that builds or reads grasps.
 #[derive(Args, Debug, Clone, Default)]

@@ -14,10 +14,15 @@
 //!
 //! ## Shards, resuming, manifest
 //! `--shard K/N` takes the units with `u % N == K − 1`. Each unit is written atomically as
-//! `units/uNNNNN.safetensors`; a restarted run skips the units whose file reads back, so a
-//! killed run loses at most the units in flight. Each shard writes
-//! `manifest.json` (one shard) or `manifest.K-of-N.json`: the settings, and per unit its
-//! object, request, rotation, scale and counts.
+//! `units/uNNNNN.safetensors` and carries its resume key ([`unit_key`]: the program
+//! version, every setting but the shard, the synthesis config, the hand and the bytes of
+//! the object's files); a restarted run reuses the units whose file reads back with the same
+//! key, so a killed run loses at most the units in flight, and a unit made with another key
+//! is an error naming it (a changed setting never mixes with older units). Each shard
+//! writes `manifest.json` (one shard) or `manifest.K-of-N.json`: the settings, and per unit
+//! its object, request, rotation, scale and counts — nothing of the run's timing, so a
+//! dataset generated in shards (on a cluster, `experiments/ray/`) and then completed by a
+//! one-shard run over the collected units has the very bytes of a one-process run.
 //!
 //! ## Held out
 //! [`HeldOut`] lists the objects of the held-out set files (every `*_test.txt` beside the
@@ -26,7 +31,7 @@
 use crate::config::Config;
 use crate::energy::EnergyModel;
 use crate::error::{Error, Result};
-use crate::eval::set::{SetEntry, read_set};
+use crate::eval::set::{FNV_OFFSET, SetEntry, fnv1a, read_set};
 use crate::hand::HandModel;
 use crate::learn::data::{StagedGrasp, Unit, object_cloud, rotate_cloud, rotate_pose};
 use crate::math::candidate_seed;
@@ -233,8 +238,6 @@ pub struct UnitRecord {
     pub valid: usize,
     /// Candidates put through the hold test.
     pub tested: usize,
-    /// False when the file was found from an earlier run.
-    pub generated_now: bool,
 }
 
 /// A shard's manifest.
@@ -252,7 +255,40 @@ pub struct Manifest {
     /// Units that failed (object could not be loaded, no hull…), with the reason.
     pub failed: Vec<(usize, String)>,
     pub total_grasps: usize,
+}
+
+/// What [`generate`] did: the manifest it wrote, and this run's share of it.
+#[derive(Debug, Clone)]
+pub struct Generated {
+    pub manifest: Manifest,
+    /// Units synthesized and written by this run (the manifest's other units were read back
+    /// from an earlier one).
+    pub generated_now: usize,
+    /// Wall time of this run (s).
     pub wall_s: f64,
+}
+
+/// Metadata key of a unit's resume key.
+pub const UNIT_KEY: &str = "key";
+
+/// The resume key of the units of a run: FNV-1a of the program version, the settings with
+/// the shard left out (every shard of a run shares it), the synthesis config and the hand
+/// (every number of the model); [`unit_key`] adds the object's files.
+pub fn run_key(p: &GenerateParams, config: &Config, hand: &HandModel) -> u64 {
+    let p = GenerateParams {
+        shard: (1, 1),
+        ..p.clone()
+    };
+    let text = serde_json::to_string(&(env!("CARGO_PKG_VERSION"), &p, config)).unwrap_or_default();
+    let h = fnv1a(FNV_OFFSET, text.as_bytes());
+    fnv1a(h, format!("{hand:?}").as_bytes())
+}
+
+/// The resume key of unit `index` (hex) of an object whose key is `object`: [`run_key`]
+/// continued by the bytes of every file the object is read from
+/// ([`SetEntry::content_hash`]`(run)`), then the unit index.
+pub fn unit_key(object: u64, index: usize) -> String {
+    format!("{:016x}", fnv1a(object, &(index as u64).to_le_bytes()))
 }
 
 /// Synthesize one unit (returns the unit and its counts `(tried, valid, tested)`).
@@ -325,7 +361,9 @@ pub fn manifest_name(shard: (usize, usize)) -> String {
 
 /// Generate (or resume) a shard of a dataset into `out`. Units run in parallel (rayon);
 /// each unit's content depends only on the seed and its index. `held_out` must not
-/// intersect the set. `progress(done, total)` after each unit.
+/// intersect the set. A unit file of another run (another [`unit_key`]) is an
+/// [`Error::Config`] naming it, found before anything is synthesized. `progress(done,
+/// total)` after each unit.
 pub fn generate(
     set_path: &Path,
     out: &Path,
@@ -334,46 +372,80 @@ pub fn generate(
     p: &GenerateParams,
     held_out: &HeldOut,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Manifest> {
+) -> Result<Generated> {
     use rayon::prelude::*;
     p.validate()?;
     let t0 = std::time::Instant::now();
     let set = read_set(set_path)?;
     held_out.check(&set, set_path)?;
     let units_dir = out.join("units");
-    std::fs::create_dir_all(&units_dir).map_err(|e| Error::io(&units_dir, e))?;
     let (k, n) = p.shard;
     let total = set.len() * p.variants;
     let mine: Vec<usize> = (0..total).filter(|u| u % n == k - 1).collect();
+    let run = run_key(p, config, hand);
+    let object_keys: Vec<u64> = set.par_iter().map(|e| e.content_hash(run)).collect();
+    let key_of = |u: usize| unit_key(object_keys[u / p.variants], u);
+    // units of an earlier run: reused when their key matches; another key is refused
+    // before any work (a unit that does not read back is generated again)
+    // (only the key and the counts are kept, so memory does not grow with the units done)
+    let count = |m: &BTreeMap<String, String>, k: &str| m.get(k).and_then(|v| v.parse().ok()).unwrap_or(0);
+    let earlier: Vec<(usize, Option<String>, [usize; 4])> = mine
+        .par_iter()
+        .filter_map(|&u| {
+            let prev = Unit::read(&units_dir.join(unit_file(u))).ok()?;
+            let m = &prev.metadata;
+            let counts = [
+                prev.grasps.len(),
+                count(m, "tried"),
+                count(m, "valid"),
+                count(m, "tested"),
+            ];
+            Some((u, m.get(UNIT_KEY).cloned(), counts))
+        })
+        .collect();
+    let mut reuse: BTreeMap<usize, [usize; 4]> = BTreeMap::new();
+    for (u, have, counts) in earlier {
+        let want = key_of(u);
+        if have.as_deref() != Some(want.as_str()) {
+            return Err(Error::Config(format!(
+                "{}: made by another run (key {}, this run {want}: another version, setting, hand or object file); use another --out",
+                units_dir.join(unit_file(u)).display(),
+                have.as_deref().unwrap_or("none"),
+            )));
+        }
+        reuse.insert(u, counts);
+    }
+    std::fs::create_dir_all(&units_dir).map_err(|e| Error::io(&units_dir, e))?;
     // the part list decides each unit's request: read once per object (unscaled)
     let parts: Vec<std::result::Result<Vec<String>, String>> = set
         .par_iter()
         .map(|e| Object::load(&e.path, 1.0).map(|o| o.parts).map_err(|e| e.to_string()))
         .collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let results: Vec<(usize, std::result::Result<UnitRecord, String>)> = mine
+    let results: Vec<(usize, bool, std::result::Result<UnitRecord, String>)> = mine
         .par_iter()
         .map(|&u| {
             let entry = &set[u / p.variants];
-            let file = format!("u{u:05}.safetensors");
+            let file = unit_file(u);
             let path = units_dir.join(&file);
+            let mut now = false;
             let r = (|| -> std::result::Result<UnitRecord, String> {
                 let spec = unit_spec(entry, parts[u / p.variants].as_ref()?, u, p);
-                if let Ok(prev) = Unit::read(&path) {
-                    let count = |k: &str| prev.metadata.get(k).and_then(|v| v.parse().ok()).unwrap_or(0);
+                if let Some(&[grasps, tried, valid, tested]) = reuse.get(&u) {
                     return Ok(UnitRecord {
                         file: format!("units/{file}"),
                         spec,
-                        grasps: prev.grasps.len(),
-                        tried: count("tried"),
-                        valid: count("valid"),
-                        tested: count("tested"),
-                        generated_now: false,
+                        grasps,
+                        tried,
+                        valid,
+                        tested,
                     });
                 }
+                now = true;
                 let (mut unit, tried, valid, tested) =
                     generate_unit(entry, &spec, hand, config, p).map_err(|e| e.to_string())?;
                 unit.metadata.insert("tested".into(), tested.to_string());
+                unit.metadata.insert(UNIT_KEY.into(), key_of(u));
                 unit.write(&path).map_err(|e| e.to_string())?;
                 Ok(UnitRecord {
                     file: format!("units/{file}"),
@@ -382,17 +454,18 @@ pub fn generate(
                     tried,
                     valid,
                     tested,
-                    generated_now: true,
                 })
             })();
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(d, mine.len());
-            (u, r)
+            (u, now, r)
         })
         .collect();
     let mut units = Vec::new();
     let mut failed = Vec::new();
-    for (u, r) in results {
+    let mut generated_now = 0;
+    for (u, now, r) in results {
+        generated_now += (now && r.is_ok()) as usize;
         match r {
             Ok(rec) => units.push(rec),
             Err(e) => failed.push((u, e)),
@@ -409,11 +482,19 @@ pub fn generate(
         total_grasps: units.iter().map(|u| u.grasps).sum(),
         units,
         failed,
-        wall_s: t0.elapsed().as_secs_f64(),
     };
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Config(e.to_string()))?;
     crate::output::write_atomic(&out.join(manifest_name(p.shard)), text.as_bytes())?;
-    Ok(manifest)
+    Ok(Generated {
+        manifest,
+        generated_now,
+        wall_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// The file name of unit `u` in `units/`.
+pub fn unit_file(u: usize) -> String {
+    format!("u{u:05}.safetensors")
 }
 
 pub use crate::learn::data::unit_files;

@@ -187,11 +187,16 @@ fn entry_key(run: u64, e: &SetEntry) -> String {
     format!("{:016x}", e.content_hash(run))
 }
 
-/// Run (or resume) a bench; returns the summary. `progress(done, total, name)`.
+/// The per-object part of [`bench`] for one shard `(k, n)` (the set's entries with index
+/// `% n == k − 1`): each object's result is synthesized (or read back under the same key)
+/// and written to `out/objects/<index>.json`; no summary. Shards run anywhere (a cluster:
+/// `experiments/ray/`) and collected into one folder leave [`bench`] there only the
+/// summary to write, the same as one process's. `progress(done, total, name)`.
 #[allow(clippy::too_many_arguments)]
-pub fn bench(
+pub fn bench_objects(
     set: &Path,
     out: &Path,
+    shard: (usize, usize),
     num: usize,
     seed: u64,
     cfg: &Config,
@@ -199,9 +204,13 @@ pub fn bench(
     hand: &HandModel,
     init: &Initializer,
     progress: &dyn Fn(usize, usize, &str),
-) -> Result<Summary> {
+) -> Result<Vec<ObjectResult>> {
     if num == 0 {
         return Err(Error::Config("--num must be at least 1".into()));
+    }
+    let (sk, sn) = shard;
+    if sn == 0 || sk == 0 || sk > sn {
+        return Err(Error::Config(format!("shard {sk}/{sn}: need 1 ≤ K ≤ N")));
     }
     let entries = read_set(set)?;
     let key = {
@@ -218,7 +227,8 @@ pub fn bench(
     let dir = out.join("objects");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let mut results = Vec::new();
-    for (k, e) in entries.iter().enumerate() {
+    let mine: Vec<(usize, &SetEntry)> = entries.iter().enumerate().filter(|(k, _)| k % sn == sk - 1).collect();
+    for (done, &(k, e)) in mine.iter().enumerate() {
         let f = dir.join(format!("{k:04}.json"));
         let ek = entry_key(key, e);
         let cached = std::fs::read_to_string(&f)
@@ -234,9 +244,26 @@ pub fn bench(
                 r
             }
         };
-        progress(k + 1, entries.len(), &e.name);
+        progress(done + 1, mine.len(), &e.name);
         results.push(r);
     }
+    Ok(results)
+}
+
+/// Run (or resume) a bench; returns the summary. `progress(done, total, name)`.
+#[allow(clippy::too_many_arguments)]
+pub fn bench(
+    set: &Path,
+    out: &Path,
+    num: usize,
+    seed: u64,
+    cfg: &Config,
+    eval: &EvalParams,
+    hand: &HandModel,
+    init: &Initializer,
+    progress: &dyn Fn(usize, usize, &str),
+) -> Result<Summary> {
+    let results = bench_objects(set, out, (1, 1), num, seed, cfg, eval, hand, init, progress)?;
     let mut summary = summarize_results(set, &results, num, seed, cfg, eval);
     summary.proposer = Some(init.name());
     summary.anneal_iterations = Some(init.refine_steps.unwrap_or(cfg.anneal.iterations));

@@ -468,13 +468,16 @@ pub fn rotate_pose(p: &HandPose, r: &M3) -> HandPose {
     }
 }
 
-/// Every unit file of a dataset folder (`DIR/units/*.safetensors`), sorted by name.
+/// Every unit file of a dataset folder (`DIR/units/*.safetensors`), sorted by name; the
+/// temporary file a killed writer may leave (`.<pid>.tmp.<name>`) is not one.
 pub fn unit_files(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
     let units = dir.join("units");
     let mut v: Vec<std::path::PathBuf> = std::fs::read_dir(&units)
         .map_err(|e| Error::io(&units, e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "safetensors"))
+        // not the temporary file of a write cut short (`.<pid>.tmp.<name>`, crate::atomic)
+        .filter(|p| !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')))
         .collect();
     v.sort();
     Ok(v)
@@ -483,6 +486,27 @@ pub fn unit_files(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn unit_files_skip_a_killed_writers_temporary_file() {
+        let d = std::env::temp_dir().join(format!("dexgrasp_unit_files_{}", std::process::id()));
+        std::fs::create_dir_all(d.join("units")).unwrap();
+        for n in [
+            "u00001.safetensors",
+            "u00000.safetensors",
+            ".4242.tmp.u00002.safetensors",
+            "notes.txt",
+        ] {
+            std::fs::write(d.join("units").join(n), b"x").unwrap();
+        }
+        let names: Vec<String> = unit_files(&d)
+            .unwrap()
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().to_string())
+            .collect();
+        assert_eq!(names, ["u00000.safetensors", "u00001.safetensors"]);
+        let _ = std::fs::remove_dir_all(&d);
+    }
 
     #[test]
     fn safetensors_round_trip_and_bounds() {
