@@ -77,6 +77,7 @@
 //!   and the diffusion model, training and the bundled checkpoints.
 //! - [`dataset`]: `dataset generate` — holding grasps (three stages) with their clouds over
 //!   random rotations and scales of the development objects; sharded, resumable.
+#![forbid(unsafe_code)]
 pub mod atomic;
 pub mod config;
 pub mod dataset;

@@ -53,16 +53,17 @@ def run(cmd, kill_after=None):
     log = tempfile.TemporaryFile()
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=log)
     killed = False
-    if kill_after is not None:
-        try:
-            p.wait(timeout=kill_after)
-        except subprocess.TimeoutExpired:
+    while True:
+        pid, status, ru = os.wait4(p.pid, os.WNOHANG)
+        if pid != 0:
+            break
+        if kill_after is not None and not killed and time.time() - t0 > kill_after:
             os.kill(p.pid, signal.SIGKILL)
             killed = True
-    _, status, ru = os.wait4(p.pid, 0)
+        time.sleep(0.02)
+    p.returncode = os.waitstatus_to_exitcode(status)
     log.seek(0)
     err = log.read().decode(errors="replace")
-    p.returncode = os.waitstatus_to_exitcode(status)
     if not killed and p.returncode != 0:
         sys.exit(f"{' '.join(cmd)}: exit {p.returncode}: {err[-2000:]}")
     return killed, time.time() - t0, ru.ru_maxrss / 1024.0
@@ -97,9 +98,19 @@ def main():
               "--candidates-factor", "2", "--config", cfg, "--seed", str(a.seed)]
     ref = os.path.join(a.out, "uninterrupted")
     cut = os.path.join(a.out, "killed")
-    for d in (ref, cut):
-        subprocess.run(["rm", "-rf", d], check=True)
-    _, ref_s, ref_rss = run([a.bin, *common, "--out", ref])
+    subprocess.run(["rm", "-rf", cut], check=True)
+    rec = os.path.join(a.out, "uninterrupted.json")
+    if os.path.exists(os.path.join(ref, "manifest.json")) and os.path.exists(rec):
+        # an earlier complete reference run of the same settings is kept (its units carry
+        # their resume key: a run with other settings would have been refused)
+        with open(rec) as f:
+            r = json.load(f)
+        ref_s, ref_rss = r["seconds"], r["peak_rss_mib"]
+    else:
+        subprocess.run(["rm", "-rf", ref], check=True)
+        _, ref_s, ref_rss = run([a.bin, *common, "--out", ref])
+        with open(rec, "w") as f:
+            json.dump({"seconds": ref_s, "peak_rss_mib": ref_rss}, f)
     rng = random.Random(a.seed)
     # kill points spread over the run: the i-th segment lasts a random share of it
     segments = []
