@@ -354,6 +354,32 @@ fn bad_inputs_fail_cleanly() {
     )
     .unwrap();
     expect_error(&["grasp", empty.to_str().unwrap(), "--out", o], &out, "empty");
+    // what libFuzzer found (fuzz/regressions/ply/): a second vertex element made the vertex
+    // count exceed the columns (an index panic); a property twice doubled a column
+    let two = d.join("two_vertex_elements.ply");
+    std::fs::write(
+        &two,
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
+         element vertex 2\nend_header\n0 0 0\n",
+    )
+    .unwrap();
+    expect_error(
+        &["grasp", two.to_str().unwrap(), "--out", o],
+        &out,
+        "more than one vertex element",
+    );
+    let twice = d.join("property_twice.ply");
+    std::fs::write(
+        &twice,
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nproperty float y\n\
+         property float z\nend_header\n0 0 0 0\n",
+    )
+    .unwrap();
+    expect_error(
+        &["grasp", twice.to_str().unwrap(), "--out", o],
+        &out,
+        "property 'x' twice",
+    );
     // too few points (an XYZ file), all points on one line (a PCD), a truncated binary PCD
     let few = d.join("few.xyz");
     let mut text = String::new();

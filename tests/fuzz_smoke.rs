@@ -97,3 +97,24 @@ fn every_reader_survives_its_mutated_corpus() {
         eprintln!("{}: {accepted} of 400 mutations accepted", t.name);
     }
 }
+
+/// Every input that crashed a long libFuzzer run (`fuzz/regressions/<target>/`, copied from
+/// `fuzz/artifacts/`) ends in a value or an error.
+#[test]
+fn the_crashes_the_long_runs_found_stay_fixed() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions");
+    let mut n = 0;
+    for t in &dexgrasp::fuzzing::TARGETS {
+        let Ok(dir) = std::fs::read_dir(root.join(t.name)) else {
+            continue;
+        };
+        for f in dir {
+            let f = f.unwrap().path();
+            let input = std::fs::read(&f).unwrap();
+            let r = std::panic::catch_unwind(|| (t.run)(&input));
+            assert!(r.is_ok(), "{}: {} panics", t.name, f.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 2, "regression inputs found: {n}");
+}

@@ -112,7 +112,17 @@ pub fn read_png_grey(path: &Path) -> Result<(u32, u32, Vec<u16>, u8)> {
         (png::ColorType::Grayscale, png::BitDepth::Eight) => 8,
         (c, b) => return Err(bad(format!("expected 8- or 16-bit greyscale, found {c:?} {b:?}"))),
     };
-    let mut buf = vec![0u8; dec.output_buffer_size().ok_or_else(|| bad("image too large".into()))?];
+    // the header's size is a count read from the file: deflate expands at most 1032:1, so a
+    // file of n bytes cannot hold more than about 1032 n bytes of pixels
+    let need = dec.output_buffer_size().ok_or_else(|| bad("image too large".into()))?;
+    let len = std::fs::metadata(path).map_err(|e| Error::io(path, e))?.len() as usize;
+    if need > len.saturating_mul(1032).saturating_add(1 << 16) {
+        return Err(bad(format!(
+            "header says {} × {} pixels ({need} bytes), more than a file of {len} bytes can hold",
+            info.width, info.height
+        )));
+    }
+    let mut buf = vec![0u8; need];
     let frame = dec.next_frame(&mut buf).map_err(|e| bad(e.to_string()))?;
     let data = &buf[..frame.buffer_size()];
     let values = if bits == 16 {
@@ -260,6 +270,38 @@ mod tests {
         let d = std::env::temp_dir().join(format!("dexgrasp_depth_{}", std::process::id()));
         std::fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    /// CRC-32 (PNG's chunk checksum), bitwise.
+    fn crc32(bytes: &[u8]) -> u32 {
+        let mut c = !0u32;
+        for &b in bytes {
+            c ^= b as u32;
+            for _ in 0..8 {
+                c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            }
+        }
+        !c
+    }
+
+    #[test]
+    fn a_header_larger_than_the_file_can_hold_is_an_error() {
+        // what libFuzzer found (fuzz/regressions/png/, there with a CRC the fuzz build does not
+        // check): a tiny PNG whose header says 262 144 × 131 075 pixels — it used to ask for
+        // the 68 GB before reading a pixel. Here a real 4 × 2 image with that header, CRC fixed.
+        let mut b = encode_grey(4, 2, Grey::Sixteen(&[0; 8])).unwrap();
+        b[16..20].copy_from_slice(&262_144u32.to_be_bytes());
+        b[20..24].copy_from_slice(&131_075u32.to_be_bytes());
+        let crc = crc32(&b[12..29]);
+        b[29..33].copy_from_slice(&crc.to_be_bytes());
+        let p = dir().join("huge_header.png");
+        std::fs::write(&p, &b).unwrap();
+        let e = read_png_grey(&p).unwrap_err().to_string();
+        assert!(e.contains("262144 × 131075") && e.contains("can hold"), "{e}");
+        // a real image far larger than its file still reads: 600 × 500 zeros compress well
+        let d = dir().join("zeros.png");
+        png(&d, 600, 500, &vec![0; 600 * 500], true);
+        assert_eq!(read_png_grey(&d).unwrap().2.len(), 600 * 500);
     }
 
     fn png(path: &Path, w: u32, h: u32, v: &[u16], sixteen: bool) {

@@ -382,6 +382,22 @@ pub fn read_ply(path: &Path) -> Result<Ply> {
             Ty::F64 => f64::from_le_bytes(buf),
         })
     };
+    // one vertex element, and no property twice in an element: the columns then all have
+    // the vertex count's length
+    if elems.iter().filter(|e| e.name == "vertex").count() > 1 {
+        return Err(bad("more than one vertex element"));
+    }
+    for e in &elems {
+        let mut seen = std::collections::HashSet::new();
+        for p in &e.props {
+            let name = match p {
+                Prop::Scalar(n, _) | Prop::List(n, _, _) => n,
+            };
+            if !seen.insert(name.as_str()) {
+                return Err(bad(&format!("element '{}' has property '{name}' twice", e.name)));
+            }
+        }
+    }
     for e in &elems {
         let is_v = e.name == "vertex";
         let is_f = e.name == "face";
