@@ -14,14 +14,14 @@
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
-/// How much of an object another hides (UNOBench's words; written as the lowercase word).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Severity {
-    Slightly,
-    Partially,
-    Mostly,
-    Heavily,
+named_enum! {
+    /// How much of an object another hides (UNOBench's words, lowercase).
+    pub enum Severity {
+        Slightly = "slightly",
+        Partially = "partially",
+        Mostly = "mostly",
+        Heavily = "heavily",
+    }
 }
 
 impl Severity {
@@ -37,21 +37,6 @@ impl Severity {
         } else {
             Severity::Heavily
         }
-    }
-    /// The word as UNOBench writes it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Severity::Slightly => "slightly",
-            Severity::Partially => "partially",
-            Severity::Mostly => "mostly",
-            Severity::Heavily => "heavily",
-        }
-    }
-}
-
-impl std::fmt::Display for Severity {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
     }
 }
 
@@ -83,43 +68,21 @@ impl Edge {
     }
 }
 
-/// A query's difficulty level from `k_min` (UNOBench's names: `No-Occ`, `Easy`, `Medium`,
-/// `Hard`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub enum Difficulty {
-    #[serde(rename = "No-Occ")]
-    NoOcc,
-    Easy,
-    Medium,
-    Hard,
+named_enum! {
+    /// A query's difficulty level from `k_min` (UNOBench's names: `No-Occ`, `Easy`, `Medium`,
+    /// `Hard`).
+    pub enum Difficulty {
+        NoOcc = "No-Occ",
+        Easy = "Easy",
+        Medium = "Medium",
+        Hard = "Hard",
+    }
 }
 
 impl Difficulty {
-    /// The four levels in report order.
-    pub const ALL: [Difficulty; 4] = [
-        Difficulty::NoOcc,
-        Difficulty::Easy,
-        Difficulty::Medium,
-        Difficulty::Hard,
-    ];
     /// 0 No-Occ, 1 Easy, 2 Medium, ≥ 3 Hard.
     pub fn of_k_min(k_min: usize) -> Difficulty {
         Difficulty::ALL[k_min.min(3)]
-    }
-    /// The level's name as UNOBench writes it.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Difficulty::NoOcc => "No-Occ",
-            Difficulty::Easy => "Easy",
-            Difficulty::Medium => "Medium",
-            Difficulty::Hard => "Hard",
-        }
-    }
-}
-
-impl std::fmt::Display for Difficulty {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
     }
 }
 
@@ -408,5 +371,14 @@ mod tests {
             let back: Difficulty = serde_json::from_str(&serde_json::to_string(&d).unwrap()).unwrap();
             assert_eq!(back, d);
         }
+        // one table per enum (`named_enum!`): every name reads back, another is an error
+        // naming the choices
+        use crate::plan::planner::Status;
+        for s in Status::ALL {
+            assert_eq!(Status::from_name(s.name()), Some(s));
+            assert_eq!(serde_json::to_string(&s).unwrap(), format!("\"{s}\""));
+        }
+        let e = serde_json::from_str::<Severity>("\"heavy\"").unwrap_err().to_string();
+        assert!(e.contains("heavy") && e.contains("heavily"), "{e}");
     }
 }

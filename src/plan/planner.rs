@@ -259,75 +259,33 @@ pub fn best_grasp(
     })
 }
 
-/// What a removed object is to the plan (written `"obstructor"` / `"target"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Role {
-    Obstructor,
-    Target,
-}
-
-impl Role {
-    pub fn name(self) -> &'static str {
-        match self {
-            Role::Obstructor => "obstructor",
-            Role::Target => "target",
-        }
+named_enum! {
+    /// What a removed object is to the plan.
+    pub enum Role {
+        Obstructor = "obstructor",
+        Target = "target",
     }
 }
 
-impl std::fmt::Display for Role {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+named_enum! {
+    /// Planning mode.
+    pub enum Mode {
+        /// Depth, instance masks and camera only.
+        Perception = "perception",
+        /// The full 3D scene (the ground-truth graph).
+        Oracle = "oracle",
     }
 }
 
-/// Planning mode (written `"perception"` / `"oracle"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Mode {
-    /// Depth, instance masks and camera only.
-    Perception,
-    /// The full 3D scene (the ground-truth graph).
-    Oracle,
-}
-
-impl Mode {
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Perception => "perception",
-            Mode::Oracle => "oracle",
-        }
-    }
-}
-
-/// How planning ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Status {
-    /// Every step has a usable grasp.
-    #[serde(rename = "ok")]
-    Ok,
-    /// No usable grasp for any accessible obstructor, or for the target.
-    #[serde(rename = "blocked")]
-    Blocked,
-    /// The target is not in view (perception mode): nothing else is planned.
-    #[serde(rename = "target not visible")]
-    TargetNotVisible,
-}
-
-impl Status {
-    pub fn name(self) -> &'static str {
-        match self {
-            Status::Ok => "ok",
-            Status::Blocked => "blocked",
-            Status::TargetNotVisible => "target not visible",
-        }
-    }
-}
-
-impl std::fmt::Display for Status {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+named_enum! {
+    /// How planning ended.
+    pub enum Status {
+        /// Every step has a usable grasp.
+        Ok = "ok",
+        /// No usable grasp for any accessible obstructor, or for the target.
+        Blocked = "blocked",
+        /// The target is not in view (perception mode): nothing else is planned.
+        TargetNotVisible = "target not visible",
     }
 }
 
@@ -345,9 +303,7 @@ mod difficulty_or_unknown {
         if name == "unknown" {
             return Ok(None);
         }
-        Difficulty::ALL
-            .into_iter()
-            .find(|l| l.name() == name)
+        Difficulty::from_name(&name)
             .map(Some)
             .ok_or_else(|| serde::de::Error::custom(format!("unknown difficulty '{name}'")))
     }
