@@ -760,8 +760,8 @@ fn dataset_train_and_propose() {
     )
     .unwrap();
     let data = d.join("data");
-    let generate = |extra: &[&str]| {
-        let o = bin()
+    let run = |extra: &[&str]| {
+        bin()
             .args([
                 "dataset",
                 "generate",
@@ -780,7 +780,10 @@ fn dataset_train_and_propose() {
             .arg(&data)
             .args(extra)
             .output()
-            .unwrap();
+            .unwrap()
+    };
+    let generate = |extra: &[&str]| {
+        let o = run(extra);
         let err = String::from_utf8_lossy(&o.stderr).to_string();
         assert!(o.status.success(), "{err}");
         err
@@ -801,23 +804,7 @@ fn dataset_train_and_propose() {
     // another setting into the same folder: refused before any work, naming the unit,
     // the unit and the manifest untouched
     let manifest = std::fs::read(data.join("manifest.json")).unwrap();
-    let o = bin()
-        .args([
-            "dataset",
-            "generate",
-            "--per-object",
-            "2",
-            "--variants",
-            "1",
-            "--points",
-            "256",
-        ])
-        .args(["--seed", "1", "--candidates-factor", "13", "--set"])
-        .arg(&set)
-        .arg("--out")
-        .arg(&data)
-        .output()
-        .unwrap();
+    let o = run(&["--candidates-factor", "13"]);
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(

@@ -8,22 +8,12 @@ use rand::{RngExt, SeedableRng, rngs::StdRng};
 use std::path::Path;
 use std::process::Command;
 
+mod common;
+
 const PY_PACKAGES: &str = "mujoco==4.1.0 yourdfpy==0.0.60";
 
 fn python_tools() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import mujoco, yourdfpy"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        assert!(
-            std::env::var("DEXGRASP_REQUIRE_MUJOCO").is_err(),
-            "MuJoCo's and yourdfpy's Python packages are required (pip install {PY_PACKAGES})"
-        );
-        eprintln!("skipped: python3 cannot import mujoco and yourdfpy (pip install {PY_PACKAGES})");
-    }
-    ok
+    common::python_imports_or_skip("mujoco, yourdfpy", "DEXGRASP_REQUIRE_MUJOCO", PY_PACKAGES)
 }
 
 fn export(format: &str, dir: &Path) -> std::path::PathBuf {

@@ -8,6 +8,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+
 const RAY: &str = "ray==2.60.0";
 
 fn repo(p: &str) -> PathBuf {
@@ -15,19 +17,7 @@ fn repo(p: &str) -> PathBuf {
 }
 
 fn ray_available() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import ray"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        assert!(
-            std::env::var("DEXGRASP_REQUIRE_RAY").is_err(),
-            "Ray's Python package is required (pip install {RAY})"
-        );
-        eprintln!("skipped: python3 cannot import ray (pip install {RAY})");
-    }
-    ok
+    common::python_imports_or_skip("ray", "DEXGRASP_REQUIRE_RAY", RAY)
 }
 
 /// The local cluster, stopped when dropped (also when the test fails).

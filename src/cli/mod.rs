@@ -98,9 +98,7 @@ pub fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
     let (k, n) = s.split_once('/').ok_or_else(|| format!("'{s}': expected K/N"))?;
     let k: usize = k.trim().parse().map_err(|_| format!("'{s}': K is not a number"))?;
     let n: usize = n.trim().parse().map_err(|_| format!("'{s}': N is not a number"))?;
-    if n == 0 || k == 0 || k > n {
-        return Err(format!("'{s}': need 1 ≤ K ≤ N"));
-    }
+    dexgrasp::eval::set::check_shard((k, n)).map_err(|e| format!("'{s}': {e}"))?;
     Ok((k, n))
 }
 

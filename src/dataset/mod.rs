@@ -31,7 +31,7 @@
 use crate::config::Config;
 use crate::energy::EnergyModel;
 use crate::error::{Error, Result};
-use crate::eval::set::{FNV_OFFSET, SetEntry, fnv1a, read_set};
+use crate::eval::set::{FNV_OFFSET, SetEntry, check_shard, fnv1a, in_shard, read_set};
 use crate::hand::HandModel;
 use crate::learn::data::{StagedGrasp, Unit, object_cloud, rotate_cloud, rotate_pose};
 use crate::math::candidate_seed;
@@ -88,10 +88,7 @@ impl Default for GenerateParams {
 
 impl GenerateParams {
     pub fn validate(&self) -> Result<()> {
-        let (k, n) = self.shard;
-        if n == 0 || k == 0 || k > n {
-            return Err(Error::Config(format!("shard {k}/{n}: need 1 ≤ K ≤ N")));
-        }
+        check_shard(self.shard)?;
         if self.per_object == 0 || self.variants == 0 || self.points < 16 || self.candidates_factor == 0 {
             return Err(Error::Config(
                 "per_object, variants and candidates_factor must be ≥ 1 and points ≥ 16".into(),
@@ -379,9 +376,8 @@ pub fn generate(
     let set = read_set(set_path)?;
     held_out.check(&set, set_path)?;
     let units_dir = out.join("units");
-    let (k, n) = p.shard;
     let total = set.len() * p.variants;
-    let mine: Vec<usize> = (0..total).filter(|u| u % n == k - 1).collect();
+    let mine: Vec<usize> = (0..total).filter(|&u| in_shard(u, p.shard)).collect();
     let run = run_key(p, config, hand);
     let object_keys: Vec<u64> = set.par_iter().map(|e| e.content_hash(run)).collect();
     let key_of = |u: usize| unit_key(object_keys[u / p.variants], u);

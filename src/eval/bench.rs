@@ -11,7 +11,7 @@
 //! - over all candidates tried: the share that passed the validity thresholds (yield);
 //! - speed: returned grasps / (grid build + optimization time), pooled over objects.
 use super::evaluate::{EvalParams, EvalSummary, Evaluator, GraspEval};
-use super::set::{FNV_OFFSET, SetEntry, fnv1a, read_set};
+use super::set::{FNV_OFFSET, SetEntry, check_shard, fnv1a, in_shard, read_set};
 use crate::config::Config;
 use crate::energy::EnergyModel;
 use crate::error::{Error, Result};
@@ -208,10 +208,7 @@ pub fn bench_objects(
     if num == 0 {
         return Err(Error::Config("--num must be at least 1".into()));
     }
-    let (sk, sn) = shard;
-    if sn == 0 || sk == 0 || sk > sn {
-        return Err(Error::Config(format!("shard {sk}/{sn}: need 1 ≤ K ≤ N")));
-    }
+    check_shard(shard)?;
     let entries = read_set(set)?;
     let key = {
         // the settings' JSON, the proposer, the hand (every number of the model) and the
@@ -227,7 +224,11 @@ pub fn bench_objects(
     let dir = out.join("objects");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let mut results = Vec::new();
-    let mine: Vec<(usize, &SetEntry)> = entries.iter().enumerate().filter(|(k, _)| k % sn == sk - 1).collect();
+    let mine: Vec<(usize, &SetEntry)> = entries
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| in_shard(*k, shard))
+        .collect();
     for (done, &(k, e)) in mine.iter().enumerate() {
         let f = dir.join(format!("{k:04}.json"));
         let ek = entry_key(key, e);

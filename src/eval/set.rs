@@ -62,6 +62,23 @@ pub fn read_set(path: &Path) -> Result<Vec<SetEntry>> {
     Ok(out)
 }
 
+/// A shard `(k, n)` of a run's items: the items whose index `% n == k − 1` (1 ≤ k ≤ n).
+/// `bench --shard` and `dataset generate --shard` split by it.
+pub type Shard = (usize, usize);
+
+/// An error unless 1 ≤ k ≤ n.
+pub fn check_shard((k, n): Shard) -> Result<()> {
+    if n == 0 || k == 0 || k > n {
+        return Err(Error::Config(format!("shard {k}/{n}: need 1 ≤ K ≤ N")));
+    }
+    Ok(())
+}
+
+/// Whether item `index` belongs to shard `(k, n)` (checked by [`check_shard`]).
+pub fn in_shard(index: usize, (k, n): Shard) -> bool {
+    index % n == k - 1
+}
+
 /// FNV-1a (64 bit) start value.
 pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 

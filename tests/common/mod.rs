@@ -1,10 +1,31 @@
 //! Helpers shared by the integration tests that declare `mod common;`.
 
+/// Whether `python3` can import `modules` (comma-separated, as in `import a, b`). When it
+/// cannot, the calling test says it skipped — unless the environment variable `require` is
+/// set (`.ci/run` sets it after installing `pip`), where this fails the test.
+#[allow(dead_code)]
+pub fn python_imports_or_skip(modules: &str, require: &str, pip: &str) -> bool {
+    let ok = std::process::Command::new("python3")
+        .args(["-c", &format!("import {modules}")])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !ok {
+        assert!(
+            std::env::var(require).is_err(),
+            "python3 must import {modules} ({require} is set; pip install {pip})"
+        );
+        eprintln!("skipped: python3 cannot import {modules} (pip install {pip})");
+    }
+    ok
+}
+
 /// Whether `g`, the analytic derivative of `energy` along parameter `i` at `q`, matches
 /// central differences at one of the steps 1e-6, 1e-7, 3e-8: a kink (relu, grid cell
 /// boundary) inside the step spoils one step size, a wrong gradient is wrong at every size.
 /// Tolerance `1e-4 · max(|fd|, |g|) + 1e-5 + 1e-15 · |e0| / h` (`e0` the energy at `q`: the
 /// round-off of the difference). `Err((fd, h))`: the last difference and step tried.
+#[allow(dead_code)]
 pub fn matches_central_difference(
     energy: impl Fn(&[f64]) -> f64,
     q: &[f64],
