@@ -322,6 +322,56 @@ impl Default for ValidityParams {
     }
 }
 
+/// Children of holding grasps ([`crate::optim::driver`]): after the first round of
+/// candidates, a share of every later round starts from a perturbed copy of a grasp already
+/// predicted to hold (a *parent*, the holding grasps so far taken in turn, best energy first)
+/// instead of a hull start, and is refined by a short tail of the annealing schedule. Where
+/// few hull starts hold (a mug's handle, a thin bowl), the neighbourhood of one that does
+/// holds far more often than a fresh start. Where no candidate holds yet, the settled ones
+/// that held the most push directions before failing are parents. Children come after the
+/// hull starts in the output's order among the grasps that hold. The perturbation, in the object frame:
+/// wrist translation `t + σ_t ξ` (ξ ~ N(0, I₃)), rotation `exp([σ_r ζ]ₓ) R` (ζ ~ N(0, I₃),
+/// σ_r in rad), joints `q + σ_q η` clamped to the limits; the parent's selected contacts.
+/// A child passes every check a hull candidate does.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ReseedParams {
+    /// Share of each round after the first that starts from a parent (when one exists);
+    /// 0 turns children off.
+    pub share: f64,
+    /// σ_t of the wrist translation (m, per axis).
+    pub translation_m: f64,
+    /// σ_r of the wrist rotation (degrees, per axis of the rotation vector).
+    pub rotation_deg: f64,
+    /// σ_q of each joint angle (rad).
+    pub joint_rad: f64,
+    /// Children start only while the hull (or proposer) starts' holding yield so far is below
+    /// this: where enough of them hold, children (near copies of few parents) would only
+    /// narrow the grasps and repeat their parents' errors.
+    pub max_yield: f64,
+    /// While children run, a round has at most this many times the requested number of
+    /// candidates (0: no cap), so that a parent found late still gets children before the
+    /// candidate budget is spent.
+    pub round_factor: usize,
+    /// Annealing iterations of a child: the last this many of `anneal`'s schedule
+    /// ([`AnnealParams::tail`]), then the polish and touch as usual.
+    pub refine_iterations: usize,
+}
+
+impl Default for ReseedParams {
+    fn default() -> Self {
+        ReseedParams {
+            share: 0.5,
+            translation_m: 0.005,
+            rotation_deg: 5.0,
+            joint_rad: 0.1,
+            max_yield: 0.05,
+            round_factor: 2,
+            refine_iterations: 80,
+        }
+    }
+}
+
 /// Settings of the pregrasp / squeeze construction ([`crate::optim::stages`]).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
@@ -392,6 +442,7 @@ pub struct Config {
     pub polish: PolishParams,
     pub validity: ValidityParams,
     pub stages: StageParams,
+    pub reseed: ReseedParams,
 }
 
 impl Config {
@@ -495,6 +546,18 @@ impl Config {
                 "init.axis_align must be in [0, 1], init.axis_jitter finite and ≥ 0, init.axis_min_ratio finite and ≥ 1".into(),
             ));
         }
+        let r = &self.reseed;
+        if !((0.0..=1.0).contains(&r.share)
+            && (0.0..=1.0).contains(&r.max_yield)
+            && [r.translation_m, r.rotation_deg, r.joint_rad]
+                .iter()
+                .all(|x| x.is_finite() && *x >= 0.0)
+            && r.refine_iterations <= self.anneal.iterations)
+        {
+            return Err(Error::Config(
+                "reseed.share and reseed.max_yield must be in [0, 1], reseed.translation_m, rotation_deg and joint_rad finite and ≥ 0, reseed.refine_iterations ≤ anneal.iterations".into(),
+            ));
+        }
         let settle = [self.validity.max_settle_mm, self.validity.max_settle_deg];
         if !settle.iter().all(|x| x.is_finite() && *x >= 0.0) {
             return Err(Error::Config(
@@ -514,7 +577,10 @@ mod tests {
         let mut c = Config::default();
         c.energy.table = Some([0.6, 0.0, 0.8, 0.02]);
         c.validate().unwrap();
-        let bad: [fn(&mut Config); 14] = [
+        let bad: [fn(&mut Config); 17] = [
+            |c| c.reseed.share = 1.5,
+            |c| c.reseed.rotation_deg = f64::NAN,
+            |c| c.reseed.refine_iterations = 100_000,
             |c| c.init.axis_align = 1.5,
             |c| c.init.axis_min_ratio = 0.5,
             |c| c.weights.cone = -1.0,

@@ -4,13 +4,16 @@
 //! version 2 added `pregrasp`, `squeeze`, `contact_forces`, `force_residual` and
 //! `pregrasp_clearance_mm` per grasp, [`crate::optim::stages`]; version 3 the energy term
 //! `cone`, `load_residual` and `holds` in each grasp's metrics, `load_residual` per grasp
-//! and `candidates_holding`):
+//! and `candidates_holding`; `candidates_children`, `candidates_children_holding` and
+//! `parent` per grasp, absent unless the grasp is a child of a holding one,
+//! [`crate::config::ReseedParams`], read as 0 / absent from older files):
 //! ```text
 //! { schema, dexgrasp_version, object {name, source, parts, watertight, kind},
 //!   hand {name, dof_names}, request {target, avoid, prompt, reading}, seed, num_requested,
-//!   candidates_tried, candidates_valid, candidates_holding, rejections,
+//!   candidates_tried, candidates_valid, candidates_holding, candidates_children,
+//!   candidates_children_holding, rejections,
 //!   config {…every weight and schedule…},
-//!   grasps: [ { rank, candidate, energy, energy_terms {fc, cone, rank, dis, pen, hpen, spen,
+//!   grasps: [ { rank, candidate, parent?, energy, energy_terms {fc, cone, rank, dis, pen, hpen, spen,
 //!               joints, part, table}, wrist {translation, rotation (3×3 row-major),
 //!               axis_angle}, joints {name: rad}, mano {global_orient, hand_pose, betas,
 //!               transl, wrist_position}, contacts [{point, normal, link, finger, part,
@@ -92,6 +95,10 @@ pub struct WristRecord {
 pub struct GraspRecord {
     pub rank: usize,
     pub candidate: usize,
+    /// The holding candidate this grasp started from, when it is a child of one
+    /// ([`crate::config::ReseedParams`]); absent for a hull or proposer start.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parent: Option<usize>,
     pub energy: f64,
     pub energy_terms: Terms,
     pub wrist: WristRecord,
@@ -218,6 +225,12 @@ pub struct GraspFile {
     /// Valid candidates predicted to hold (`metrics.holds`: the load check, and the settle
     /// check on meshes; `grasp --validate`: the candidates that held).
     pub candidates_holding: usize,
+    /// Candidates started from a holding grasp ([`crate::config::ReseedParams`]) and how
+    /// many of those hold (absent in files of older versions: 0).
+    #[serde(default)]
+    pub candidates_children: usize,
+    #[serde(default)]
+    pub candidates_children_holding: usize,
     pub rejections: crate::optim::driver::Rejections,
     pub config: Config,
     pub grasps: Vec<GraspRecord>,
@@ -275,6 +288,7 @@ pub fn grasp_record(hand: &HandModel, rank: usize, g: &GraspResult) -> GraspReco
     GraspRecord {
         rank,
         candidate: g.candidate,
+        parent: g.parent,
         energy: g.energy,
         energy_terms: g.terms,
         wrist: WristRecord {
@@ -335,6 +349,8 @@ pub fn grasp_file(
         candidates_tried: syn.tried,
         candidates_valid: syn.valid,
         candidates_holding: syn.holding,
+        candidates_children: syn.children,
+        candidates_children_holding: syn.children_holding,
         rejections: syn.rejections.clone(),
         config: model.config.clone(),
         grasps: syn

@@ -106,9 +106,11 @@ fn demo_grasp_writes_valid_output_and_meshes() {
         let back = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
         assert!(back <= 0.045 + 1e-9, "{back}");
         // a mesh: the load and settle checks and the hold test predict holding; those grasps
-        // first, then those that settled but failed the hold test, then those that failed the
-        // settle check only, then the rest, each group by energy
-        let tier = |x: &serde_json::Value| -> (u8, f64) {
+        // first, then those that settled but failed the hold test after two or more push
+        // directions (most first), then those that failed the settle check only, then the
+        // settled ones that failed sooner, then the rest; in each group hull starts before
+        // children of holding grasps (`parent`), then by energy
+        let tier = |x: &serde_json::Value| -> (u8, bool, std::cmp::Reverse<u64>, f64) {
             let val = &v["config"]["validity"];
             assert!(val["hold_check"].as_bool().unwrap(), "the hold check is the default");
             let max_lr = val["max_load_residual_settled"].as_f64().unwrap();
@@ -130,13 +132,16 @@ fn demo_grasp_writes_valid_output_and_meshes() {
             assert_eq!(hold_test.is_some(), settled);
             let holds = x["metrics"]["holds"].as_bool().unwrap();
             assert_eq!(holds, lr <= max_lr && settled && hold_test == Some(true));
+            let dirs = x["metrics"].get("hold_directions").map_or(0, |d| d.as_u64().unwrap());
             let tier = match (holds, settled, lr <= max_lr) {
                 (true, _, _) => 0,
-                (false, true, _) => 1,
+                (false, true, _) if dirs >= dexgrasp::optim::driver::FILL_MIN_DIRECTIONS as u64 => 1,
                 (false, false, true) => 2,
-                _ => 3,
+                (false, true, _) => 3,
+                _ => 4,
             };
-            (tier, x["energy"].as_f64().unwrap())
+            let child = x.get("parent").is_some();
+            (tier, child, std::cmp::Reverse(dirs), x["energy"].as_f64().unwrap())
         };
         if i > 0 {
             let (prev, cur) = (tier(&g[i - 1]), tier(x));

@@ -269,13 +269,17 @@ pub fn run(a: GraspArgs) -> Result<()> {
     let n = file.grasps.len() as f64;
     let mean = |f: &dyn Fn(&dexgrasp::output::GraspRecord) -> f64| file.grasps.iter().map(f).sum::<f64>() / n;
     eprintln!(
-        "{} grasps ({} candidates tried, {} valid, {} {}) in {:.2} s ({:.1} grasps/s); mean max penetration {:.2} mm, \
+        "{} grasps ({} candidates tried, {} valid, {} {}{}) in {:.2} s ({:.1} grasps/s); mean max penetration {:.2} mm, \
          mean fingers in contact {:.2}, mean target share {:.2} -> {}",
         file.grasps.len(),
         syn.tried,
         syn.valid,
         syn.holding,
         if a.validate { "held the hold test" } else { predictor },
+        match syn.children {
+            0 => String::new(),
+            c => format!("; {c} children of holding grasps, {} of them holding", syn.children_holding),
+        },
         total_s,
         file.timing.grasps_per_second,
         mean(&|g| g.metrics.max_penetration_mm),

@@ -17,6 +17,13 @@
 //! with valid ones that are not predicted to hold. (Development objects, MuJoCo: of the
 //! spatula's fill, those failing only the settle check held 3 of 4, those failing the load
 //! check 0 of 7.)
+//!
+//! Where few starts hold (the hull starts' holding yield below `reseed.max_yield`), a share
+//! `reseed.share` of every later round starts from a perturbed copy of a grasp that holds
+//! (or, while none does, of one that settled and held the most push directions) with a short
+//! schedule: a *child* ([`crate::config::ReseedParams`], [`Start::Child`],
+//! `GraspResult::parent`). Children pass the same checks; among the grasps of one group of
+//! the order above, hull starts come first.
 use super::anneal::{TraceStep, anneal};
 use super::init::{ContactSlots, HullSampler, initial_pose};
 use super::polish::polish;
@@ -52,6 +59,9 @@ pub struct GraspResult {
     pub stages: Option<super::stages::Stages>,
     /// Outcome of the acceptance test of [`synthesize_accepting`], when one ran.
     pub accepted: Option<bool>,
+    /// The candidate this one started from, for a child of a holding grasp
+    /// ([`crate::config::ReseedParams`]); `None` for a hull or proposer start.
+    pub parent: Option<usize>,
 }
 
 /// Outcome of a synthesis run.
@@ -63,6 +73,10 @@ pub struct Synthesis {
     /// Valid candidates predicted to hold (`metrics.holds`: the load check and, where it ran,
     /// the settle check), or accepted by the acceptance test when one ran.
     pub holding: usize,
+    /// Candidates that were children of holding grasps ([`crate::config::ReseedParams`]),
+    /// and how many of them hold (counted in `holding` too).
+    pub children: usize,
+    pub children_holding: usize,
     /// Why candidates failed (a candidate can fail several checks).
     pub rejections: Rejections,
     /// Optimizer traces of the first `trace_first` candidates, valid or not.
@@ -137,6 +151,9 @@ pub enum Start<'a> {
     /// A proposed pose; contacts: each digit's candidate nearest the object
     /// ([`ContactSlots::nearest`]).
     Pose(&'a HandPose),
+    /// A child of a holding grasp (the parent's final pose and selected contacts): the pose
+    /// perturbed as [`crate::config::ReseedParams`] says, the parent's contacts.
+    Child(&'a GraspResult),
 }
 
 /// Optimize one candidate from `start` with annealing schedule `schedule`.
@@ -166,6 +183,11 @@ pub fn run_candidate_from(
             let sel0 = slots.nearest(&m.hand, &m.hand.fk(&p), &m.sdf, m.config.init.finger_contacts);
             (p, sel0)
         }
+        Start::Child(parent) => (perturb(m, &parent.pose, &mut rng), parent.selected.clone()),
+    };
+    let parent = match start {
+        Start::Child(p) => Some(p.candidate),
+        _ => None,
     };
     let mut trace = with_trace.then(Vec::new);
     let a = anneal(m, slots, &pose0, sel0, schedule, &mut rng, trace.as_mut());
@@ -227,7 +249,24 @@ pub fn run_candidate_from(
         trace,
         stages: None,
         accepted: None,
+        parent,
     }
+}
+
+/// A child's start: `pose` perturbed by [`crate::config::ReseedParams`]' σ_t, σ_r, σ_q
+/// (object frame; the rotation's perturbation applied on the left), joints clamped.
+fn perturb(m: &EnergyModel, pose: &HandPose, rng: &mut StdRng) -> HandPose {
+    let r = &m.config.reseed;
+    let mut g = || -> f64 { rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut *rng) };
+    let mut p = pose.clone();
+    p.translation += crate::math::V3::new(g(), g(), g()) * r.translation_m;
+    let w = crate::math::V3::new(g(), g(), g()) * r.rotation_deg.to_radians();
+    p.rotation = crate::math::orthonormalize(&(crate::math::exp_so3(&w) * p.rotation));
+    for q in &mut p.joints {
+        *q += r.joint_rad * g();
+    }
+    m.hand.clamp(&mut p.joints);
+    p
 }
 
 /// Synthesize `num` grasps (see module docs). `progress` is called with (done, planned).
@@ -393,28 +432,72 @@ pub fn synthesize_with(
         Some(_) => v.max_load_residual_settled,
         None => v.max_load_residual,
     };
+    let rs = &m.config.reseed;
+    let child_schedule = m.config.anneal.tail(rs.refine_iterations);
+    let holding = |g: &GraspResult| match accept {
+        Some(_) => g.accepted == Some(true),
+        None => g.metrics.holds,
+    };
+    let settled = |g: &GraspResult| match (g.metrics.settle_mm, g.metrics.settle_deg) {
+        (Some(d), Some(a)) => v.settled(d, a),
+        _ => false,
+    };
+    let directions = |g: &GraspResult| g.metrics.hold_directions.map_or(0, usize::from);
+    // settled, failed the hold test after `FILL_MIN_DIRECTIONS` or more directions: the
+    // first of the fill, and parents where no candidate holds yet
+    let near_holding =
+        |g: &GraspResult| accept.is_none() && !g.metrics.holds && settled(g) && directions(g) >= FILL_MIN_DIRECTIONS;
+    // parents: holding grasps first, then the near-holding ones, most directions first
+    let parent_rank = |g: &GraspResult| (!holding(g), std::cmp::Reverse(directions(g)));
     while start < max && nhold < num {
         // first round: `num`; later rounds: the holding grasps still missing, scaled by the
         // holding yield so far
+        // children (`reseed`) while the hull starts' holding yield is below
+        // `reseed.max_yield`: the round's first `share × size` candidates, parents in turn
+        let hull_tried = all.iter().filter(|g| g.parent.is_none()).count();
+        let hull_held = all.iter().filter(|g| g.parent.is_none() && holding(g)).count();
+        let low_yield = (hull_held as f64) < rs.max_yield * hull_tried as f64;
+        let mut parents: Vec<&GraspResult> = match raw || rs.share <= 0.0 || !low_yield {
+            true => Vec::new(),
+            false => all.iter().filter(|g| holding(g) || near_holding(g)).collect(),
+        };
+        parents.sort_by(|a, b| {
+            parent_rank(a)
+                .cmp(&parent_rank(b))
+                .then(a.energy.total_cmp(&b.energy))
+                .then(a.candidate.cmp(&b.candidate))
+        });
         let size = if start == 0 {
             num
         } else {
             let y = (nhold as f64 / start as f64).max(0.2);
             (((num - nhold) as f64 / y) * 1.2).ceil() as usize
         };
+        // with children, rounds of at most `reseed.round_factor × num`: a parent found late
+        // still gets children before the budget is spent
+        let size = match (parents.is_empty(), rs.round_factor) {
+            (false, f) if f > 0 => size.min(f * num),
+            _ => size,
+        };
         let end = (start + size.max(1)).min(max);
         let proposals = match o.proposer {
             Some(p) => p.propose(&m.hand, obj, req, seed, start, end - start)?,
             None => Vec::new(),
         };
+        let children = match parents.is_empty() {
+            true => 0,
+            false => ((end - start) as f64 * rs.share).round() as usize,
+        };
         let round: Vec<GraspResult> = (start..end)
             .into_par_iter()
             .map(|i| {
-                let from = match &hull {
-                    Some(h) => Start::Hull(h),
-                    None => Start::Pose(&proposals[i - start]),
+                let k = i - start;
+                let (from, sched) = match &hull {
+                    _ if k < children => (Start::Child(parents[k % parents.len()]), &child_schedule),
+                    Some(h) => (Start::Hull(h), &schedule),
+                    None => (Start::Pose(&proposals[k]), &schedule),
                 };
-                let mut r = run_candidate_from(m, obj, req, from, &slots, &mctx, seed, i, i < trace_first, &schedule);
+                let mut r = run_candidate_from(m, obj, req, from, &slots, &mctx, seed, i, i < trace_first, sched);
                 if o.screen.is_some() {
                     r.metrics.holds = r.metrics.valid && r.metrics.load_residual <= max_lr;
                 }
@@ -440,13 +523,7 @@ pub fn synthesize_with(
             })
             .collect();
         nvalid += round.iter().filter(|g| g.metrics.valid).count();
-        nhold += round
-            .iter()
-            .filter(|g| match accept {
-                Some(_) => g.accepted == Some(true),
-                None => g.metrics.holds,
-            })
-            .count();
+        nhold += round.iter().filter(|g| holding(g)).count();
         all.extend(round);
         start = end;
     }
@@ -480,12 +557,8 @@ pub fn synthesize_with(
     // `FILL_MIN_DIRECTIONS` push directions of the hold test before failing it (most held
     // first), those that passed the load check but not the settle check, the settled ones
     // that failed the hold test sooner, then the rest; each group by energy
-    let settled = |g: &GraspResult| match (g.metrics.settle_mm, g.metrics.settle_deg) {
-        (Some(d), Some(a)) => v.settled(d, a),
-        _ => false,
-    };
     let tier = |g: &GraspResult| {
-        let dirs = g.metrics.hold_directions.map_or(0, usize::from);
+        let dirs = directions(g);
         let group = match (g.metrics.holds, settled(g), g.metrics.load_residual <= max_lr) {
             (true, _, _) => 0,
             (false, true, _) if dirs >= FILL_MIN_DIRECTIONS => 1,
@@ -493,7 +566,8 @@ pub fn synthesize_with(
             (false, true, _) => 3,
             (false, false, false) => 4,
         };
-        (group, std::cmp::Reverse(dirs))
+        // within a group, hull and proposer starts before children (of fewer parents)
+        (group, g.parent.is_some(), std::cmp::Reverse(dirs))
     };
     valid.sort_by(|a, b| {
         tier(a)
@@ -510,6 +584,8 @@ pub fn synthesize_with(
         tried,
         valid: nvalid,
         holding: nhold,
+        children: all.iter().filter(|g| g.parent.is_some()).count(),
+        children_holding: all.iter().filter(|g| g.parent.is_some() && holding(g)).count(),
         rejections,
         traces,
         settle_checked: o.screen.is_some(),
@@ -521,6 +597,7 @@ mod tests {
     use super::*;
     use crate::config::Config;
     use crate::hand::HandModel;
+    use std::collections::BTreeMap;
     use std::sync::Mutex;
 
     /// A cup with 1.2 mm walls, thinner than a finger (and than the distance grid's spacing).
@@ -592,6 +669,136 @@ mod tests {
                 g.metrics.hold_directions,
                 settles(g.candidate).then(|| dirs(g.candidate))
             );
+        }
+    }
+
+    /// After the first round, `reseed.share` of every round starts from a holding grasp
+    /// (parents in turn, best energy first) with the short schedule; the rest from the hull.
+    /// Without a holding grasp, or with `reseed.share` 0, no child.
+    #[test]
+    fn children_start_from_holding_grasps_in_later_rounds() {
+        let obj = thin_cup();
+        let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
+        let mut c = Config::default();
+        c.validity.max_candidates_factor_hold_check = 4;
+        c.reseed.refine_iterations = 7;
+        // children whatever the hull's yield (the screen below makes it high)
+        c.reseed.max_yield = 1.0;
+        let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, c.clone()).unwrap();
+        // the first round's candidates that reach the screen hold, no other
+        let num = 4;
+        let screen = |g: &GraspResult| {
+            let hold = g.candidate < num && g.parent.is_none();
+            Some(Screened {
+                settle_m: if hold { 0.0 } else { 1.0 },
+                settle_deg: 0.0,
+                held: hold.then_some(true),
+                directions_held: hold.then_some(6),
+            })
+        };
+        let o = Options {
+            screen: Some(&screen),
+            trace_first: usize::MAX,
+            ..Options::new(num, 5)
+        };
+        let syn = synthesize_with(&m, &obj, &req, &o, &|_, _| {}).unwrap();
+        let parents: Vec<usize> = syn
+            .grasps
+            .iter()
+            .filter(|g| g.metrics.holds)
+            .map(|g| g.candidate)
+            .collect();
+        assert!(
+            !parents.is_empty(),
+            "no candidate of the first round reached the screen"
+        );
+        assert!(parents.len() < num, "the test needs a second round");
+        assert_eq!(syn.holding, parents.len());
+        let lens: BTreeMap<usize, usize> = syn.traces.iter().map(|(i, t)| (*i, t.len())).collect();
+        assert_eq!(syn.tried, num * 4, "the budget is spent");
+        // the rounds: `num`, then (num − holding)/max(yield, 0.2) × 1.2 each, at most
+        // `reseed.round_factor × num` with children
+        let (mut start, mut rounds) = (num, Vec::new());
+        while start < syn.tried {
+            let y = (parents.len() as f64 / start as f64).max(0.2);
+            let size = (((num - parents.len()) as f64 / y) * 1.2).ceil() as usize;
+            let size = size.min(c.reseed.round_factor * num);
+            let end = (start + size).min(syn.tried);
+            rounds.push((start, end));
+            start = end;
+        }
+        let children: Vec<usize> = rounds
+            .iter()
+            .flat_map(|&(a, b)| a..a + ((b - a) as f64 * c.reseed.share).round() as usize)
+            .collect();
+        assert!(!children.is_empty());
+        assert!(rounds.len() >= 2, "rounds {rounds:?}: the cap did not act");
+        for i in 0..syn.tried {
+            let child = children.contains(&i);
+            let want = if child { 7 } else { c.anneal.iterations };
+            assert_eq!(lens[&i], want, "candidate {i}: schedule");
+        }
+        for g in &syn.grasps {
+            assert_eq!(
+                g.parent.is_some(),
+                children.contains(&g.candidate),
+                "candidate {}",
+                g.candidate
+            );
+            if let Some(p) = g.parent {
+                assert!(parents.contains(&p), "candidate {}: parent {p}", g.candidate);
+            }
+        }
+        // with no grasp holding, those that settled and held FILL_MIN_DIRECTIONS are parents
+        let near = |g: &GraspResult| {
+            let first = g.candidate < num && g.parent.is_none();
+            Some(Screened {
+                settle_m: if first { 0.0 } else { 1.0 },
+                settle_deg: 0.0,
+                held: first.then_some(false),
+                directions_held: first.then_some(FILL_MIN_DIRECTIONS as u8),
+            })
+        };
+        let o = Options {
+            screen: Some(&near),
+            trace_first: usize::MAX,
+            ..Options::new(num, 5)
+        };
+        let syn = synthesize_with(&m, &obj, &req, &o, &|_, _| {}).unwrap();
+        assert_eq!(syn.holding, 0);
+        assert!(syn.traces.iter().any(|(_, t)| t.len() == 7), "no child");
+        // the near-holding parents come back first, before their children
+        let first: Vec<bool> = syn.grasps.iter().map(|g| g.metrics.settle_mm == Some(0.0)).collect();
+        assert!(first[0] && first.windows(2).all(|w| w[0] >= w[1]), "{first:?}");
+        // no parent, share 0, or a hull yield at `reseed.max_yield`: every candidate from the hull
+        let none = |_: &GraspResult| {
+            Some(Screened {
+                settle_m: 1.0,
+                settle_deg: 0.0,
+                held: None,
+                directions_held: None,
+            })
+        };
+        let with = |f: fn(&mut crate::config::ReseedParams)| {
+            let mut c = c.clone();
+            f(&mut c.reseed);
+            c
+        };
+        let cases: [(Config, Screen); 3] = [
+            (c.clone(), &none),
+            (with(|r| r.share = 0.0), &screen),
+            (with(|r| r.max_yield = 0.05), &screen),
+        ];
+        for (cfg, scr) in cases {
+            let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, cfg).unwrap();
+            let o = Options {
+                screen: Some(scr),
+                trace_first: usize::MAX,
+                ..Options::new(num, 5)
+            };
+            let syn = synthesize_with(&m, &obj, &req, &o, &|_, _| {}).unwrap();
+            assert!(syn.traces.iter().all(|(_, t)| t.len() == c.anneal.iterations));
+            assert!(syn.grasps.iter().all(|g| g.parent.is_none()));
         }
     }
 
