@@ -349,6 +349,10 @@ pub struct ReseedParams {
     /// this: where enough of them hold, children (near copies of few parents) would only
     /// narrow the grasps and repeat their parents' errors.
     pub max_yield: f64,
+    /// Parents with at least this share of their contacts on the requested part come first
+    /// (then the others): the children of a grasp that wraps past a handle's edge wrap past
+    /// it too. 0.8: the share of the "≥ 3 digits and ≥ 80 % on the part" figure.
+    pub min_parent_share: f64,
     /// While children run, a round has at most this many times the requested number of
     /// candidates (0: no cap), so that a parent found late still gets children before the
     /// candidate budget is spent.
@@ -366,6 +370,7 @@ impl Default for ReseedParams {
             rotation_deg: 5.0,
             joint_rad: 0.1,
             max_yield: 0.05,
+            min_parent_share: 0.8,
             round_factor: 2,
             refine_iterations: 80,
         }
@@ -549,13 +554,14 @@ impl Config {
         let r = &self.reseed;
         if !((0.0..=1.0).contains(&r.share)
             && (0.0..=1.0).contains(&r.max_yield)
+            && (0.0..=1.0).contains(&r.min_parent_share)
             && [r.translation_m, r.rotation_deg, r.joint_rad]
                 .iter()
                 .all(|x| x.is_finite() && *x >= 0.0)
             && r.refine_iterations <= self.anneal.iterations)
         {
             return Err(Error::Config(
-                "reseed.share and reseed.max_yield must be in [0, 1], reseed.translation_m, rotation_deg and joint_rad finite and ≥ 0, reseed.refine_iterations ≤ anneal.iterations".into(),
+                "reseed.share, max_yield and min_parent_share must be in [0, 1], reseed.translation_m, rotation_deg and joint_rad finite and ≥ 0, reseed.refine_iterations ≤ anneal.iterations".into(),
             ));
         }
         let settle = [self.validity.max_settle_mm, self.validity.max_settle_deg];

@@ -278,7 +278,10 @@ pub fn run(a: GraspArgs) -> Result<()> {
         if a.validate { "held the hold test" } else { predictor },
         match syn.children {
             0 => String::new(),
-            c => format!("; {c} children of holding grasps, {} of them holding", syn.children_holding),
+            c => format!(
+                "; {c} children of holding grasps, {} of them holding",
+                syn.children_holding
+            ),
         },
         total_s,
         file.timing.grasps_per_second,

@@ -447,8 +447,16 @@ pub fn synthesize_with(
     // first of the fill, and parents where no candidate holds yet
     let near_holding =
         |g: &GraspResult| accept.is_none() && !g.metrics.holds && settled(g) && directions(g) >= FILL_MIN_DIRECTIONS;
-    // parents: holding grasps first, then the near-holding ones, most directions first
-    let parent_rank = |g: &GraspResult| (!holding(g), std::cmp::Reverse(directions(g)));
+    // parents: holding grasps first, then the near-holding ones; in each, those with at
+    // least `reseed.min_parent_share` of their contacts on the target first, then most
+    // directions held
+    let parent_rank = |g: &GraspResult| {
+        (
+            !holding(g),
+            g.metrics.target_share < rs.min_parent_share,
+            std::cmp::Reverse(directions(g)),
+        )
+    };
     while start < max && nhold < num {
         // first round: `num`; later rounds: the holding grasps still missing, scaled by the
         // holding yield so far
