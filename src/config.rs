@@ -358,7 +358,8 @@ pub struct ReseedParams {
     /// candidate budget is spent.
     pub round_factor: usize,
     /// Annealing iterations of a child: the last this many of `anneal`'s schedule
-    /// ([`AnnealParams::tail`]), then the polish and touch as usual.
+    /// ([`AnnealParams::tail`]; the whole schedule where it is shorter), then the polish and
+    /// touch as usual.
     pub refine_iterations: usize,
 }
 
@@ -557,11 +558,10 @@ impl Config {
             && (0.0..=1.0).contains(&r.min_parent_share)
             && [r.translation_m, r.rotation_deg, r.joint_rad]
                 .iter()
-                .all(|x| x.is_finite() && *x >= 0.0)
-            && r.refine_iterations <= self.anneal.iterations)
+                .all(|x| x.is_finite() && *x >= 0.0))
         {
             return Err(Error::Config(
-                "reseed.share, max_yield and min_parent_share must be in [0, 1], reseed.translation_m, rotation_deg and joint_rad finite and ≥ 0, reseed.refine_iterations ≤ anneal.iterations".into(),
+                "reseed.share, max_yield and min_parent_share must be in [0, 1], reseed.translation_m, rotation_deg and joint_rad finite and ≥ 0".into(),
             ));
         }
         let settle = [self.validity.max_settle_mm, self.validity.max_settle_deg];
@@ -583,10 +583,13 @@ mod tests {
         let mut c = Config::default();
         c.energy.table = Some([0.6, 0.0, 0.8, 0.02]);
         c.validate().unwrap();
+        // a schedule shorter than the children's: they run the whole of it
+        c.anneal.iterations = 10;
+        c.validate().unwrap();
         let bad: [fn(&mut Config); 17] = [
             |c| c.reseed.share = 1.5,
             |c| c.reseed.rotation_deg = f64::NAN,
-            |c| c.reseed.refine_iterations = 100_000,
+            |c| c.reseed.min_parent_share = -0.1,
             |c| c.init.axis_align = 1.5,
             |c| c.init.axis_min_ratio = 0.5,
             |c| c.weights.cone = -1.0,

@@ -433,7 +433,10 @@ pub fn synthesize_with(
         None => v.max_load_residual,
     };
     let rs = &m.config.reseed;
-    let child_schedule = m.config.anneal.tail(rs.refine_iterations);
+    let child_schedule = m
+        .config
+        .anneal
+        .tail(rs.refine_iterations.min(m.config.anneal.iterations));
     let holding = |g: &GraspResult| match accept {
         Some(_) => g.accepted == Some(true),
         None => g.metrics.holds,
