@@ -322,14 +322,17 @@ impl Default for ValidityParams {
     }
 }
 
-/// Children of holding grasps ([`crate::optim::driver`]): after the first round of
-/// candidates, a share of every later round starts from a perturbed copy of a grasp already
-/// predicted to hold (a *parent*, the holding grasps so far taken in turn, best energy first)
-/// instead of a hull start, and is refined by a short tail of the annealing schedule. Where
-/// few hull starts hold (a mug's handle, a thin bowl), the neighbourhood of one that does
-/// holds far more often than a fresh start. Where no candidate holds yet, the settled ones
-/// that held the most push directions before failing are parents. Children come after the
-/// hull starts in the output's order among the grasps that hold. The perturbation, in the object frame:
+/// Children of holding grasps ([`crate::optim::driver`]): while the hull (or proposer)
+/// starts' holding yield is below `max_yield`, a share of every round after the first starts
+/// from a perturbed copy of a *parent* instead of a hull start, and is refined by a short
+/// tail of the annealing schedule. Where few hull starts hold (a mug's handle, a thin bowl),
+/// the neighbourhood of one that does holds far more often than a fresh start. The parents,
+/// taken in turn: the grasps predicted to hold so far (those with `min_parent_share` of their
+/// contacts on the part first, then best energy), then those that settled and held at least
+/// [`crate::optim::driver::FILL_MIN_DIRECTIONS`] push directions before failing the hold test
+/// (most first). Rounds have at most `round_factor × num` candidates while children run.
+/// Within each group of the output's order, children come after the hull starts. The
+/// perturbation, in the object frame:
 /// wrist translation `t + σ_t ξ` (ξ ~ N(0, I₃)), rotation `exp([σ_r ζ]ₓ) R` (ζ ~ N(0, I₃),
 /// σ_r in rad), joints `q + σ_q η` clamped to the limits; the parent's selected contacts.
 /// A child passes every check a hull candidate does.

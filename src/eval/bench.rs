@@ -187,10 +187,10 @@ fn entry_key(run: u64, e: &SetEntry) -> String {
     format!("{:016x}", e.content_hash(run))
 }
 
-/// The per-object part of [`bench`] for one shard `(k, n)` (the set's entries with index
+/// The per-object part of [`bench()`] for one shard `(k, n)` (the set's entries with index
 /// `% n == k − 1`): each object's result is synthesized (or read back under the same key)
 /// and written to `out/objects/<index>.json`; no summary. Shards run anywhere (a cluster:
-/// `experiments/ray/`) and collected into one folder leave [`bench`] there only the
+/// `experiments/ray/`) and collected into one folder leave [`bench()`] there only the
 /// summary to write, the same as one process's. `progress(done, total, name)`.
 #[allow(clippy::too_many_arguments)]
 pub fn bench_objects(

@@ -20,8 +20,8 @@
 //!
 //! Where few starts hold (the hull starts' holding yield below `reseed.max_yield`), a share
 //! `reseed.share` of every later round starts from a perturbed copy of a grasp that holds
-//! (or, while none does, of one that settled and held the most push directions) with a short
-//! schedule: a *child* ([`crate::config::ReseedParams`], [`Start::Child`],
+//! or of one that settled and held at least [`FILL_MIN_DIRECTIONS`] push directions (those
+//! that hold first) with a short schedule: a *child* ([`crate::config::ReseedParams`], [`Start::Child`],
 //! `GraspResult::parent`). Children pass the same checks; among the grasps of one group of
 //! the order above, hull starts come first.
 use super::anneal::{TraceStep, anneal};
@@ -447,7 +447,7 @@ pub fn synthesize_with(
     };
     let directions = |g: &GraspResult| g.metrics.hold_directions.map_or(0, usize::from);
     // settled, failed the hold test after `FILL_MIN_DIRECTIONS` or more directions: the
-    // first of the fill, and parents where no candidate holds yet
+    // first of the fill, and parents after the holding ones
     let near_holding =
         |g: &GraspResult| accept.is_none() && !g.metrics.holds && settled(g) && directions(g) >= FILL_MIN_DIRECTIONS;
     // parents: holding grasps first, then the near-holding ones; in each, those with at
