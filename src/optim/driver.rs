@@ -171,23 +171,19 @@ pub fn run_candidate_from(
     schedule: &crate::config::AnnealParams,
 ) -> GraspResult {
     let mut rng = StdRng::seed_from_u64(candidate_seed(seed, i));
-    let (pose0, sel0) = match start {
+    let (pose0, sel0, parent) = match start {
         Start::Hull(hull) => {
             let pose0 = initial_pose(&m.hand, hull, &m.config.init, &mut rng);
             let sel0 = slots.initial(&mut rng, m.config.init.finger_contacts);
-            (pose0, sel0)
+            (pose0, sel0, None)
         }
         Start::Pose(p) => {
             let mut p = p.clone();
             m.hand.clamp(&mut p.joints);
             let sel0 = slots.nearest(&m.hand, &m.hand.fk(&p), &m.sdf, m.config.init.finger_contacts);
-            (p, sel0)
+            (p, sel0, None)
         }
-        Start::Child(parent) => (perturb(m, &parent.pose, &mut rng), parent.selected.clone()),
-    };
-    let parent = match start {
-        Start::Child(p) => Some(p.candidate),
-        _ => None,
+        Start::Child(p) => (perturb(m, &p.pose, &mut rng), p.selected.clone(), Some(p.candidate)),
     };
     let mut trace = with_trace.then(Vec::new);
     let a = anneal(m, slots, &pose0, sel0, schedule, &mut rng, trace.as_mut());
@@ -461,8 +457,6 @@ pub fn synthesize_with(
         )
     };
     while start < max && nhold < num {
-        // first round: `num`; later rounds: the holding grasps still missing, scaled by the
-        // holding yield so far
         // children (`reseed`) while the hull starts' holding yield is below
         // `reseed.max_yield`: the round's first `share × size` candidates, parents in turn
         let hull_tried = all.iter().filter(|g| g.parent.is_none()).count();
@@ -478,6 +472,8 @@ pub fn synthesize_with(
                 .then(a.energy.total_cmp(&b.energy))
                 .then(a.candidate.cmp(&b.candidate))
         });
+        // first round: `num`; later rounds: the holding grasps still missing, scaled by the
+        // holding yield so far
         let size = if start == 0 {
             num
         } else {
@@ -491,13 +487,14 @@ pub fn synthesize_with(
             _ => size,
         };
         let end = (start + size.max(1)).min(max);
-        let proposals = match o.proposer {
-            Some(p) => p.propose(&m.hand, obj, req, seed, start, end - start)?,
-            None => Vec::new(),
-        };
         let children = match parents.is_empty() {
             true => 0,
             false => ((end - start) as f64 * rs.share).round() as usize,
+        };
+        // proposals for the round's other candidates only (a proposal depends on its index alone)
+        let proposals = match o.proposer {
+            Some(p) => p.propose(&m.hand, obj, req, seed, start + children, end - start - children)?,
+            None => Vec::new(),
         };
         let round: Vec<GraspResult> = (start..end)
             .into_par_iter()
@@ -506,7 +503,7 @@ pub fn synthesize_with(
                 let (from, sched) = match &hull {
                     _ if k < children => (Start::Child(parents[k % parents.len()]), &child_schedule),
                     Some(h) => (Start::Hull(h), &schedule),
-                    None => (Start::Pose(&proposals[k]), &schedule),
+                    None => (Start::Pose(&proposals[k - children]), &schedule),
                 };
                 let mut r = run_candidate_from(m, obj, req, from, &slots, &mctx, seed, i, i < trace_first, sched);
                 if o.screen.is_some() {
