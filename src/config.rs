@@ -248,6 +248,14 @@ pub struct ValidityParams {
     pub contact_mm: f64,
     /// Smallest share of contacts on the target part (partial requests only).
     pub min_target_share: f64,
+    /// Within each group of the output's order (holding, then the fill's groups;
+    /// [`crate::optim::driver`]), grasps with at least this share of their contacts on the
+    /// requested part come first (partial requests). 0.8: the share of the "≥ 3 digits and
+    /// ≥ 80 % on the part" figure. On the development handles (four procedural mugs and four
+    /// saucepans, 16 grasps each, seed 3; `experiments/README.md`, eighteenth session) that
+    /// figure rose 108 → 116 of 128 and MuJoCo holds fell 115 → 113; applied to the holding
+    /// group alone it gained 1 and cost none.
+    pub preferred_target_share: f64,
     /// Largest relative residual of the hold test's loads over the grasp's contacts
     /// ([`crate::optim::stages::load_residual`]) for a grasp to be predicted to hold
     /// (`metrics.holds`; such grasps come first and the driver runs until it has enough of
@@ -310,6 +318,7 @@ impl Default for ValidityParams {
             min_fingers: 3,
             contact_mm: 5.0,
             min_target_share: 0.6,
+            preferred_target_share: 0.8,
             max_load_residual: 0.07,
             max_load_residual_settled: 0.15,
             max_candidates_factor: 8,
@@ -567,6 +576,12 @@ impl Config {
                 "reseed.share, max_yield and min_parent_share must be in [0, 1], reseed.translation_m, rotation_deg and joint_rad finite and ≥ 0".into(),
             ));
         }
+        let v = &self.validity;
+        if !((0.0..=1.0).contains(&v.min_target_share) && (0.0..=1.0).contains(&v.preferred_target_share)) {
+            return Err(Error::Config(
+                "validity.min_target_share and preferred_target_share must be in [0, 1]".into(),
+            ));
+        }
         let settle = [self.validity.max_settle_mm, self.validity.max_settle_deg];
         if !settle.iter().all(|x| x.is_finite() && *x >= 0.0) {
             return Err(Error::Config(
@@ -589,7 +604,7 @@ mod tests {
         // a schedule shorter than the children's: they run the whole of it
         c.anneal.iterations = 10;
         c.validate().unwrap();
-        let bad: [fn(&mut Config); 17] = [
+        let bad: [fn(&mut Config); 18] = [
             |c| c.reseed.share = 1.5,
             |c| c.reseed.rotation_deg = f64::NAN,
             |c| c.reseed.min_parent_share = -0.1,
@@ -602,6 +617,7 @@ mod tests {
             |c| c.stages.retreat_m = vec![f64::INFINITY],
             |c| c.stages.path_samples = 0,
             |c| c.validity.max_settle_deg = f64::NAN,
+            |c| c.validity.preferred_target_share = 1.5,
             |c| c.energy.rank_eps = 0.0,
             |c| c.energy.part_margin = f64::NAN,
             |c| c.energy.table = Some([0.0, 0.0, 0.0, 0.0]),

@@ -108,9 +108,10 @@ fn demo_grasp_writes_valid_output_and_meshes() {
         // a mesh: the load and settle checks and the hold test predict holding; those grasps
         // first, then those that settled but failed the hold test after two or more push
         // directions (most first), then those that failed the settle check only, then the
-        // settled ones that failed sooner, then the rest; in each group hull starts before
+        // settled ones that failed sooner, then the rest; in each group, for a part request,
+        // those with `preferred_target_share` on the part first, then hull starts before
         // children of holding grasps (`parent`), then by energy
-        let tier = |x: &serde_json::Value| -> (u8, bool, std::cmp::Reverse<u64>, f64) {
+        let tier = |x: &serde_json::Value| -> (u8, bool, bool, std::cmp::Reverse<u64>, f64) {
             let val = &v["config"]["validity"];
             assert!(val["hold_check"].as_bool().unwrap(), "the hold check is the default");
             let max_lr = val["max_load_residual_settled"].as_f64().unwrap();
@@ -141,7 +142,13 @@ fn demo_grasp_writes_valid_output_and_meshes() {
                 _ => 4,
             };
             let child = x.get("parent").is_some();
-            (tier, child, std::cmp::Reverse(dirs), x["energy"].as_f64().unwrap())
+            let req = &v["request"];
+            let partial = ["target", "avoid"]
+                .iter()
+                .any(|k| !req[k].as_array().unwrap().is_empty());
+            let share = x["metrics"]["target_share"].as_f64().unwrap();
+            let off = partial && share < val["preferred_target_share"].as_f64().unwrap();
+            (tier, off, child, std::cmp::Reverse(dirs), x["energy"].as_f64().unwrap())
         };
         if i > 0 {
             let (prev, cur) = (tier(&g[i - 1]), tier(x));
@@ -597,12 +604,18 @@ fn labelled_point_cloud_grasp() {
     assert_eq!(v["object"]["kind"], "point_cloud");
     assert_eq!(v["request"]["target"][0], "handle");
     assert!(!v["grasps"].as_array().unwrap().is_empty());
-    // a cloud has no surface to simulate: the load check predicts holding, no settle check
-    let max_lr = v["config"]["validity"]["max_load_residual"].as_f64().unwrap();
+    // the settle check and the hold test run against the surface reconstructed from the
+    // cloud: on every grasp that passes the load check, and holding needs both
+    let val = &v["config"]["validity"];
+    let max_lr = val["max_load_residual_settled"].as_f64().unwrap();
     for g in v["grasps"].as_array().unwrap() {
-        assert!(g["metrics"].get("settle_mm").is_none(), "{}", g["metrics"]);
-        let lr = g["metrics"]["load_residual"].as_f64().unwrap();
-        assert_eq!(g["metrics"]["holds"].as_bool().unwrap(), lr <= max_lr);
+        let m = &g["metrics"];
+        let lr = m["load_residual"].as_f64().unwrap();
+        assert_eq!(m.get("settle_mm").is_some(), lr <= max_lr, "{m}");
+        if m["holds"].as_bool().unwrap() {
+            assert_eq!(m["hold_test"].as_bool(), Some(true), "{m}");
+            assert!(m["settle_mm"].as_f64().unwrap() <= val["max_settle_mm"].as_f64().unwrap());
+        }
     }
     // a one-view partial cloud does not crash
     let out2 = d.join("g2.json");

@@ -61,7 +61,14 @@ pub fn settle_object(m: &EnergyModel, obj: &Object, hold: &HoldParams) -> Option
     if !m.config.validity.settle_check {
         return None;
     }
-    HoldObject::new(obj, hold).ok()
+    match &obj.geometry {
+        crate::object::Geometry::Mesh { .. } => HoldObject::new(obj, hold).ok(),
+        // a cloud: the zero level set of its distance grid, closed by surface nets
+        crate::object::Geometry::Cloud(_) => {
+            let (v, f) = m.sdf.surface_nets();
+            HoldObject::from_surface(&v, f, &obj.bbox, hold).ok()
+        }
+    }
 }
 
 /// The driver with the settle check (module docs) as its screen where it applies (`o.screen`

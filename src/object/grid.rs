@@ -160,6 +160,113 @@ impl Grid {
         }
     }
 
+    /// The zero level set as a closed, outward-oriented triangle mesh (naive surface nets,
+    /// Gibson 1998): one vertex per cell whose corners change sign, at the mean of the
+    /// linear zero crossings on its edges; one quad (two triangles) per grid edge whose ends
+    /// change sign, joining the four cells around it, wound so that its normal points from
+    /// the negative (inside) end to the positive one. Vertices lie within one cell of the
+    /// zero set; the mesh is closed wherever the zero set stays a cell inside the grid box.
+    /// Returns (vertices in m, triangles).
+    pub fn surface_nets(&self) -> (Vec<V3>, Vec<[u32; 3]>) {
+        let [nx, ny, nz] = self.dims;
+        let (cx, cy) = (nx - 1, ny - 1);
+        let cell_id = |i: usize, j: usize, k: usize| i + cx * (j + cy * k);
+        let inside = |i: usize, j: usize, k: usize| self.at(i, j, k) < 0.0;
+        let mut vid = vec![u32::MAX; cx * cy * (nz - 1)];
+        let mut verts = Vec::new();
+        const EDGES: [([usize; 3], [usize; 3]); 12] = [
+            ([0, 0, 0], [1, 0, 0]),
+            ([0, 1, 0], [1, 1, 0]),
+            ([0, 0, 1], [1, 0, 1]),
+            ([0, 1, 1], [1, 1, 1]),
+            ([0, 0, 0], [0, 1, 0]),
+            ([1, 0, 0], [1, 1, 0]),
+            ([0, 0, 1], [0, 1, 1]),
+            ([1, 0, 1], [1, 1, 1]),
+            ([0, 0, 0], [0, 0, 1]),
+            ([1, 0, 0], [1, 0, 1]),
+            ([0, 1, 0], [0, 1, 1]),
+            ([1, 1, 0], [1, 1, 1]),
+        ];
+        for k in 0..nz - 1 {
+            for j in 0..cy {
+                for i in 0..cx {
+                    let mut sum = V3::zeros();
+                    let mut n = 0;
+                    for (a, b) in EDGES {
+                        let va = self.at(i + a[0], j + a[1], k + a[2]);
+                        let vb = self.at(i + b[0], j + b[1], k + b[2]);
+                        if (va < 0.0) != (vb < 0.0) {
+                            let t = va / (va - vb);
+                            let pa = V3::new(a[0] as f64, a[1] as f64, a[2] as f64);
+                            let pb = V3::new(b[0] as f64, b[1] as f64, b[2] as f64);
+                            sum += pa + (pb - pa) * t;
+                            n += 1;
+                        }
+                    }
+                    if n > 0 {
+                        let local = sum / n as f64 + V3::new(i as f64, j as f64, k as f64);
+                        vid[cell_id(i, j, k)] = verts.len() as u32;
+                        verts.push(self.origin + local * self.spacing);
+                    }
+                }
+            }
+        }
+        let mut tris = Vec::new();
+        let mut quad = |c: [u32; 4], flip: bool| {
+            if c.contains(&u32::MAX) {
+                return;
+            }
+            let c = if flip { [c[0], c[3], c[2], c[1]] } else { c };
+            tris.push([c[0], c[1], c[2]]);
+            tris.push([c[0], c[2], c[3]]);
+        };
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let here = inside(i, j, k);
+                    // x edge: the cells around it in (y, z), counter-clockwise about +x
+                    if i + 1 < nx && j >= 1 && k >= 1 && j < ny - 1 && k < nz - 1 && here != inside(i + 1, j, k) {
+                        quad(
+                            [
+                                vid[cell_id(i, j - 1, k - 1)],
+                                vid[cell_id(i, j, k - 1)],
+                                vid[cell_id(i, j, k)],
+                                vid[cell_id(i, j - 1, k)],
+                            ],
+                            !here,
+                        );
+                    }
+                    // y edge: cells in (z, x), counter-clockwise about +y
+                    if j + 1 < ny && i >= 1 && k >= 1 && i < nx - 1 && k < nz - 1 && here != inside(i, j + 1, k) {
+                        quad(
+                            [
+                                vid[cell_id(i - 1, j, k - 1)],
+                                vid[cell_id(i - 1, j, k)],
+                                vid[cell_id(i, j, k)],
+                                vid[cell_id(i, j, k - 1)],
+                            ],
+                            !here,
+                        );
+                    }
+                    // z edge: cells in (x, y), counter-clockwise about +z
+                    if k + 1 < nz && i >= 1 && j >= 1 && i < nx - 1 && j < ny - 1 && here != inside(i, j, k + 1) {
+                        quad(
+                            [
+                                vid[cell_id(i - 1, j - 1, k)],
+                                vid[cell_id(i, j - 1, k)],
+                                vid[cell_id(i, j, k)],
+                                vid[cell_id(i - 1, j, k)],
+                            ],
+                            !here,
+                        );
+                    }
+                }
+            }
+        }
+        (verts, tris)
+    }
+
     /// Number of nodes.
     pub fn len(&self) -> usize {
         self.data.len()
@@ -304,6 +411,37 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Surface nets of a sphere's distance: every vertex within one cell of the sphere, every
+    /// edge shared by exactly two triangles in opposite directions (closed, consistently
+    /// wound), and the enclosed volume positive (outward normals) and within 3 % of 4/3 π r³.
+    #[test]
+    fn surface_nets_of_a_sphere_are_closed_and_outward() {
+        let r = 0.03;
+        let h = 0.002;
+        let g = Grid::build(V3::from_element(-0.04), V3::from_element(0.04), h, |p| p.norm() - r);
+        let (v, t) = g.surface_nets();
+        assert!(t.len() > 1000, "{} triangles", t.len());
+        for p in &v {
+            assert!((p.norm() - r).abs() < h, "{}", p.norm());
+        }
+        let mut edges = std::collections::HashMap::new();
+        for f in &t {
+            for e in 0..3 {
+                *edges.entry((f[e], f[(e + 1) % 3])).or_insert(0) += 1;
+            }
+        }
+        for (&(a, b), &n) in &edges {
+            assert_eq!(n, 1, "edge {a}-{b} used {n} times one way");
+            assert_eq!(edges.get(&(b, a)), Some(&1), "edge {a}-{b} has no opposite");
+        }
+        let vol: f64 = t
+            .iter()
+            .map(|f| v[f[0] as usize].dot(&v[f[1] as usize].cross(&v[f[2] as usize])) / 6.0)
+            .sum();
+        let want = 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+        assert!((vol / want - 1.0).abs() < 0.03, "{vol} vs {want}");
+    }
 
     /// The block bound never exceeds the interpolant, inside or outside the box, and it is
     /// close enough to skip points far from the surface.

@@ -12,8 +12,9 @@
 //! `validity.max_load_residual_settled` and the approach and squeeze leave the object in
 //! place (and, with `validity.hold_check`, the whole hold test holds). Valid grasps are
 //! sorted holding first, then those that settled but failed the hold test, then those that
-//! passed the load check only (they failed the settle check), then the rest, each group by energy (ties by candidate
-//! index), and the best `num` returned — a request with too few holding grasps is filled
+//! passed the load check only (they failed the settle check), then the rest; within each
+//! group, for a part request, those with `validity.preferred_target_share` of their contacts
+//! on the part first; then by energy (ties by candidate index); the best `num` are returned — a request with too few holding grasps is filled
 //! with valid ones that are not predicted to hold. (Development objects, MuJoCo: of the
 //! spatula's fill, those failing only the settle check held 3 of 4, those failing the load
 //! check 0 of 7.)
@@ -575,7 +576,10 @@ pub fn synthesize_with(
             (false, false, false) => 4,
         };
         // within a group, hull and proposer starts before children (of fewer parents)
-        (group, g.parent.is_some(), std::cmp::Reverse(dirs))
+        // within a group, those with `validity.preferred_target_share` of their contacts on
+        // the requested part first
+        let off = partial && g.metrics.target_share < v.preferred_target_share;
+        (group, off, g.parent.is_some(), std::cmp::Reverse(dirs))
     };
     valid.sort_by(|a, b| {
         tier(a)
@@ -678,6 +682,58 @@ mod tests {
                 settles(g.candidate).then(|| dirs(g.candidate))
             );
         }
+    }
+
+    /// A part request: within each group of the order, those with
+    /// `validity.preferred_target_share` of their contacts on the part come first; the
+    /// threshold changes the order only, never which candidates run.
+    #[test]
+    fn holding_grasps_on_the_part_come_first() {
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let req = crate::object::parts::resolve(&obj, &["handle".to_string()], &[], None).unwrap();
+        let hold_all = |_: &GraspResult| {
+            Some(Screened {
+                settle_m: 0.0,
+                settle_deg: 0.0,
+                held: None,
+                directions_held: None,
+            })
+        };
+        let run = |pref: f64| {
+            let mut c = Config::default();
+            c.validity.preferred_target_share = pref;
+            let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, c).unwrap();
+            let o = Options {
+                screen: Some(&hold_all),
+                ..Options::new(8, 4)
+            };
+            synthesize_with(&m, &obj, &req, &o, &|_, _| {}).unwrap()
+        };
+        // threshold 0: no preference; then the median share of the holding grasps returned
+        let plain = run(0.0);
+        let mut shares: Vec<f64> = plain
+            .grasps
+            .iter()
+            .filter(|g| g.metrics.holds)
+            .map(|g| g.metrics.target_share)
+            .collect();
+        shares.sort_by(f64::total_cmp);
+        let pref = shares[shares.len() / 2];
+        assert!(shares[0] < pref, "every holding grasp has the same share: {shares:?}");
+        let syn = run(pref);
+        assert_eq!(syn.tried, plain.tried);
+        assert_eq!(syn.holding, plain.holding);
+        let off: Vec<bool> = syn
+            .grasps
+            .iter()
+            .filter(|g| g.metrics.holds)
+            .map(|g| g.metrics.target_share < pref)
+            .collect();
+        assert!(off.contains(&true) && off.contains(&false), "{off:?}");
+        assert!(off.windows(2).all(|w| !w[0] || w[1]), "on the part first: {off:?}");
+        // holding grasps still come before the rest
+        let holds: Vec<bool> = syn.grasps.iter().map(|g| g.metrics.holds).collect();
+        assert!(holds.windows(2).all(|w| w[0] >= w[1]), "{holds:?}");
     }
 
     /// After the first round, `reseed.share` of every round starts from a holding grasp

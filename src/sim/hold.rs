@@ -240,6 +240,26 @@ impl HoldObject {
         Ok(HoldObject { meshes, mprops })
     }
 
+    /// A body from a closed, outward-wound triangle mesh (object frame, m) — e.g. the
+    /// surface reconstructed from a point cloud's distance grid
+    /// ([`crate::object::grid::Grid::surface_nets`]): one triangle-mesh collider, mass
+    /// [`HoldParams::mass`], the inertia of the enclosed solid (of the box `bbox` when it
+    /// encloses no volume).
+    pub fn from_surface(vertices: &[V3], faces: Vec<[u32; 3]>, bbox: &(V3, V3), p: &HoldParams) -> Result<HoldObject> {
+        if faces.is_empty() {
+            return Err(Error::Geometry("the reconstructed surface has no triangles".into()));
+        }
+        let parts = vec![0; faces.len()];
+        let c = crate::object::mesh::MeshComponent::new(vertices, faces, parts, true)
+            .ok_or_else(|| Error::Geometry("the reconstructed surface is not a valid triangle mesh".into()))?;
+        let mut mprops = crate::object::mesh::solid_mass_properties(std::slice::from_ref(&c), bbox);
+        mprops.set_mass(p.mass, true);
+        Ok(HoldObject {
+            meshes: vec![SharedShape::new(c.mesh)],
+            mprops,
+        })
+    }
+
     /// Mass (kg).
     pub fn mass(&self) -> f64 {
         self.mprops.mass()
