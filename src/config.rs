@@ -259,7 +259,8 @@ pub struct ValidityParams {
     /// Largest relative residual of the hold test's loads over the grasp's contacts
     /// ([`crate::optim::stages::load_residual`]) for a grasp to be predicted to hold
     /// (`metrics.holds`; such grasps come first and the driver runs until it has enough of
-    /// them) where the settle check does not run (clouds; else `max_load_residual_settled`).
+    /// them) where the settle check does not run (`settle_check` off; else
+    /// `max_load_residual_settled`).
     /// Tuned on the YCB development objects in MuJoCo: of 64 grasps, those at ≤ 0.07 held
     /// 69 %, ≤ 0.10 54 %, all 27 % (experiments/README.md).
     pub max_load_residual: f64,
@@ -274,8 +275,9 @@ pub struct ValidityParams {
     /// development objects, 16 grasps each, seed 3, rapier hold test): 4× held 78.1 %, 8×
     /// 88.3 % (89.1 % with the touch guard of `stages.touch_iterations`).
     pub max_candidates_factor: usize,
-    /// Run the settle check where it applies (`eval::validate::synthesize_settled`: mesh
-    /// objects, candidates that pass the load check); `metrics.holds` then needs both.
+    /// Run the settle check where it applies (`eval::validate::synthesize_settled`: the
+    /// candidates that pass the load check; a point cloud is simulated as the surface
+    /// reconstructed from its distance grid); `metrics.holds` then needs both.
     pub settle_check: bool,
     /// Largest displacement of the object at the end of the squeeze (mm) for a grasp to be
     /// predicted to hold, where the settle check runs ([`crate::optim::Screen`]). 5 mm / 10°
@@ -297,9 +299,9 @@ pub struct ValidityParams {
     /// Costs 1.5–3× the synthesis time.
     pub hold_check: bool,
     /// The candidate budget (a multiple of the requested number) where the hold check runs
-    /// (`hold_check`, on meshes): it rejects more candidates than the load and settle checks,
+    /// (`hold_check`; meshes and clouds): it rejects more candidates than the load and settle checks,
     /// so it needs more of them. 16 with `hold_check` from the development objects (above);
-    /// elsewhere (clouds, `settle_check` or `hold_check` off) `max_candidates_factor`.
+    /// elsewhere (`settle_check` or `hold_check` off) `max_candidates_factor`.
     pub max_candidates_factor_hold_check: usize,
 }
 

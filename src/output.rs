@@ -67,6 +67,29 @@ pub struct ObjectRecord {
     /// Point clouds: isolated samples dropped at loading (stray depth points).
     #[serde(default)]
     pub outliers_removed: usize,
+    /// An unlabelled cloud whose parts the segmenter predicted (`learn::segment`): which
+    /// checkpoint, and per predicted part its points and mean confidence.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub predicted_parts: Option<PredictedParts>,
+}
+
+/// Part labels predicted for an unlabelled cloud.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PredictedParts {
+    /// `bundled` or the checkpoint's path.
+    pub model: String,
+    pub parts: Vec<PredictedPart>,
+}
+
+/// One predicted part.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PredictedPart {
+    pub name: String,
+    pub points: usize,
+    /// Mean over its points of the largest class probability.
+    pub mean_confidence: f64,
 }
 
 /// Hand description in the output.
@@ -338,6 +361,7 @@ pub fn grasp_file(
             bbox_max: arr(&obj.bbox.1),
             grid_spacing_m: model.sdf.spacing,
             outliers_removed: obj.outliers_removed,
+            predicted_parts: None,
         },
         hand: HandRecord {
             name: model.hand.name.clone(),

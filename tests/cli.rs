@@ -1000,3 +1000,123 @@ fn every_flag_of_every_command_has_help_text() {
         }
     }
 }
+
+/// Position key of a PLY row (coordinates to 10 µm).
+#[cfg(feature = "learn")]
+fn point_key(l: &str) -> [i64; 3] {
+    let v: Vec<f64> = l.split_whitespace().take(3).map(|x| x.parse().unwrap()).collect();
+    [0, 1, 2].map(|k| (v[k] * 1e5).round() as i64)
+}
+
+/// An unlabelled copy of a labelled ASCII PLY cloud (the `label` column dropped), and the
+/// labels it had by point position.
+#[cfg(feature = "learn")]
+fn unlabelled_copy(src: &Path, dst: &Path) -> std::collections::HashMap<[i64; 3], i64> {
+    let text = std::fs::read_to_string(src).unwrap();
+    let (head, body) = text.split_once("end_header\n").unwrap();
+    let props: Vec<&str> = head.lines().filter(|l| l.starts_with("property")).collect();
+    let col = props.iter().position(|l| l.ends_with(" label")).unwrap();
+    let mut out: Vec<String> = head
+        .lines()
+        .filter(|l| !l.ends_with(" label"))
+        .map(String::from)
+        .collect();
+    out.push("end_header".into());
+    let mut labels = std::collections::HashMap::new();
+    for l in body.lines().filter(|l| !l.trim().is_empty()) {
+        let mut v: Vec<&str> = l.split_whitespace().collect();
+        labels.insert(point_key(l), v.remove(col).parse().unwrap());
+        out.push(v.join(" "));
+    }
+    std::fs::write(dst, out.join("\n") + "\n").unwrap();
+    labels
+}
+
+/// The bundled segmenter labels an unlabelled held-out cloud (procedural mug_04, complete
+/// 8k points) mostly right, writes the labelled cloud and its names, and `grasp` on the
+/// unlabelled cloud with a part request predicts the parts and says so in its output;
+/// a mesh is refused with a clear error.
+#[test]
+#[cfg(feature = "learn")]
+fn segmenter_labels_an_unlabelled_cloud_for_grasp() {
+    let d = tmp("segment");
+    let src = repo("objects/clouds/mug_04.ply");
+    let cloud = d.join("mug.ply");
+    let truth = unlabelled_copy(&src, &cloud);
+    let names: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("objects/clouds/mug_04.parts.json")).unwrap()).unwrap();
+    let out = d.join("labelled.ply");
+    let o = bin()
+        .arg("segment")
+        .arg(&cloud)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let side: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("labelled.parts.json")).unwrap()).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let body = text.split_once("end_header\n").unwrap().1;
+    // every written point is an input point (loading drops a few isolated ones)
+    let rows: Vec<&str> = body.lines().collect();
+    assert!(
+        rows.len() > truth.len() * 99 / 100,
+        "{} of {} points",
+        rows.len(),
+        truth.len()
+    );
+    let right = rows
+        .iter()
+        .filter(|l| {
+            let k = l.split_whitespace().last().unwrap();
+            let t = truth[&point_key(l)];
+            names["labels"][t.to_string()] == side["labels"][k]
+        })
+        .count();
+    assert!(
+        right as f64 > 0.85 * rows.len() as f64,
+        "{right} of {} right",
+        rows.len()
+    );
+    // grasp: the request names a part of an unlabelled cloud
+    let g = d.join("g.json");
+    let o = bin()
+        .arg("grasp")
+        .arg(&cloud)
+        .args(["--part", "handle", "--num", "2", "--out"])
+        .arg(&g)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("part predicted by the segmenter: handle"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&g).unwrap()).unwrap();
+    let pp = &v["object"]["predicted_parts"];
+    assert_eq!(pp["model"], "bundled");
+    let parts: Vec<&str> = pp["parts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert!(parts.contains(&"handle") && parts.contains(&"body"), "{parts:?}");
+    assert!(
+        v["object"]["parts"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!("handle"))
+    );
+    // a mesh is not a cloud
+    let bad = d.join("bad.ply");
+    expect_error(
+        &[
+            "segment",
+            repo("objects/ycb/025_mug.stl").to_str().unwrap(),
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+        &bad,
+        "not a point cloud",
+    );
+}

@@ -54,6 +54,11 @@ pub struct GraspArgs {
     /// The mesh to hold-test against (needed for point clouds; default: the object itself).
     #[arg(long, requires = "validate")]
     pub validate_object: Option<PathBuf>,
+    /// Segmenter checkpoint for an unlabelled cloud whose request names parts (default: the
+    /// bundled `models/segmenter.safetensors`).
+    #[cfg(feature = "learn")]
+    #[arg(long)]
+    pub segmenter: Option<PathBuf>,
     /// Initial poses: hull (geometric initialization), cvae or diffusion (the bundled
     /// checkpoints), or a checkpoint file written by `dexgrasp train`.
     #[arg(long, default_value = "hull")]
@@ -103,6 +108,23 @@ pub fn run(a: GraspArgs) -> Result<()> {
     if demo && part.is_empty() && a.avoid.is_empty() && a.prompt.is_none() {
         part.push("handle".into());
     }
+    // an unlabelled cloud asked for parts: the segmenter labels it
+    let names_parts = !part.is_empty() || !a.avoid.is_empty() || a.prompt.is_some();
+    #[cfg(feature = "learn")]
+    let (obj, predicted) = match obj.is_cloud() && obj.parts == ["object"] && names_parts {
+        true => {
+            let (o, p) = predict_parts(&obj, a.segmenter.as_deref())?;
+            (o, Some(p))
+        }
+        false => (obj, None),
+    };
+    #[cfg(not(feature = "learn"))]
+    let predicted: Option<dexgrasp::output::PredictedParts> = {
+        if obj.is_cloud() && obj.parts == ["object"] && names_parts {
+            eprintln!("warning: this build has no segmenter (feature `learn`): the cloud's parts are not predicted");
+        }
+        None
+    };
     let req = parts::resolve(&obj, &part, &a.avoid, a.prompt.as_deref())?;
     if let Some(r) = &req.reading {
         eprintln!("prompt read as: {r}");
@@ -218,6 +240,7 @@ pub fn run(a: GraspArgs) -> Result<()> {
         threads: rayon::current_num_threads(),
     };
     let mut file = grasp_file(&obj, &model, &req, a.seed, a.num, &syn, timing);
+    file.object.predicted_parts = predicted;
     file.proposer = Some(match &proposer {
         Some((_, rec)) => dexgrasp::output::ProposerRecord {
             refine_steps: a.refine_steps,
@@ -291,4 +314,43 @@ pub fn run(a: GraspArgs) -> Result<()> {
         a.out.display()
     );
     Ok(())
+}
+
+/// Label an unlabelled cloud with the segmenter (`dexgrasp::learn::segment`, seed 1): parts
+/// predicted for at least 1 % of the points; the points of rarer classes take their nearest
+/// point's label among those.
+#[cfg(feature = "learn")]
+fn predict_parts(
+    obj: &dexgrasp::object::Object,
+    model: Option<&std::path::Path>,
+) -> Result<(dexgrasp::object::Object, dexgrasp::output::PredictedParts)> {
+    let seg = super::segment::load_segmenter(model)?;
+    let pts: Vec<dexgrasp::math::V3> = obj.samples.iter().map(|s| s.0).collect();
+    let pred = seg.predict(&pts, 1)?;
+    let keep: Vec<usize> = pred.parts(0.01).iter().map(|p| p.0).collect();
+    let kept: Vec<usize> = (0..pts.len()).filter(|&i| keep.contains(&pred.labels[i])).collect();
+    let tree = dexgrasp::object::kdtree::KdTree::new(&kept.iter().map(|&i| pts[i]).collect::<Vec<_>>());
+    let labels: Vec<usize> = (0..pts.len())
+        .map(|i| match keep.contains(&pred.labels[i]) {
+            true => pred.labels[i],
+            false => pred.labels[kept[tree.nearest(&pts[i]).0]],
+        })
+        .collect();
+    let relabelled = obj.relabel_cloud(&labels, &seg.config.classes)?;
+    let mut parts = Vec::new();
+    for (c, n, conf) in pred.parts(0.01) {
+        eprintln!(
+            "part predicted by the segmenter: {} ({:.0} % of the points, mean confidence {:.2})",
+            seg.config.classes[c],
+            100.0 * n as f64 / pts.len() as f64,
+            conf
+        );
+        parts.push(dexgrasp::output::PredictedPart {
+            name: seg.config.classes[c].clone(),
+            points: n,
+            mean_confidence: conf,
+        });
+    }
+    let model = model.map_or("bundled".to_string(), |p| p.display().to_string());
+    Ok((relabelled, dexgrasp::output::PredictedParts { model, parts }))
 }

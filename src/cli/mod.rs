@@ -8,6 +8,8 @@ mod objects;
 mod plan;
 mod scene;
 #[cfg(feature = "learn")]
+mod segment;
+#[cfg(feature = "learn")]
 mod train;
 mod view;
 mod viz;
@@ -67,6 +69,10 @@ enum Cmd {
     /// Train a learned proposer (CVAE or diffusion) on a dataset.
     #[cfg(feature = "learn")]
     Train(train::TrainArgs),
+    /// Label the parts of an unlabelled cloud (`segment CLOUD --out labelled.ply`); train
+    /// and evaluate the segmenter (`segment train`, `segment eval`).
+    #[cfg(feature = "learn")]
+    Segment(segment::SegmentArgs),
 }
 
 pub fn run() -> Result<()> {
@@ -90,6 +96,8 @@ pub fn run() -> Result<()> {
         Cmd::Dataset { cmd } => dataset::run(cmd),
         #[cfg(feature = "learn")]
         Cmd::Train(a) => train::run(a),
+        #[cfg(feature = "learn")]
+        Cmd::Segment(a) => segment::run(a),
     }
 }
 

@@ -5,8 +5,13 @@
 //!   hold test's world ([`crate::sim::hold::settle`], 1/16 of a full test); it keeps
 //!   `metrics.holds` only if the object moved at most `validity.max_settle_mm` and turned at
 //!   most `validity.max_settle_deg`, and then (`validity.hold_check`, on by default) only if
-//!   the whole hold test holds ([`crate::sim::hold::hold_test`], `metrics.hold_test`). Mesh
-//!   objects only (a cloud has no surface to simulate; its grasps keep the load check alone).
+//!   the whole hold test holds ([`crate::sim::hold::hold_test`], `metrics.hold_test`). A
+//!   point cloud is simulated as the surface reconstructed from its distance grid (the zero
+//!   level set of the energy's signed-distance grid, closed by surface nets:
+//!   [`crate::object::grid::Grid::surface_nets`], [`HoldObject::from_surface`]); its hold
+//!   test's verdict is only as good as that surface (eighteenth session, YCB development
+//!   clouds, MuJoCo on the meshes: 61 of 125 held with the load check alone, 104 of 128 with
+//!   the reconstructed surface in the loop).
 //! - The **hold test as the acceptance test** ([`synthesize_validated`], `grasp --validate`,
 //!   `dataset generate`): every valid candidate gets its stages and is put through
 //!   [`crate::sim::hold::hold_test`] inside the driver's loop, which runs until `num` hold.
@@ -55,8 +60,9 @@ pub fn settle_screen<'a>(
     }
 }
 
-/// The hold test's body of `obj` for the settle check, when `validity.settle_check` is on and
-/// `obj` has a surface (meshes; `None` for clouds).
+/// The hold test's body of `obj` for the settle check, when `validity.settle_check` is on:
+/// its meshes, or for a point cloud the surface reconstructed from `m`'s distance grid
+/// (module docs).
 pub fn settle_object(m: &EnergyModel, obj: &Object, hold: &HoldParams) -> Option<HoldObject> {
     if !m.config.validity.settle_check {
         return None;

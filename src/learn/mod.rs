@@ -26,6 +26,8 @@ pub mod net;
 #[cfg(feature = "learn")]
 pub mod proposer;
 #[cfg(feature = "learn")]
+pub mod segment;
+#[cfg(feature = "learn")]
 pub mod train;
 
 use crate::error::Result;

@@ -90,6 +90,13 @@ impl PointNet {
             l3: nn::linear(&vs / "l3", 128, feature, Default::default()),
         }
     }
+    /// Per-point features of the second layer `[B, P, 128]` and the code `[B, feature]`
+    /// (the segmenter's inputs, [`super::segment`]).
+    pub fn forward_points(&self, x: &Tensor) -> (Tensor, Tensor) {
+        let h = x.apply(&self.l1).relu().apply(&self.l2).relu();
+        let g = h.apply(&self.l3).amax([1].as_slice(), false);
+        (h, g)
+    }
     /// `[B, P, 7]` → `[B, feature]`.
     pub fn forward(&self, x: &Tensor) -> Tensor {
         let h = x.apply(&self.l1).relu().apply(&self.l2).relu().apply(&self.l3);

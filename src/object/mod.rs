@@ -544,6 +544,59 @@ impl Object {
         })
     }
 
+    /// A point cloud with new part labels: `labels[i]` (an index into `names`) for its `i`-th
+    /// point (in [`Object::samples`]' order); the parts become the names that label at least
+    /// one point, in `names`' order. Points, normals and everything else are kept.
+    pub fn relabel_cloud(&self, labels: &[usize], names: &[String]) -> Result<Object> {
+        let Geometry::Cloud(field) = &self.geometry else {
+            return Err(Error::Config(format!(
+                "{}: only a point cloud can be relabelled",
+                self.source.display()
+            )));
+        };
+        if labels.len() != field.points.len() || labels.iter().any(|&l| l >= names.len()) {
+            return Err(Error::Config(format!(
+                "{}: {} labels for {} points over {} names",
+                self.source.display(),
+                labels.len(),
+                field.points.len(),
+                names.len()
+            )));
+        }
+        let mut used = vec![false; names.len()];
+        labels.iter().for_each(|&l| used[l] = true);
+        let index: Vec<usize> = used
+            .iter()
+            .scan(0, |k, &u| {
+                let i = *k;
+                *k += u as usize;
+                Some(i)
+            })
+            .collect();
+        let parts: Vec<String> = names
+            .iter()
+            .zip(&used)
+            .filter(|(_, u)| **u)
+            .map(|(n, _)| n.clone())
+            .collect();
+        let new_labels: Vec<usize> = labels.iter().map(|&l| index[l]).collect();
+        let f = CloudField::new(
+            field.points.clone(),
+            Some(field.normals.clone()),
+            new_labels,
+            parts.len(),
+        );
+        let samples = (0..f.points.len())
+            .map(|i| (f.points[i], f.normals[i], f.labels[i]))
+            .collect();
+        Ok(Object {
+            parts,
+            geometry: Geometry::Cloud(f),
+            samples,
+            ..self.clone()
+        })
+    }
+
     /// Exact signed distance (m, negative inside), closest point, normal and part.
     pub fn closest(&self, p: &V3) -> Closest {
         match &self.geometry {
