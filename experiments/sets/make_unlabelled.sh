@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Unlabelled copies of the held-out YCB test clouds (issue 11's segmenter figures): the
-# complete 8k-point clouds of ycb_cloud_test.txt and, when make_partial.sh has run, the
-# one-view partial clouds of ycb_partial_test.txt, each written without its `label` column
+# Unlabelled copies of the held-out YCB test clouds with a part request (issue 11's segmenter
+# figures; whole-object requests need no labels): the complete 8k-point clouds of
+# ycb_cloud_test.txt and, when make_partial.sh has run, the one-view partial clouds of
+# ycb_partial_test.txt, each written without its `label` column
 # to objects/unlabelled/<name>.ply, and the set files ycb_unlabelled_test.txt /
 # ycb_partial_unlabelled_test.txt beside this script (same requests, metrics against the
 # meshes: gt=). `grasp` then predicts the parts with the segmenter.
@@ -34,10 +35,11 @@ def strip(src, dst):
     os.replace(tmp, dst)
 for src_set, dst_set in [("ycb_cloud_test.txt", "ycb_unlabelled_test.txt"),
                          ("ycb_partial_test.txt", "ycb_partial_unlabelled_test.txt")]:
-    out = [f"# {src_set} without labels (make_unlabelled.sh; nothing is tuned on these)."]
+    out = [f"# The part requests of {src_set}, without labels (make_unlabelled.sh; nothing is tuned on these)."]
     for line in open(os.path.join(here, src_set)):
         t = line.split()
-        if not t or t[0].startswith("#"):
+        # whole-object requests need no labels: only the part requests
+        if not t or t[0].startswith("#") or len(t) < 2 or t[1] == "-" or t[1].startswith("gt="):
             continue
         src = os.path.normpath(os.path.join(here, t[0]))
         if not os.path.exists(src):
