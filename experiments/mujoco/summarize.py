@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Issue 9's figures for one run_set.sh folder: MuJoCo hold rate (5 cm and 2 cm), delivered,
 median max penetration at the grasp, grasps with >= 3 digits and >= 80 % of contacts on the
-part, and the hold rate split by dexgrasp's own prediction (metrics.holds: the load check and,
-on meshes, the settle check). Delivered counts every
+part (from the grasps' own metrics: a cloud's labels), and the hold rate split by dexgrasp's
+own prediction (metrics.holds: the load, settle and hold checks). Where compare_rapier.sh has
+run, also the part accuracy and the digits-and-part share evaluated on the mesh
+(`*_mesh`: a cloud's gt= mesh and its true parts). Delivered counts every
 request of the run (run_set.sh writes them to OUT/requests.json: an object that wrote no grasps
 file still asked for NUM); without that file, only the objects that wrote a file.
 
@@ -22,6 +24,7 @@ def main():
     res = {(os.path.basename(r["file"]), r["rank"]): r for r in hold["grasps"]}
     req = got = 0
     pens, good, split = [], 0, {True: [0, 0], False: [0, 0]}
+    gt = [0, 0.0, 0]  # grasps evaluated on the mesh, their part accuracy sum, digits & part
     per_object = []
     requests = None
     if os.path.exists(os.path.join(out, "requests.json")):
@@ -42,6 +45,15 @@ def main():
             split[m["holds"]][1] += r["held"]
             held += r["held"]
         per_object.append((g["object"]["name"], len(g["grasps"]), g["num_requested"], held))
+        # against the ground truth (compare_rapier.sh's `eval` files: a cloud's grasps
+        # evaluated on its gt= mesh, whose parts are the true ones)
+        ev = f[: -len(".json")] + ".eval_rapier.json"
+        if os.path.exists(ev):
+            for e in json.load(open(ev))["grasps"]:
+                x = e["eval"]
+                gt[0] += 1
+                gt[1] += x["part_accuracy"]
+                gt[2] += x["fingers_in_contact"] >= 3 and x["part_accuracy"] >= 0.8
     if requests is not None:
         written = {name for name, _, _, _ in per_object}
         for name in requests["objects"]:
@@ -62,6 +74,9 @@ def main():
         "hold_rate_not_predicted": split[False][1] / max(split[False][0], 1),
         "grasps_not_predicted": split[False][0],
     }
+    if gt[0]:
+        fig["part_accuracy_mesh"] = gt[1] / gt[0]
+        fig["digits3_part80_mesh"] = gt[2] / gt[0]
     print(json.dumps(fig, indent=1))
     if "--markdown" in sys.argv:
         print("| object | delivered | held (5 cm) |\n|---|---|---|")

@@ -35,13 +35,17 @@ pub enum SegmentCmd {
     /// Train the segmenter on the labelled objects of a set file (development objects only:
     /// held-out objects of any `*_test.txt` beside it are refused).
     Train {
+        /// Set file of the training objects (those whose parts are all in the vocabulary
+        /// are used).
         #[arg(long)]
         set: PathBuf,
         /// Checkpoint to write (.safetensors); the log goes beside it (.log.json).
         #[arg(long)]
         out: PathBuf,
+        /// Optimizer steps (default: `SegmentParams`' or the config's).
         #[arg(long)]
         steps: Option<usize>,
+        /// Seed of initialization and of the training clouds (deterministic on CPU).
         #[arg(long)]
         seed: Option<u64>,
         /// JSON overriding any training setting (`learn::segment::SegmentParams`; unknown
@@ -53,8 +57,10 @@ pub enum SegmentCmd {
     /// class over the clouds) and point accuracy on the labelled objects of a set file, on
     /// complete clouds and one-view partial clouds (σ 1 mm), seeded.
     Eval {
+        /// Set file of the objects to evaluate on (meshes with labelled parts).
         #[arg(long)]
         set: PathBuf,
+        /// Segmenter checkpoint (default: the bundled one).
         #[arg(long)]
         model: Option<PathBuf>,
         /// Clouds of each kind per object.
@@ -63,6 +69,7 @@ pub enum SegmentCmd {
         /// Points per cloud.
         #[arg(long, default_value_t = 2048)]
         points: usize,
+        /// Seed of the clouds and of the inference subsets.
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Report (JSON).
