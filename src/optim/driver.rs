@@ -14,8 +14,9 @@
 //! sorted holding first, then those that settled but failed the hold test, then those that
 //! passed the load check only (they failed the settle check), then the rest; within each
 //! group, for a part request, those with `validity.preferred_target_share` of their contacts
-//! on the part first; then by energy (ties by candidate index); the best `num` are returned — a request with too few holding grasps is filled
-//! with valid ones that are not predicted to hold. (Development objects, MuJoCo: of the
+//! on the part first; then by energy (ties by candidate index); the best `num` are returned
+//! — a request with too few holding grasps is filled with valid ones that are not predicted
+//! to hold. (Development objects, MuJoCo: of the
 //! spatula's fill, those failing only the settle check held 3 of 4, those failing the load
 //! check 0 of 7.)
 //!
@@ -575,9 +576,9 @@ pub fn synthesize_with(
             (false, true, _) => 3,
             (false, false, false) => 4,
         };
-        // within a group, hull and proposer starts before children (of fewer parents)
-        // within a group, those with `validity.preferred_target_share` of their contacts on
-        // the requested part first
+        // within a group: those with `validity.preferred_target_share` of their contacts on
+        // the requested part first, then hull and proposer starts before children, then
+        // most push directions held
         let off = partial && g.metrics.target_share < v.preferred_target_share;
         (group, off, g.parent.is_some(), std::cmp::Reverse(dirs))
     };
