@@ -22,14 +22,15 @@ for f in "$dir"/*.json; do
 done
 echo "rapier wall time $(( $(date +%s) - start )) s"
 python3 - "$dir" "$tag" <<'PY'
-import glob, json, sys
+import glob, json, os, sys
 d, tag = sys.argv[1], sys.argv[2]
 mj = json.load(open(f"{d}/mujoco_hold.json"))["grasps"]
 tot = [0, 0, 0, 0]  # both, rapier only, MuJoCo only, neither
 for f in sorted(glob.glob(f"{d}/*.eval_{tag}.json")):
     e = json.load(open(f))
-    name = e["object"]["name"]
-    m = {g["rank"]: g["held"] for g in mj if g["object"] == name}
+    # keyed by the grasps file (one-view clouds all have the object name `view`)
+    name = os.path.basename(f)[: -len(f".eval_{tag}.json")]
+    m = {g["rank"]: g["held"] for g in mj if os.path.basename(g["file"]) == f"{name}.json"}
     r = [g["eval"]["hold"]["held"] for g in e["grasps"]]
     q = [m[g["rank"]] for g in e["grasps"]]
     c = [sum(a and b for a, b in zip(r, q)), sum(a and not b for a, b in zip(r, q)),
