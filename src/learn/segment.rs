@@ -168,9 +168,10 @@ pub fn features(points: &[V3]) -> Vec<f32> {
 }
 
 /// Class index (into [`PART_CLASSES`]) of each of `obj`'s parts; `None` when a part is not in
-/// the vocabulary or the object has fewer than two parts (nothing to segment).
+/// the vocabulary or the object has fewer than two parts (nothing to segment) or no surface
+/// samples.
 pub fn part_classes(obj: &Object) -> Option<Vec<i64>> {
-    if obj.parts.len() < 2 {
+    if obj.parts.len() < 2 || obj.samples.is_empty() {
         return None;
     }
     obj.parts
@@ -423,6 +424,10 @@ impl Segmenter {
         }
         let mut labels = vec![0usize; points.len()];
         let mut confidence = vec![0.0; points.len()];
+        // one libtorch thread: the same labels whatever the machine's core count (GEMM
+        // results depend on the thread split in the last bits)
+        let threads = tch::get_num_threads();
+        tch::set_num_threads(1);
         tch::no_grad(|| {
             for s in 0..k {
                 let idx: Vec<usize> = perm.iter().skip(s).step_by(k).copied().collect();
@@ -438,6 +443,7 @@ impl Segmenter {
                 }
             }
         });
+        tch::set_num_threads(threads);
         Ok(Prediction { labels, confidence })
     }
 
