@@ -1081,13 +1081,7 @@ fn segmenter_labels_an_unlabelled_cloud_for_grasp() {
     );
     // grasp: the request names a part of an unlabelled cloud
     let g = d.join("g.json");
-    let o = bin()
-        .arg("grasp")
-        .arg(&cloud)
-        .args(["--part", "handle", "--num", "2", "--out"])
-        .arg(&g)
-        .output()
-        .unwrap();
+    let o = grasp_handle(&cloud, 2, &g, std::time::Duration::from_secs(600));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("part predicted by the segmenter: handle"), "{err}");

@@ -327,7 +327,8 @@ fn predict_parts(
     let seg = super::segment::load_segmenter(model)?;
     let pts: Vec<dexgrasp::math::V3> = obj.samples.iter().map(|s| s.0).collect();
     let pred = seg.predict(&pts, 1)?;
-    let keep: Vec<usize> = pred.parts(0.01).iter().map(|p| p.0).collect();
+    let found = pred.parts(0.01);
+    let keep: Vec<usize> = found.iter().map(|p| p.0).collect();
     let kept: Vec<usize> = (0..pts.len()).filter(|&i| keep.contains(&pred.labels[i])).collect();
     let tree = dexgrasp::object::kdtree::KdTree::new(&kept.iter().map(|&i| pts[i]).collect::<Vec<_>>());
     let labels: Vec<usize> = (0..pts.len())
@@ -338,7 +339,7 @@ fn predict_parts(
         .collect();
     let relabelled = obj.relabel_cloud(&labels, &seg.config.classes)?;
     let mut parts = Vec::new();
-    for (c, n, conf) in pred.parts(0.01) {
+    for (c, n, conf) in found {
         eprintln!(
             "part predicted by the segmenter: {} ({:.0} % of the points, mean confidence {:.2})",
             seg.config.classes[c],

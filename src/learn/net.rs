@@ -224,6 +224,19 @@ pub fn save_checkpoint(
     vs: &nn::VarStore,
     extra: &BTreeMap<String, String>,
 ) -> Result<()> {
+    write_checkpoint(path, CHECKPOINT_FORMAT, config, vs, extra)
+}
+
+/// Write `vs`'s variables (F32 tensors) with metadata `format`, `config` (JSON) and `extra`
+/// as one safetensors file, atomically: the layout of every checkpoint of ours (the
+/// proposers', [`save_checkpoint`]; the segmenter's, [`super::segment::Segmenter::save`]).
+pub fn write_checkpoint<C: Serialize>(
+    path: &Path,
+    format: &str,
+    config: &C,
+    vs: &nn::VarStore,
+    extra: &BTreeMap<String, String>,
+) -> Result<()> {
     use super::data::{Array, Values};
     let mut t = BTreeMap::new();
     for (name, v) in vs.variables() {
@@ -233,26 +246,32 @@ pub fn save_checkpoint(
         t.insert(name, Array::new(shape, Values::F32(vals)));
     }
     let mut meta = extra.clone();
-    meta.insert("format".into(), CHECKPOINT_FORMAT.into());
+    meta.insert("format".into(), format.into());
     meta.insert("config".into(), serde_json::to_string(config).unwrap_or_default());
     super::data::write_safetensors(path, &t, &meta)
 }
 
-/// Parse a checkpoint: settings, tensors and metadata; `build` makes the model's variables
-/// in a fresh store, which are then filled (every variable must be present with its shape).
-pub fn load_checkpoint(bytes: &[u8], path: &Path, device: Device) -> Result<(Loaded, BTreeMap<String, String>)> {
-    let (tensors, meta) = super::data::parse_safetensors(bytes, path)?;
-    let bad = |m: String| Error::malformed("model checkpoint", path, m);
-    if meta.get("format").map(String::as_str) != Some(CHECKPOINT_FORMAT) {
-        return Err(bad(format!(
-            "format is {:?}, expected {CHECKPOINT_FORMAT}",
-            meta.get("format")
-        )));
+/// The settings of a parsed checkpoint: its metadata's `format` must be `format` and its
+/// `config` parse as `C`; `bad` words the error.
+pub fn checkpoint_config<C: serde::de::DeserializeOwned>(
+    meta: &BTreeMap<String, String>,
+    format: &str,
+    bad: &dyn Fn(String) -> Error,
+) -> Result<C> {
+    if meta.get("format").map(String::as_str) != Some(format) {
+        return Err(bad(format!("format is {:?}, expected {format}", meta.get("format"))));
     }
-    let config: ModelConfig = serde_json::from_str(meta.get("config").map(String::as_str).unwrap_or(""))
-        .map_err(|e| bad(format!("config: {e}")))?;
-    let vs = nn::VarStore::new(device);
-    let model = Model::new(&vs.root(), &config);
+    serde_json::from_str(meta.get("config").map(String::as_str).unwrap_or("")).map_err(|e| bad(format!("config: {e}")))
+}
+
+/// Fill every variable of `vs` from a checkpoint's `tensors` (each present with its shape,
+/// no tensor left over), on `device`; `bad` words the error.
+pub fn fill_variables(
+    vs: &nn::VarStore,
+    tensors: &BTreeMap<String, super::data::Array>,
+    device: Device,
+    bad: &dyn Fn(String) -> Error,
+) -> Result<()> {
     let mut vars = vs.variables();
     if vars.len() != tensors.len() {
         return Err(bad(format!(
@@ -273,6 +292,17 @@ pub fn load_checkpoint(bytes: &[u8], path: &Path, device: Device) -> Result<(Loa
             var.copy_(&Tensor::from_slice(&a.to_f32()).view(shape.as_slice()).to_device(device));
         }
         Ok(())
-    })?;
+    })
+}
+
+/// Parse a checkpoint: settings, tensors and metadata; `build` makes the model's variables
+/// in a fresh store, which are then filled (every variable must be present with its shape).
+pub fn load_checkpoint(bytes: &[u8], path: &Path, device: Device) -> Result<(Loaded, BTreeMap<String, String>)> {
+    let (tensors, meta) = super::data::parse_safetensors(bytes, path)?;
+    let bad = |m: String| Error::malformed("model checkpoint", path, m);
+    let config: ModelConfig = checkpoint_config(&meta, CHECKPOINT_FORMAT, &bad)?;
+    let vs = nn::VarStore::new(device);
+    let model = Model::new(&vs.root(), &config);
+    fill_variables(&vs, &tensors, device, &bad)?;
     Ok((Loaded { config, model, vs }, meta))
 }

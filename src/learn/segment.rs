@@ -33,8 +33,8 @@
 //! uniform subsample of about `points` points, as in training), each is segmented on its
 //! own, and every point gets its subset's softmax; confidence = the largest class
 //! probability.
-use super::data::{Array, Values, parse_safetensors, write_safetensors};
-use super::net::{POINT_FEATURES, PointNet, mlp};
+use super::data::parse_safetensors;
+use super::net::{POINT_FEATURES, PointNet, checkpoint_config, fill_variables, mlp, write_checkpoint};
 use crate::error::{Error, Result};
 use crate::math::{M3, V3};
 use crate::object::{Geometry, Object};
@@ -449,54 +449,20 @@ impl Segmenter {
 
     /// Write the checkpoint (safetensors, settings in the metadata), atomically.
     pub fn save(&self, path: &Path, extra: &BTreeMap<String, String>) -> Result<()> {
-        let mut t = BTreeMap::new();
-        for (name, v) in self.vs.variables() {
-            let shape: Vec<usize> = v.size().iter().map(|&d| d as usize).collect();
-            let vals = Vec::<f32>::try_from(v.to_kind(Kind::Float).view([-1]))
-                .map_err(|e| Error::Config(format!("tensor {name}: {e}")))?;
-            t.insert(name, Array::new(shape, Values::F32(vals)));
-        }
-        let mut meta = extra.clone();
-        meta.insert("format".into(), FORMAT.into());
-        meta.insert("config".into(), serde_json::to_string(&self.config).unwrap_or_default());
-        write_safetensors(path, &t, &meta)
+        write_checkpoint(path, FORMAT, &self.config, &self.vs, extra)
     }
 
     /// Read a checkpoint written by [`Self::save`]; `path` names it in errors.
     pub fn load(bytes: &[u8], path: &Path) -> Result<Segmenter> {
         let (tensors, meta) = parse_safetensors(bytes, path)?;
         let bad = |m: String| Error::malformed("segmenter checkpoint", path, m);
-        if meta.get("format").map(String::as_str) != Some(FORMAT) {
-            return Err(bad(format!("format is {:?}, expected {FORMAT}", meta.get("format"))));
-        }
-        let config: SegmenterConfig = serde_json::from_str(meta.get("config").map(String::as_str).unwrap_or(""))
-            .map_err(|e| bad(format!("config: {e}")))?;
+        let config: SegmenterConfig = checkpoint_config(&meta, FORMAT, &bad)?;
         if config.classes.is_empty() || config.points < 16 || config.feature < 1 || config.hidden < 2 {
             return Err(bad("config: classes, points ≥ 16, feature ≥ 1, hidden ≥ 2".into()));
         }
         let vs = nn::VarStore::new(Device::Cpu);
         let net = Net::new(&vs.root(), &config);
-        let mut vars = vs.variables();
-        if vars.len() != tensors.len() {
-            return Err(bad(format!(
-                "{} tensors, the model has {} variables",
-                tensors.len(),
-                vars.len()
-            )));
-        }
-        tch::no_grad(|| -> Result<()> {
-            for (name, var) in vars.iter_mut() {
-                let a = tensors
-                    .get(name)
-                    .ok_or_else(|| bad(format!("variable {name} missing")))?;
-                let shape: Vec<i64> = a.shape.iter().map(|&d| d as i64).collect();
-                if shape != var.size() {
-                    return Err(bad(format!("variable {name}: shape {shape:?}, model {:?}", var.size())));
-                }
-                var.copy_(&Tensor::from_slice(&a.to_f32()).view(shape.as_slice()));
-            }
-            Ok(())
-        })?;
+        fill_variables(&vs, &tensors, Device::Cpu, &bad)?;
         Ok(Segmenter { config, net, vs })
     }
 

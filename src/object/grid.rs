@@ -221,45 +221,32 @@ impl Grid {
             tris.push([c[0], c[1], c[2]]);
             tris.push([c[0], c[2], c[3]]);
         };
+        let dims = [nx, ny, nz];
         for k in 0..nz {
             for j in 0..ny {
                 for i in 0..nx {
+                    let n = [i, j, k];
                     let here = inside(i, j, k);
-                    // x edge: the cells around it in (y, z), counter-clockwise about +x
-                    if i + 1 < nx && j >= 1 && k >= 1 && j < ny - 1 && k < nz - 1 && here != inside(i + 1, j, k) {
-                        quad(
-                            [
-                                vid[cell_id(i, j - 1, k - 1)],
-                                vid[cell_id(i, j, k - 1)],
-                                vid[cell_id(i, j, k)],
-                                vid[cell_id(i, j - 1, k)],
-                            ],
-                            !here,
-                        );
-                    }
-                    // y edge: cells in (z, x), counter-clockwise about +y
-                    if j + 1 < ny && i >= 1 && k >= 1 && i < nx - 1 && k < nz - 1 && here != inside(i, j + 1, k) {
-                        quad(
-                            [
-                                vid[cell_id(i - 1, j, k - 1)],
-                                vid[cell_id(i - 1, j, k)],
-                                vid[cell_id(i, j, k)],
-                                vid[cell_id(i, j, k - 1)],
-                            ],
-                            !here,
-                        );
-                    }
-                    // z edge: cells in (x, y), counter-clockwise about +z
-                    if k + 1 < nz && i >= 1 && j >= 1 && i < nx - 1 && j < ny - 1 && here != inside(i, j, k + 1) {
-                        quad(
-                            [
-                                vid[cell_id(i - 1, j - 1, k)],
-                                vid[cell_id(i, j - 1, k)],
-                                vid[cell_id(i, j, k)],
-                                vid[cell_id(i - 1, j, k)],
-                            ],
-                            !here,
-                        );
+                    // the edge from n along axis a; the four cells around it in the plane of
+                    // the next two axes (b, c) = (a + 1, a + 2) mod 3, counter-clockwise about
+                    // +a (a = b × c): offsets (−1, −1), (0, −1), (0, 0), (−1, 0)
+                    for a in 0..3 {
+                        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+                        if n[a] + 1 >= dims[a] || n[b] < 1 || n[c] < 1 || n[b] >= dims[b] - 1 || n[c] >= dims[c] - 1 {
+                            continue;
+                        }
+                        let mut m = n;
+                        m[a] += 1;
+                        if here == inside(m[0], m[1], m[2]) {
+                            continue;
+                        }
+                        let cell = |db: usize, dc: usize| {
+                            let mut q = n;
+                            q[b] -= db;
+                            q[c] -= dc;
+                            vid[cell_id(q[0], q[1], q[2])]
+                        };
+                        quad([cell(1, 1), cell(0, 1), cell(0, 0), cell(1, 0)], !here);
                     }
                 }
             }
