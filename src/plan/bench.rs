@@ -1,5 +1,6 @@
-//! `plan-bench`: UNOBench metrics over a folder of generated scenes, in perception and
-//! oracle mode, planning time, and closed-loop execution on a sample of queries.
+//! `plan-bench`: UNOBench metrics over a folder of generated scenes in the three modes —
+//! perception (model-based: pose fitting), model-free perception and the oracle — planning
+//! time, and closed-loop execution on a sample of queries.
 //!
 //! Every query of every scene's `gt.json` is one sample; `image_id` is the scene folder's
 //! number (folders are visited in name order; a name that is not a number gets its index).
@@ -23,9 +24,12 @@ use std::time::Instant;
 pub struct SceneTiming {
     pub image_id: u64,
     pub objects: usize,
-    /// Perception graph from the images.
+    /// Model-based perception graph from the images (pose fitting and the fitted render).
     pub graph_ms: f64,
-    /// A full plan (graph + paths + order, grasp checks excluded) for the scene's first query.
+    /// Model-free perception graph from the images.
+    pub graph_model_free_ms: f64,
+    /// A full model-free plan (graph + paths + order, grasp checks excluded) for the scene's
+    /// first query.
     pub plan_ms: f64,
 }
 
@@ -44,13 +48,19 @@ pub struct BenchSummary {
     pub scenes: usize,
     pub queries: usize,
     pub queries_per_level: BTreeMap<String, usize>,
+    /// Model-based perception (pose fitting).
     pub perception: Report,
+    pub model_free: Report,
     pub oracle: Report,
     /// Execution success rate per level (perception mode) and the number of runs.
     pub execution: BTreeMap<String, (f64, usize)>,
-    /// Median and max planning time (ms) over scenes with ≥ 18 objects, and over all.
+    /// Median and max model-free planning time (ms) over scenes with ≥ 18 objects, and over
+    /// all.
     pub plan_ms_large: (f64, f64),
     pub plan_ms_all: (f64, f64),
+    /// Median and max model-based perception time (ms: pose fitting and render) over scenes
+    /// with ≥ 18 objects.
+    pub graph_ms_large: (f64, f64),
     pub config: PlannerConfig,
 }
 
@@ -81,6 +91,7 @@ pub fn scene_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
 struct SceneOut {
     gts: Vec<GtRecord>,
     perception: Vec<PredRecord>,
+    model_free: Vec<PredRecord>,
     oracle: Vec<PredRecord>,
     timing: SceneTiming,
 }
@@ -114,6 +125,9 @@ fn run_scene(dir: &Path, index: usize, cache: &ModelCache, cfg: &PlannerConfig) 
     let t0 = Instant::now();
     let pg = infer_graph(&state, Some((&depth, &inst)), Mode::Perception, cfg)?;
     let graph_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let t0 = Instant::now();
+    let fg = infer_graph(&state, Some((&depth, &inst)), Mode::ModelFree, cfg)?;
+    let graph_model_free_ms = t0.elapsed().as_secs_f64() * 1e3;
     let og = infer_graph(&state, None, Mode::Oracle, cfg)?;
     let queries: Vec<u16> = gt.queries.iter().map(|q| q.target).collect();
     let gts = gt
@@ -130,7 +144,7 @@ fn run_scene(dir: &Path, index: usize, cache: &ModelCache, cfg: &PlannerConfig) 
     let plan_ms = match queries.first() {
         Some(&t) => {
             let t1 = Instant::now();
-            plan_scene(&state, Some((&depth, &inst)), t, Mode::Perception, None, cfg, false)?;
+            plan_scene(&state, Some((&depth, &inst)), t, Mode::ModelFree, None, cfg, false)?;
             t1.elapsed().as_secs_f64() * 1e3
         }
         None => 0.0,
@@ -138,11 +152,13 @@ fn run_scene(dir: &Path, index: usize, cache: &ModelCache, cfg: &PlannerConfig) 
     Ok(SceneOut {
         gts,
         perception: preds(&pg, id, &queries),
+        model_free: preds(&fg, id, &queries),
         oracle: preds(&og, id, &queries),
         timing: SceneTiming {
             image_id: id,
             objects: state.objects.len(),
             graph_ms,
+            graph_model_free_ms,
             plan_ms,
         },
     })
@@ -170,8 +186,8 @@ fn jsonl<T: Serialize>(v: &[T]) -> Result<String> {
     Ok(s)
 }
 
-/// Run the benchmark; writes `unobench_gt.json`, `unobench_pred.jsonl` (perception),
-/// `unobench_pred_oracle.jsonl`, `timing.csv`, `executions.jsonl`, `summary.json` and
+/// Run the benchmark; writes `unobench_gt.json`, `unobench_pred.jsonl` (model-based
+/// perception), `unobench_pred_model_free.jsonl`, `unobench_pred_oracle.jsonl`, `timing.csv`, `executions.jsonl`, `summary.json` and
 /// `report.md` into `out`. `execute_per_level` queries of each level (the first ones in
 /// scene order) are executed in closed loop when `lib` is given. `progress(stage, done,
 /// total)` after each scene (stage `metrics`) and each execution (`execution`).
@@ -199,17 +215,23 @@ pub fn run_bench(
         .collect::<Result<Vec<_>>>()?;
     let gts: Vec<GtRecord> = results.iter().flat_map(|r| r.gts.clone()).collect();
     let pp: Vec<PredRecord> = results.iter().flat_map(|r| r.perception.clone()).collect();
+    let pf: Vec<PredRecord> = results.iter().flat_map(|r| r.model_free.clone()).collect();
     let po: Vec<PredRecord> = results.iter().flat_map(|r| r.oracle.clone()).collect();
     write_json(&out.join("unobench_gt.json"), &gts)?;
     crate::output::write_atomic(&out.join("unobench_pred.jsonl"), jsonl(&pp)?.as_bytes())?;
+    crate::output::write_atomic(&out.join("unobench_pred_model_free.jsonl"), jsonl(&pf)?.as_bytes())?;
     crate::output::write_atomic(&out.join("unobench_pred_oracle.jsonl"), jsonl(&po)?.as_bytes())?;
-    let mut csv = String::from("image_id,objects,graph_ms,plan_ms\n");
+    let mut csv = String::from("image_id,objects,graph_ms,graph_model_free_ms,plan_ms\n");
     for r in &results {
         let t = &r.timing;
-        csv += &format!("{},{},{:.3},{:.3}\n", t.image_id, t.objects, t.graph_ms, t.plan_ms);
+        csv += &format!(
+            "{},{},{:.3},{:.3},{:.3}\n",
+            t.image_id, t.objects, t.graph_ms, t.graph_model_free_ms, t.plan_ms
+        );
     }
     crate::output::write_atomic(&out.join("timing.csv"), csv.as_bytes())?;
     let perception = evaluate(&gts, &pp);
+    let model_free = evaluate(&gts, &pf);
     let oracle = evaluate(&gts, &po);
     let mut per_level: BTreeMap<String, usize> = BTreeMap::new();
     for g in &gts {
@@ -264,15 +286,22 @@ pub fn run_bench(
         .map(|r| r.timing.plan_ms)
         .collect();
     let all: Vec<f64> = results.iter().map(|r| r.timing.plan_ms).collect();
+    let fit_large: Vec<f64> = results
+        .iter()
+        .filter(|r| r.timing.objects >= 18)
+        .map(|r| r.timing.graph_ms)
+        .collect();
     let summary = BenchSummary {
         scenes: dirs.len(),
         queries: gts.len(),
         queries_per_level: per_level,
         perception,
+        model_free,
         oracle,
         execution,
         plan_ms_large: median_max(large),
         plan_ms_all: median_max(all),
+        graph_ms_large: median_max(fit_large),
         config: cfg.clone(),
     };
     write_json(&out.join("summary.json"), &summary)?;
@@ -286,7 +315,11 @@ pub fn report(s: &BenchSummary) -> String {
         "# plan-bench: {} scenes, {} queries\n\n| mode | level | n | SR-P | SR-R | SR-F1 | OP | OR | OF1 | MP_NED |\n|---|---|---|---|---|---|---|---|---|---|\n",
         s.scenes, s.queries
     );
-    for (mode, rep) in [("perception", &s.perception), ("oracle", &s.oracle)] {
+    for (mode, rep) in [
+        (Mode::Perception, &s.perception),
+        (Mode::ModelFree, &s.model_free),
+        (Mode::Oracle, &s.oracle),
+    ] {
         for lvl in LEVELS {
             if let Some(l) = rep.levels.get(lvl) {
                 t += &format!(
@@ -316,8 +349,8 @@ pub fn report(s: &BenchSummary) -> String {
         }
     }
     t += &format!(
-        "\nPlanning (graph from images + paths + order, grasp checks excluded): median {:.2} ms, max {:.2} ms over scenes with ≥ 18 objects; median {:.2} ms over all.\n",
-        s.plan_ms_large.0, s.plan_ms_large.1, s.plan_ms_all.0
+        "\nPlanning (model-free graph from images + paths + order, grasp checks excluded): median {:.2} ms, max {:.2} ms over scenes with ≥ 18 objects; median {:.2} ms over all. Model-based perception (pose fitting + render): median {:.1} ms, max {:.1} ms over scenes with ≥ 18 objects.\n",
+        s.plan_ms_large.0, s.plan_ms_large.1, s.plan_ms_all.0, s.graph_ms_large.0, s.graph_ms_large.1
     );
     t
 }

@@ -8,7 +8,8 @@
 //!   their ground truth; resumable.
 //! - [`render`]: the ray-cast renderer and PNG input/output.
 //! - [`graph`]: target-centric obstruction graphs, paths, top-level sets, difficulty.
-//! - [`perceive`]: the graph from depth + instance masks + camera only.
+//! - [`perceive`]: the graph from depth + instance masks + camera only (model-free).
+//! - [`fit`]: the known models' poses fitted to depth + masks (model-based perception).
 //! - [`planner`]: grasp library, scene-aware grasps, removal order.
 //! - [`world`]: a loaded scene, planning on it, removing objects.
 //! - [`execute`]: closed-loop execution in simulation.
@@ -62,6 +63,7 @@ macro_rules! named_enum {
 
 pub mod bench;
 pub mod execute;
+pub mod fit;
 pub mod generate;
 pub mod graph;
 pub mod models;

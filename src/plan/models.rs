@@ -1,7 +1,9 @@
 //! The objects of scenes, loaded once: the mesh, its rigid body (convex decomposition) for
-//! the bin physics, its body in the articulated hold test, and its hull area for perception.
+//! the bin physics, its body in the articulated hold test, its hull area for model-free
+//! perception and its distance grid for pose fitting.
 use crate::error::{Error, Result};
 use crate::object::{Geometry, Object};
+use crate::plan::fit::FitModel;
 use crate::sim::hold::{HoldObject, HoldParams};
 use crate::sim::rigid::{SimObject, SimParams};
 use parry3d_f64::math::Vector as PV;
@@ -18,6 +20,8 @@ pub struct Model {
     pub hold: HoldObject,
     /// Surface area of the convex hull of the model (m²).
     pub hull_area: f64,
+    /// Distance grid and samples for pose fitting ([`crate::plan::fit`]), built on first use.
+    fit: std::sync::OnceLock<FitModel>,
 }
 
 impl Model {
@@ -25,6 +29,11 @@ impl Model {
     /// convex hull, S/4.
     pub fn prior_area(&self) -> f64 {
         self.hull_area / 4.0
+    }
+
+    /// What pose fitting needs of the model (built once, on first use).
+    pub fn fit_model(&self) -> &FitModel {
+        self.fit.get_or_init(|| FitModel::new(&self.object))
     }
 }
 
@@ -80,6 +89,7 @@ impl ModelCache {
             object,
             body,
             hold,
+            fit: Default::default(),
         });
         let mut map = self.map.lock().map_err(|_| Error::Scene("cache poisoned".into()))?;
         Ok(map.entry(key).or_insert(m).clone())

@@ -270,8 +270,12 @@ named_enum! {
 named_enum! {
     /// Planning mode.
     pub enum Mode {
-        /// Depth, instance masks and camera only.
+        /// Depth, instance masks, camera and the object models: each visible instance's model
+        /// is fitted to its masked depth ([`crate::plan::fit`]) and the fitted scene rendered.
         Perception = "perception",
+        /// Depth, instance masks and camera only, no object models beyond a size prior: depth
+        /// steps and completion ([`crate::plan::perceive`]).
+        ModelFree = "model-free",
         /// The full 3D scene (the ground-truth graph).
         Oracle = "oracle",
     }

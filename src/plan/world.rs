@@ -1,6 +1,7 @@
 //! A scene in memory: its objects loaded (model, rigid body, hull area) at their poses,
 //! planning on it ([`plan_scene`]) and changing it (remove an object, let the rest settle).
 use crate::error::{Error, Result};
+use crate::plan::fit::{FitParams, FittedPose, View, fit_scene};
 use crate::plan::graph::Graph;
 use crate::plan::models::{Model, ModelCache};
 use crate::plan::perceive::{Observation, PerceiveParams, perceive};
@@ -60,7 +61,10 @@ pub use crate::plan::planner::Mode;
 #[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlannerConfig {
+    /// Model-free perception.
     pub perceive: PerceiveParams,
+    /// Pose fitting of model-based perception.
+    pub fit: FitParams,
     pub gt: GtParams,
     pub plan: PlanParams,
     /// The bin's physics when objects settle after a removal (default: scene generation's).
@@ -184,8 +188,9 @@ pub fn read_observation(scene: &Scene, dir: &Path) -> Result<(Vec<u16>, Vec<u16>
     Ok((depth, inst))
 }
 
-/// The graph of a scene: perception from `obs` (depth, instances), or the oracle's from the
-/// 3D state.
+/// The graph of a scene: perception from `obs` (depth, instances) — model-based (the
+/// instances' models fitted and the fitted scene rendered, [`fitted_graph`]) or model-free
+/// ([`perceive`]) — or the oracle's from the 3D state.
 pub fn infer_graph(
     state: &SceneState,
     obs: Option<(&[u16], &[u16])>,
@@ -194,7 +199,8 @@ pub fn infer_graph(
 ) -> Result<Graph> {
     match (mode, obs) {
         (Mode::Oracle, _) => Ok(graph_from_render(&state.render(), &cfg.gt)),
-        (Mode::Perception, Some((depth, inst))) => {
+        (Mode::Perception, Some((depth, inst))) => Ok(fitted_graph(state, depth, inst, cfg)?.0),
+        (Mode::ModelFree, Some((depth, inst))) => {
             let areas: BTreeMap<u16, f64> = state.objects.iter().map(|o| (o.id, o.model.prior_area())).collect();
             let obs = Observation {
                 camera: &state.scene.camera,
@@ -203,8 +209,59 @@ pub fn infer_graph(
             };
             Ok(perceive(&obs, &|id| areas.get(&id).copied(), &cfg.perceive)?.graph)
         }
-        (Mode::Perception, None) => Err(Error::Scene("perception mode needs depth and instance images".into())),
+        (_, None) => Err(Error::Scene(format!("{mode} mode needs depth and instance images"))),
     }
+}
+
+/// Model-based perception: every instance the masks show is fitted with its model
+/// ([`fit_scene`]), the fitted objects are rendered with the bin ([`render`]) and the graph is
+/// the ground truth's rule ([`graph_from_render`]) on that render, with the observed masks for
+/// where two objects' visible masks meet. Ids in the masks that the scene does not list are an
+/// error. Returns the graph and the fitted poses.
+pub fn fitted_graph(
+    state: &SceneState,
+    depth: &[u16],
+    inst: &[u16],
+    cfg: &PlannerConfig,
+) -> Result<(Graph, Vec<FittedPose>)> {
+    let scene = &state.scene;
+    let (w, h) = (scene.camera.width as usize, scene.camera.height as usize);
+    if depth.len() != w * h || inst.len() != w * h {
+        return Err(Error::Scene(format!(
+            "images are {} and {} pixels, the camera says {w} × {h}",
+            depth.len(),
+            inst.len()
+        )));
+    }
+    let mut seen: Vec<u16> = inst.iter().copied().filter(|&i| i != 0).collect();
+    seen.sort_unstable();
+    seen.dedup();
+    let unknown: Vec<u16> = seen.iter().copied().filter(|&i| state.get(i).is_none()).collect();
+    if !unknown.is_empty() {
+        return Err(Error::Scene(format!(
+            "instance ids {unknown:?} appear in the mask but the scene does not list them"
+        )));
+    }
+    let view = View {
+        camera: &scene.camera,
+        bin: &scene.bin,
+        depth_mm: depth,
+        instances: inst,
+    };
+    let fitted = fit_scene(&view, &seen, &|id| state.get(id).map(|o| o.model.fit_model()), &cfg.fit)?;
+    let placed: Vec<Placed> = fitted
+        .iter()
+        .filter_map(|f| {
+            state.get(f.id).map(|o| Placed {
+                id: f.id,
+                object: &o.model.object,
+                pose: f.pose,
+            })
+        })
+        .collect();
+    let mut r = render(&scene.camera, &scene.bin, &placed);
+    r.instances = inst.to_vec();
+    Ok((graph_from_render(&r, &cfg.gt), fitted))
 }
 
 /// Plan for `target`. With `lib` = `None` no grasps are checked (every object counts as
