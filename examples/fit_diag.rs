@@ -27,7 +27,58 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (depth, inst) = read_observation(&scene, &sdir)?;
         let state = SceneState::load(scene, &sdir, &cache)?;
         let truth = state.render();
-        let (_, fitted) = fitted_graph(&state, &depth, &inst, &cfg)?;
+        let (graph, fitted) = fitted_graph(&state, &depth, &inst, &cfg)?;
+        let gt = dexgrasp::plan::generate::read_gt(&d)?;
+        let iou_of = |id: u16| -> f64 {
+            let Some(k) = fitted.iter().position(|f| f.id == id) else {
+                return -1.0;
+            };
+            let i = truth.ids.iter().position(|&x| x == id).unwrap();
+            let f = &fitted[k];
+            let pl = [Placed {
+                id,
+                object: &state.get(id).unwrap().model.object,
+                pose: f.pose,
+            }];
+            let one = render(&state.scene.camera, &state.scene.bin, &pl);
+            let (a, b) = (&truth.amodal[i], &one.amodal[0]);
+            let inter = a.iter().zip(b).filter(|(x, y)| **x && **y).count();
+            let uni = a.iter().zip(b).filter(|(x, y)| **x || **y).count();
+            inter as f64 / uni.max(1) as f64
+        };
+        for e in &gt.graph.edges {
+            if graph.edge(e.occluder, e.occluded).is_none() {
+                let q = graph.edge(e.occluded, e.occluder).is_some();
+                eprintln!(
+                    "FN {} {}->{} ratio {:.3} reversed {q} iou {:.2} {:.2}",
+                    d.display(),
+                    e.occluder,
+                    e.occluded,
+                    e.ratio,
+                    iou_of(e.occluder),
+                    iou_of(e.occluded)
+                );
+            }
+        }
+        for e in &graph.edges {
+            if gt.graph.edge(e.occluder, e.occluded).is_none() {
+                let gr = gt
+                    .occlusion
+                    .iter()
+                    .find(|o| o.occluder == e.occluder && o.occluded == e.occluded)
+                    .map_or(0.0, |o| o.direct_ratio);
+                eprintln!(
+                    "FP {} {}->{} ratio {:.3} gt_direct {:.3} iou {:.2} {:.2}",
+                    d.display(),
+                    e.occluder,
+                    e.occluded,
+                    e.ratio,
+                    gr,
+                    iou_of(e.occluder),
+                    iou_of(e.occluded)
+                );
+            }
+        }
         let placed: Vec<Placed> = fitted
             .iter()
             .map(|f| Placed {

@@ -18,13 +18,14 @@
 //! The pose update is a world-frame twist about the model's current centre c (its bounding
 //! box centre in the world): x ↦ c + exp([ω]×)(x − c) + δ; the residual Jacobians are
 //! ∂r/∂(δ, ω) = −(n, (p − c) × n) for the surface term (n = R ∇φ, moving the object moves
-//! the point the other way in its frame) and (a, (x − c) × a) for the free-space term (a: the
-//! camera's optical axis in the world).
+//! the point the other way in its frame) and (g, (x − c) × g) for the silhouette and bin
+//! terms (g: the residual's world gradient at x).
 //!
 //! Starts: objects at rest in a bin lie in one of few stable poses, any turn about the
 //! vertical; each of the model's six principal directions (±PCA axes of its surface samples)
-//! pointed at the camera, turned about the optical axis in `yaw_starts` steps, its centre
-//! behind the observed centroid by half the model's depth along the view. Every start runs
+//! pointed at the camera, turned about the optical axis in `yaw_starts` steps, and the model's
+//! principal axes laid onto the observed points' (four proper sign choices); each placed so that
+//! the mean of its camera-facing samples falls on the observed centroid. Every start runs
 //! `coarse_iterations`, the `keep` best continue to `iterations`; the lowest cost wins (ties by
 //! start order, so the fit is deterministic). Symmetric models need nothing special: any
 //! equivalent pose renders the same masks.
@@ -45,21 +46,31 @@ pub struct FitParams {
     pub min_pixels: usize,
     /// Observed points used per instance (an even stride over its mask).
     pub max_points: usize,
-    /// Turns about the optical axis per principal direction.
+    /// Model directions spread over the sphere (besides its six principal directions) that
+    /// are pointed at the camera.
+    pub sphere_directions: usize,
+    /// Turns about the optical axis per direction.
     pub yaw_starts: usize,
-    /// Iterations of every start.
+    /// Iterations of every start in the screening stage (every `2 · coarse_stride`-th point).
+    pub screen_iterations: usize,
+    /// Starts that survive the screening.
+    pub screen_keep: usize,
+    /// Iterations of every screened start.
     pub coarse_iterations: usize,
-    /// Starts that continue.
+    /// The coarse stage uses every `coarse_stride`-th observed and model point.
+    pub coarse_stride: usize,
+    /// Starts that continue to the last stage.
     pub keep: usize,
-    /// Total iterations of a continuing start.
+    /// Iterations of the last stage (every point).
     pub iterations: usize,
     /// Huber threshold of the surface residual (m).
     pub huber: f64,
-    /// Depth tolerance of the free-space test (m).
+    /// Depth tolerance of the silhouette test (m): model points farther than what the camera
+    /// sees by more than this are hidden.
     pub margin: f64,
-    /// Weight of a free-space or bin residual against a surface residual.
+    /// Weight of a silhouette or bin residual against a surface residual.
     pub free_weight: f64,
-    /// Huber threshold of the free-space residual (m).
+    /// Huber threshold of the silhouette residual (m).
     pub free_huber: f64,
 }
 
@@ -73,10 +84,14 @@ impl Default for FitParams {
         FitParams {
             min_pixels: 10,
             max_points: 300,
-            yaw_starts: 8,
-            coarse_iterations: 6,
+            sphere_directions: 42,
+            yaw_starts: 12,
+            screen_iterations: 2,
+            screen_keep: 24,
+            coarse_iterations: 10,
+            coarse_stride: 2,
             keep: 4,
-            iterations: 25,
+            iterations: 30,
             huber: 0.004,
             margin: 0.004,
             free_weight: 1.0,
@@ -129,7 +144,7 @@ pub struct FittedPose {
     pub pose: ScenePose,
     /// Median |φ| of the observed points at the fitted pose (m).
     pub median_residual: f64,
-    /// Model points standing in front of what the camera sees, at the fitted pose.
+    /// Model points seen outside the instance's mask (or inside the bin), at the fitted pose.
     pub free_violations: usize,
     /// Observed points used.
     pub points: usize,
@@ -151,12 +166,17 @@ struct Problem<'a> {
     r_cw: M3,
     origin: V3,
     axis: V3,
+    /// The bin's boxes (centre, half extents), world frame.
+    bin_boxes: Vec<(V3, V3)>,
+    /// Euclidean distance (px) of every pixel to the instance's mask.
+    dt: Vec<f32>,
     p: &'a FitParams,
 }
 
 impl Problem<'_> {
-    /// Cost, and the normal equations (JᵀWJ, JᵀWr) when `lin`.
-    fn eval(&self, r: &M3, t: &V3, lin: bool) -> (f64, Matrix6<f64>, Vector6<f64>, usize) {
+    /// Cost, and the normal equations (JᵀWJ, JᵀWr) when `lin`; `stride` > 1 uses every
+    /// stride-th observed and model point (the coarse stage; costs are scaled back).
+    fn eval(&self, r: &M3, t: &V3, lin: bool, stride: usize) -> (f64, Matrix6<f64>, Vector6<f64>, usize) {
         let c = r * self.model.center + t;
         let mut h = Matrix6::zeros();
         let mut g = Vector6::zeros();
@@ -164,7 +184,7 @@ impl Problem<'_> {
         let mut viol = 0;
         let rt = r.transpose();
         let k = self.p.huber;
-        for p in &self.observed {
+        for p in self.observed.iter().step_by(stride) {
             let (d, gr) = self.model.sdf.eval(&(rt * (p - t)));
             let n = r * gr;
             let a = d.abs();
@@ -190,16 +210,22 @@ impl Problem<'_> {
                 g += fw * w * d * j;
             }
         };
-        for (s, sn) in &self.model.points {
+        for (s, sn) in self.model.points.iter().step_by(stride) {
             let x = r * s + t;
             // bin walls and floor
-            let b = self.view.bin.sdf(&x);
+            let bin = |x: &V3| {
+                self.bin_boxes
+                    .iter()
+                    .map(|(c, h)| crate::plan::scene::box_sdf(&(x - c), h))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let b = bin(&x);
             if b < 0.0 {
                 let e = 1e-5;
                 let gb = V3::new(
-                    self.view.bin.sdf(&(x + V3::x() * e)) - b,
-                    self.view.bin.sdf(&(x + V3::y() * e)) - b,
-                    self.view.bin.sdf(&(x + V3::z() * e)) - b,
+                    bin(&(x + V3::x() * e)) - b,
+                    bin(&(x + V3::y() * e)) - b,
+                    bin(&(x + V3::z() * e)) - b,
                 ) / e;
                 let m = (x - c).cross(&gb);
                 add(b, 1.0, b * b, Vector6::new(gb.x, gb.y, gb.z, m.x, m.y, m.z), &mut cost);
@@ -212,45 +238,79 @@ impl Problem<'_> {
             if xc.z <= 1e-6 {
                 continue;
             }
-            let u = (cam.fx * xc.x / xc.z + cam.cx).floor() as i64;
-            let v = (cam.fy * xc.y / xc.z + cam.cy).floor() as i64;
+            // continuous pixel coordinates (pixel centres at integers)
+            let uf = cam.fx * xc.x / xc.z + cam.cx - 0.5;
+            let vf = cam.fy * xc.y / xc.z + cam.cy - 0.5;
+            let (u, v) = (uf.round() as i64, vf.round() as i64);
             if u < 0 || v < 0 || u >= wd || v >= ht {
                 continue;
             }
-            let i = (v * wd + u) as usize;
-            let dm = self.view.depth_mm[i];
-            if dm == 0 || self.own_near(u, v) {
+            let pix = (v * wd + u) as usize;
+            let dm = self.view.depth_mm[pix];
+            // no return: unknown; something clearly in front: the point is hidden
+            if dm == 0 || xc.z > dm as f64 / 1000.0 + self.p.margin {
                 continue;
             }
-            let lim = dm as f64 / 1000.0 - self.p.margin;
-            if xc.z < lim {
-                let a = self.axis;
-                let m = (x - c).cross(&a);
-                let d = xc.z - lim;
-                // Huber-weighted like the surface term, threshold `free_huber`
-                let k = self.p.free_huber;
-                let (w, rho) = if -d <= k {
+            let k = self.p.free_huber;
+            let huber = |d: f64| {
+                if d <= k {
                     (1.0, d * d)
                 } else {
-                    (k / -d, 2.0 * k * -d - k * k)
-                };
-                add(d, w, rho, Vector6::new(a.x, a.y, a.z, m.x, m.y, m.z), &mut cost);
-                viol += 1;
+                    (k / d, 2.0 * k * d - k * k)
+                }
+            };
+            if self.view.instances[pix] == self.id {
+                // on its own mask the model must not stand in front of the seen surface
+                let lim = dm as f64 / 1000.0 - self.p.margin;
+                if xc.z < lim {
+                    let d = xc.z - lim;
+                    let (w, rho) = huber(-d);
+                    let a = self.axis;
+                    let m = (x - c).cross(&a);
+                    add(d, w, rho, Vector6::new(a.x, a.y, a.z, m.x, m.y, m.z), &mut cost);
+                    viol += 1;
+                }
+                continue;
             }
+            let (dt, du, dv) = self.silhouette_distance(uf, vf);
+            if dt <= 1.0 {
+                continue;
+            }
+            // lateral distance (m) to the instance's mask, one pixel of tolerance
+            let f = 0.5 * (cam.fx + cam.fy);
+            let d = (dt - 1.0) * xc.z / f;
+            let gc = V3::new(
+                du * cam.fx / f,
+                dv * cam.fy / f,
+                (dt - 1.0) / f - (du * cam.fx * xc.x + dv * cam.fy * xc.y) / (xc.z * f),
+            );
+            let gw = self.r_cw.transpose() * gc;
+            let (w, rho) = huber(d);
+            let m = (x - c).cross(&gw);
+            add(d, w, rho, Vector6::new(gw.x, gw.y, gw.z, m.x, m.y, m.z), &mut cost);
+            viol += 1;
         }
-        (cost, h, g, viol)
+        let k = stride as f64;
+        (cost * k, h * k, g * k, viol)
     }
 
-    /// Whether pixel (u, v) or one of its 8 neighbours shows this instance (a model point
-    /// at the silhouette's edge may project one pixel off it).
-    fn own_near(&self, u: i64, v: i64) -> bool {
-        let (w, h) = (self.view.camera.width as i64, self.view.camera.height as i64);
-        (-1..=1).any(|dv| {
-            (-1..=1).any(|du| {
-                let (x, y) = (u + du, v + dv);
-                x >= 0 && y >= 0 && x < w && y < h && self.view.instances[(y * w + x) as usize] == self.id
-            })
-        })
+    /// The distance (px) from continuous pixel coordinates (u, v) to the instance's mask,
+    /// bilinear between pixel centres, and its derivatives in u and v.
+    fn silhouette_distance(&self, u: f64, v: f64) -> (f64, f64, f64) {
+        let (w, h) = (self.view.camera.width as usize, self.view.camera.height as usize);
+        let u = u.clamp(0.0, (w - 1) as f64);
+        let v = v.clamp(0.0, (h - 1) as f64);
+        let (u0, v0) = (
+            (u.floor() as usize).min(w.saturating_sub(2)),
+            (v.floor() as usize).min(h.saturating_sub(2)),
+        );
+        let (a, b) = (u - u0 as f64, v - v0 as f64);
+        let at = |x: usize, y: usize| self.dt[y * w + x] as f64;
+        let (d00, d10, d01, d11) = (at(u0, v0), at(u0 + 1, v0), at(u0, v0 + 1), at(u0 + 1, v0 + 1));
+        let d = d00 * (1.0 - a) * (1.0 - b) + d10 * a * (1.0 - b) + d01 * (1.0 - a) * b + d11 * a * b;
+        let du = (d10 - d00) * (1.0 - b) + (d11 - d01) * b;
+        let dv = (d01 - d00) * (1.0 - a) + (d11 - d10) * a;
+        (d, du, dv)
     }
 
     /// Median |φ| of the observed points at (r, t).
@@ -265,14 +325,16 @@ impl Problem<'_> {
     }
 
     /// Levenberg–Marquardt from (r, t) for `iters` iterations; returns the pose and cost.
-    fn refine(&self, mut r: M3, mut t: V3, iters: usize) -> (M3, V3, f64) {
+    fn refine(&self, mut r: M3, mut t: V3, iters: usize, stride: usize) -> (M3, V3, f64) {
         let mut lambda = 1e-3;
-        let (mut cost, mut h, mut g, _) = self.eval(&r, &t, true);
+        let (mut cost, mut h, mut g, _) = self.eval(&r, &t, true, stride);
         for _ in 0..iters {
-            let scale = h.diagonal().max().max(1e-12);
+            // Marquardt's scaling: each parameter damped by its own curvature (metres and
+            // radians differ by the lever arm squared)
+            let floor = h.diagonal().max() * 1e-9 + 1e-15;
             let mut a = h;
             for k in 0..6 {
-                a[(k, k)] += lambda * scale;
+                a[(k, k)] += lambda * h[(k, k)].max(floor);
             }
             let Some(ch) = a.cholesky() else {
                 lambda *= 10.0;
@@ -289,7 +351,7 @@ impl Problem<'_> {
             let r2 = crate::math::orthonormalize(&(rot * r));
             let c2 = c + V3::new(s[0], s[1], s[2]);
             let t2 = c2 - r2 * self.model.center;
-            let (c2cost, h2, g2, _) = self.eval(&r2, &t2, true);
+            let (c2cost, h2, g2, _) = self.eval(&r2, &t2, true, stride);
             if c2cost < cost {
                 (r, t, cost, h, g) = (r2, t2, c2cost, h2, g2);
                 lambda = (lambda / 3.0).max(1e-7);
@@ -361,6 +423,8 @@ fn problem<'a>(view: &'a View<'a>, id: u16, model: &'a FitModel, p: &'a FitParam
         r_cw: r_wc.transpose(),
         origin,
         axis: r_wc.column(2).into_owned(),
+        bin_boxes: view.bin.boxes(),
+        dt: distance_transform(w, h, &|i| view.instances[i] == id),
         p,
     })
 }
@@ -377,7 +441,7 @@ pub fn score_pose(
 ) -> Option<(f64, usize, f64)> {
     let prob = problem(view, id, model, p)?;
     let (r, t) = (pose.r(), pose.t());
-    let (cost, _, _, viol) = prob.eval(&r, &t, false);
+    let (cost, _, _, viol) = prob.eval(&r, &t, false, 1);
     Some((cost, viol, prob.median_residual(&r, &t)))
 }
 
@@ -387,46 +451,84 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
     let centroid = prob.observed.iter().fold(V3::zeros(), |a, b| a + b) / prob.observed.len() as f64;
     // toward the camera
     let up = -prob.axis;
-    let mut starts: Vec<(M3, V3)> = Vec::new();
-    for k in 0..6 {
-        let a = m.axes.column(k % 3).into_owned() * if k < 3 { 1.0 } else { -1.0 };
-        // rotation taking model direction `a` to `up`
-        let base = rotation_between(&a, &up);
-        for y in 0..p.yaw_starts.max(1) {
-            let yaw = crate::math::axis_angle(&up, y as f64 * std::f64::consts::TAU / p.yaw_starts.max(1) as f64);
-            let r = yaw * base;
-            // half the model's depth along the view, behind the seen centroid
-            let (lo, hi) = m
-                .points
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), (s, _)| {
-                    let d = (r * (s - m.center)).dot(&prob.axis);
-                    (l.min(d), h.max(d))
-                });
-            let c = centroid + prob.axis * 0.4 * (hi - lo);
-            starts.push((r, c - r * m.center));
+    // model directions pointed at the camera: its six principal directions, then an even
+    // spread (a Fibonacci sphere)
+    let mut dirs: Vec<V3> = (0..6)
+        .map(|k| m.axes.column(k % 3).into_owned() * if k < 3 { 1.0 } else { -1.0 })
+        .collect();
+    let n = p.sphere_directions;
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    for i in 0..n {
+        let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+        let rr = (1.0 - z * z).sqrt();
+        let phi = golden * i as f64;
+        dirs.push(V3::new(rr * phi.cos(), rr * phi.sin(), z));
+    }
+    let mut rots: Vec<M3> = Vec::new();
+    let yaws = p.yaw_starts.max(1);
+    for a in &dirs {
+        let base = rotation_between(a, &up);
+        for y in 0..yaws {
+            let yaw = crate::math::axis_angle(&up, y as f64 * std::f64::consts::TAU / yaws as f64);
+            rots.push(yaw * base);
         }
     }
-    let mut runs: Vec<(f64, usize, M3, V3)> = starts
-        .iter()
-        .enumerate()
-        .map(|(i, (r, t))| {
-            let (r, t, c) = prob.refine(*r, *t, p.coarse_iterations);
-            (c, i, r, t)
+    // the model's principal axes onto the observed points' (every proper signed match)
+    let cov = crate::object::cloud::scatter(prob.observed.iter().map(|x| x - centroid));
+    let eig = nalgebra::SymmetricEigen::new(cov);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]).then(a.cmp(&b)));
+    let obs_axes = M3::from_columns(&order.map(|k| eig.eigenvectors.column(k).into_owned()));
+    let mut ma = m.axes;
+    let c3 = ma.column(0).cross(&ma.column(1));
+    ma.set_column(2, &c3);
+    for sx in [1.0, -1.0] {
+        for sy in [1.0, -1.0] {
+            let mut o = obs_axes;
+            o.set_column(0, &(obs_axes.column(0) * sx));
+            o.set_column(1, &(obs_axes.column(1) * sy));
+            let c2 = o.column(0).cross(&o.column(1));
+            o.set_column(2, &c2);
+            rots.push(crate::math::orthonormalize(&(o * ma.transpose())));
+        }
+    }
+    let starts: Vec<(M3, V3)> = rots
+        .into_iter()
+        .map(|r| {
+            // the mean of the model's camera-facing samples onto the observed centroid
+            let (sum, n) = m.points.iter().fold((V3::zeros(), 0usize), |(a, n), (s, sn)| {
+                if (r * sn).dot(&up) > 0.2 {
+                    (a + s, n + 1)
+                } else {
+                    (a, n)
+                }
+            });
+            let front = if n > 0 { sum / n as f64 } else { m.center };
+            (r, centroid - r * front)
         })
         .collect();
-    runs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    runs.truncate(p.keep.max(1));
-    let rest = p.iterations.saturating_sub(p.coarse_iterations);
-    let mut best: Option<(f64, usize, M3, V3)> = None;
-    for (_, i, r, t) in runs {
-        let (r, t, c) = prob.refine(r, t, rest);
-        if best.as_ref().is_none_or(|b| c < b.0 || (c == b.0 && i < b.1)) {
-            best = Some((c, i, r, t));
-        }
+    // stages: (iterations, point stride, survivors)
+    let stages = [
+        (p.screen_iterations, 2 * p.coarse_stride.max(1), p.screen_keep),
+        (p.coarse_iterations, p.coarse_stride.max(1), p.keep),
+        (p.iterations, 1, 1),
+    ];
+    let mut runs: Vec<(f64, usize, M3, V3)> = starts.iter().enumerate().map(|(i, (r, t))| (0.0, i, *r, *t)).collect();
+    for (iters, stride, keep) in stages {
+        runs = runs
+            .into_iter()
+            .map(|(_, i, r, t)| {
+                let (r, t, c) = prob.refine(r, t, iters, stride);
+                (c, i, r, t)
+            })
+            .collect();
+        // lowest cost first, ties by start order
+        runs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        runs.truncate(keep.max(1));
     }
+    let best = runs.into_iter().next();
     let (_, _, r, t) = best.expect("at least one start");
-    let (_, _, _, viol) = prob.eval(&r, &t, false);
+    let (_, _, _, viol) = prob.eval(&r, &t, false, 1);
     FittedPose {
         id,
         pose: ScenePose::new(&r, &t),
@@ -434,6 +536,57 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
         free_violations: viol,
         points: prob.observed.len(),
     }
+}
+
+/// Exact Euclidean distance (px) of every pixel to the nearest pixel where `inside` holds
+/// (Felzenszwalb & Huttenlocher's lower envelope of parabolas, rows then columns); a large
+/// value everywhere when no pixel is inside.
+pub fn distance_transform(w: usize, h: usize, inside: &dyn Fn(usize) -> bool) -> Vec<f32> {
+    const FAR: f64 = 1e12;
+    let mut f: Vec<f64> = (0..w * h).map(|i| if inside(i) { 0.0 } else { FAR }).collect();
+    fn pass(f: &mut [f64], n: usize, stride: usize, start: usize, buf: &mut (Vec<f64>, Vec<usize>, Vec<f64>)) {
+        let (g, vv, z) = buf;
+        g.clear();
+        g.extend((0..n).map(|q| f[start + q * stride]));
+        vv.clear();
+        z.clear();
+        vv.push(0);
+        z.push(f64::NEG_INFINITY);
+        z.push(f64::INFINITY);
+        for q in 1..n {
+            loop {
+                let p = vv[vv.len() - 1];
+                let s = ((g[q] + (q * q) as f64) - (g[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
+                if s <= z[vv.len() - 1] && vv.len() > 1 {
+                    vv.pop();
+                    z.pop();
+                } else {
+                    vv.push(q);
+                    z.pop();
+                    z.push(s);
+                    z.push(f64::INFINITY);
+                    break;
+                }
+            }
+        }
+        let mut k = 0;
+        for q in 0..n {
+            while z[k + 1] < q as f64 {
+                k += 1;
+            }
+            let p = vv[k];
+            let d = q as f64 - p as f64;
+            f[start + q * stride] = d * d + g[p];
+        }
+    }
+    let mut buf = (Vec::new(), Vec::new(), Vec::new());
+    for y in 0..h {
+        pass(&mut f, w, 1, y * w, &mut buf);
+    }
+    for x in 0..w {
+        pass(&mut f, h, w, x, &mut buf);
+    }
+    f.iter().map(|&d| d.min(FAR).sqrt() as f32).collect()
 }
 
 /// The smallest rotation taking unit vector `a` to unit vector `b`.
@@ -451,4 +604,139 @@ fn rotation_between(a: &V3, b: &V3) -> M3 {
         return crate::math::axis_angle(&a.cross(&q).normalize(), std::f64::consts::PI);
     }
     crate::math::axis_angle(&(c / s), s.atan2(d))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::object::procedural::cuboid;
+    use crate::plan::render::{Placed, render};
+    use std::path::Path;
+
+    fn bar() -> Object {
+        let m = cuboid(V3::zeros(), V3::new(0.05, 0.02, 0.01));
+        Object::from_part_meshes("bar", Path::new("<bar>"), [("body", &m)]).unwrap()
+    }
+
+    /// A 10 × 4 × 2 cm bar leaning on a cube in the default bin, seen by the default camera.
+    fn scene() -> (Object, Object, [ScenePose; 2]) {
+        let cube = {
+            let m = cuboid(V3::zeros(), V3::repeat(0.03));
+            Object::from_part_meshes("cube", Path::new("<cube>"), [("body", &m)]).unwrap()
+        };
+        let r = crate::math::axis_angle(&V3::z(), 0.7) * crate::math::axis_angle(&V3::y(), 0.35);
+        let poses = [
+            ScenePose::new(&r, &V3::new(0.01, -0.02, 0.04)),
+            ScenePose::new(&M3::identity(), &V3::new(0.08, 0.03, 0.03)),
+        ];
+        (bar(), cube, poses)
+    }
+
+    fn view_of(objs: &[(&Object, ScenePose)]) -> (Camera, Bin, Vec<u16>, Vec<u16>) {
+        let (cam, bin) = (Camera::default(), Bin::default());
+        let placed: Vec<Placed> = objs
+            .iter()
+            .enumerate()
+            .map(|(i, (o, p))| Placed {
+                id: i as u16 + 1,
+                object: o,
+                pose: *p,
+            })
+            .collect();
+        let r = render(&cam, &bin, &placed);
+        (cam, bin, r.depth_mm, r.instances)
+    }
+
+    /// The largest distance between the bar's corners at two poses, over the bar's four
+    /// symmetries (half turns about its axes).
+    fn corner_error(a: &ScenePose, b: &ScenePose) -> f64 {
+        let h = V3::new(0.05, 0.02, 0.01);
+        let flips = [
+            V3::new(1., 1., 1.),
+            V3::new(1., -1., -1.),
+            V3::new(-1., 1., -1.),
+            V3::new(-1., -1., 1.),
+        ];
+        flips
+            .iter()
+            .map(|f| {
+                (0..8)
+                    .map(|k| {
+                        let c = V3::new(
+                            if k & 1 == 0 { -h.x } else { h.x },
+                            if k & 2 == 0 { -h.y } else { h.y },
+                            if k & 4 == 0 { -h.z } else { h.z },
+                        );
+                        (a.apply(&c) - b.apply(&c.component_mul(f))).norm()
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn the_jacobian_matches_finite_differences() {
+        let (bar, cube, poses) = scene();
+        let (cam, bin, depth, inst) = view_of(&[(&bar, poses[0]), (&cube, poses[1])]);
+        let view = View {
+            camera: &cam,
+            bin: &bin,
+            depth_mm: &depth,
+            instances: &inst,
+        };
+        let fm = FitModel::new(&bar);
+        let p = FitParams::default();
+        let prob = problem(&view, 1, &fm, &p).unwrap();
+        // away from the optimum, so that every residual kind is active and smooth
+        let r = crate::math::axis_angle(&V3::x(), 0.1) * poses[0].r();
+        let t = poses[0].t() + V3::new(0.004, -0.003, 0.002);
+        let (c0, _, g, _) = prob.eval(&r, &t, true, 1);
+        assert!(c0 > 0.0);
+        let c = r * fm.center + t;
+        for k in 0..6 {
+            let e = 1e-6;
+            let cost_at = |s: f64| {
+                let mut v = Vector6::zeros();
+                v[k] = s;
+                let rot = crate::math::exp_so3(&V3::new(v[3], v[4], v[5]));
+                let r2 = rot * r;
+                let t2 = c + V3::new(v[0], v[1], v[2]) - r2 * fm.center;
+                prob.eval(&r2, &t2, false, 1).0
+            };
+            // the cost is Σ w ρ, its gradient 2 Jᵀ W r (Huber's ρ is scaled to match)
+            let fd = (cost_at(e) - cost_at(-e)) / (2.0 * e);
+            assert!(
+                (fd - 2.0 * g[k]).abs() <= 1e-3 * fd.abs().max(1e-4),
+                "dof {k}: fd {fd:.6e} analytic {:.6e}",
+                2.0 * g[k]
+            );
+        }
+    }
+
+    #[test]
+    fn a_leaning_bar_is_fitted_from_its_masked_depth() {
+        let (bar, cube, poses) = scene();
+        let (cam, bin, depth, inst) = view_of(&[(&bar, poses[0]), (&cube, poses[1])]);
+        let view = View {
+            camera: &cam,
+            bin: &bin,
+            depth_mm: &depth,
+            instances: &inst,
+        };
+        let fm = FitModel::new(&bar);
+        let p = FitParams::default();
+        // from a pose 2 cm and 20° off, the local refinement comes back
+        let prob = problem(&view, 1, &fm, &p).unwrap();
+        let r0 = crate::math::axis_angle(&V3::new(1.0, 1.0, 0.0).normalize(), 0.35) * poses[0].r();
+        let t0 = poses[0].t() + V3::new(0.015, -0.01, 0.008);
+        let (r, t, _) = prob.refine(r0, t0, p.iterations, 1);
+        let e = corner_error(&ScenePose::new(&r, &t), &poses[0]);
+        assert!(e < 0.002, "refined corner error {e}");
+        // and the whole fit finds it from the starts
+        let f = fit_scene(&view, &[1], &|id| (id == 1).then_some(&fm), &p).unwrap();
+        assert_eq!(f.len(), 1);
+        let e = corner_error(&f[0].pose, &poses[0]);
+        assert!(e < 0.002, "fitted corner error {e}");
+        assert!(f[0].median_residual < 5e-4, "{}", f[0].median_residual);
+    }
 }
