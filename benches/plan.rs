@@ -1,8 +1,10 @@
 //! Criterion benchmarks of planning on one 20-object development scene (generated in the
 //! setup from `experiments/sets/scenes_dev.txt` with the recipe's settings, but 25 cm bin
 //! walls so that all 20 stay in the bin; the first seed that keeps 20): the graph from the
-//! images, a whole plan without grasp synthesis (graph, paths, order), and the oracle's
-//! graph (a ray-cast render of the 3D scene).
+//! images without models (model-free) and with pose fitting of the models (model-based,
+//! the models' distance grids built before timing), a whole model-free plan without grasp
+//! synthesis (graph, paths, order), and the oracle's graph (a ray-cast render of the 3D
+//! scene).
 use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
 use dexgrasp::plan::models::ModelCache;
@@ -38,8 +40,8 @@ fn benches(c: &mut Criterion) {
     eprintln!("scene: {} objects in the bin, target {target}", state.objects.len());
     let mut group = c.benchmark_group("plan_20_objects");
     group.sample_size(30);
-    group.bench_function("perception_graph", |b| {
-        b.iter(|| black_box(infer_graph(&state, Some((&depth, &inst)), Mode::Perception, &cfg).unwrap()))
+    group.bench_function("model_free_graph", |b| {
+        b.iter(|| black_box(infer_graph(&state, Some((&depth, &inst)), Mode::ModelFree, &cfg).unwrap()))
     });
     group.bench_function("plan_without_grasps", |b| {
         b.iter(|| {
@@ -48,7 +50,7 @@ fn benches(c: &mut Criterion) {
                     &state,
                     Some((&depth, &inst)),
                     target,
-                    Mode::Perception,
+                    Mode::ModelFree,
                     None,
                     &cfg,
                     false,
@@ -58,6 +60,12 @@ fn benches(c: &mut Criterion) {
         })
     });
     group.sample_size(10);
+    for o in &state.objects {
+        o.model.fit_model();
+    }
+    group.bench_function("model_based_graph", |b| {
+        b.iter(|| black_box(infer_graph(&state, Some((&depth, &inst)), Mode::Perception, &cfg).unwrap()))
+    });
     group.bench_function("oracle_graph_render", |b| {
         b.iter(|| black_box(infer_graph(&state, None, Mode::Oracle, &cfg).unwrap()))
     });

@@ -84,9 +84,9 @@ impl Default for FitParams {
         FitParams {
             min_pixels: 10,
             max_points: 300,
-            sphere_directions: 42,
-            yaw_starts: 12,
-            screen_iterations: 2,
+            sphere_directions: 26,
+            yaw_starts: 8,
+            screen_iterations: 3,
             screen_keep: 24,
             coarse_iterations: 10,
             coarse_stride: 2,
@@ -168,8 +168,8 @@ struct Problem<'a> {
     axis: V3,
     /// The bin's boxes (centre, half extents), world frame.
     bin_boxes: Vec<(V3, V3)>,
-    /// Euclidean distance (px) of every pixel to the instance's mask.
-    dt: Vec<f32>,
+    /// Euclidean distance (px) to the instance's mask over a window around it.
+    dt: Window,
     p: &'a FitParams,
 }
 
@@ -295,22 +295,34 @@ impl Problem<'_> {
     }
 
     /// The distance (px) from continuous pixel coordinates (u, v) to the instance's mask,
-    /// bilinear between pixel centres, and its derivatives in u and v.
+    /// bilinear between pixel centres inside the distance window, continued outside it by
+    /// the distance to the window (1-Lipschitz), and its derivatives in u and v.
     fn silhouette_distance(&self, u: f64, v: f64) -> (f64, f64, f64) {
-        let (w, h) = (self.view.camera.width as usize, self.view.camera.height as usize);
-        let u = u.clamp(0.0, (w - 1) as f64);
-        let v = v.clamp(0.0, (h - 1) as f64);
-        let (u0, v0) = (
-            (u.floor() as usize).min(w.saturating_sub(2)),
-            (v.floor() as usize).min(h.saturating_sub(2)),
+        let win = &self.dt;
+        let (x0, y0) = (win.x0 as f64, win.y0 as f64);
+        let (uc, vc) = (
+            u.clamp(x0, x0 + (win.w - 1) as f64),
+            v.clamp(y0, y0 + (win.h - 1) as f64),
         );
-        let (a, b) = (u - u0 as f64, v - v0 as f64);
-        let at = |x: usize, y: usize| self.dt[y * w + x] as f64;
+        let (lu, lv) = (uc - x0, vc - y0);
+        let (u0, v0) = (
+            (lu.floor() as usize).min(win.w.saturating_sub(2)),
+            (lv.floor() as usize).min(win.h.saturating_sub(2)),
+        );
+        let (a, b) = (lu - u0 as f64, lv - v0 as f64);
+        let at = |x: usize, y: usize| win.data[(y * win.w + x).min(win.data.len() - 1)] as f64;
         let (d00, d10, d01, d11) = (at(u0, v0), at(u0 + 1, v0), at(u0, v0 + 1), at(u0 + 1, v0 + 1));
         let d = d00 * (1.0 - a) * (1.0 - b) + d10 * a * (1.0 - b) + d01 * (1.0 - a) * b + d11 * a * b;
-        let du = (d10 - d00) * (1.0 - b) + (d11 - d01) * b;
-        let dv = (d01 - d00) * (1.0 - a) + (d11 - d10) * a;
-        (d, du, dv)
+        let mut du = (d10 - d00) * (1.0 - b) + (d11 - d01) * b;
+        let mut dv = (d01 - d00) * (1.0 - a) + (d11 - d10) * a;
+        let (ou, ov) = (u - uc, v - vc);
+        let out = ou.hypot(ov);
+        if out > 0.0 {
+            // outside the window: the field grows with the distance to it
+            du = if ou != 0.0 { ou / out } else { du };
+            dv = if ov != 0.0 { ov / out } else { dv };
+        }
+        (d + out, du, dv)
     }
 
     /// Median |φ| of the observed points at (r, t).
@@ -424,7 +436,7 @@ fn problem<'a>(view: &'a View<'a>, id: u16, model: &'a FitModel, p: &'a FitParam
         origin,
         axis: r_wc.column(2).into_owned(),
         bin_boxes: view.bin.boxes(),
-        dt: distance_transform(w, h, &|i| view.instances[i] == id),
+        dt: Window::around(w, h, &px, &|i| view.instances[i] == id),
         p,
     })
 }
@@ -535,6 +547,41 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
         median_residual: prob.median_residual(&r, &t),
         free_violations: viol,
         points: prob.observed.len(),
+    }
+}
+
+/// A distance transform over a window of the image: pixels `x0 .. x0 + w`, `y0 .. y0 + h`.
+struct Window {
+    x0: usize,
+    y0: usize,
+    w: usize,
+    h: usize,
+    data: Vec<f32>,
+}
+
+/// Pixels of margin around a mask's bounding box in its distance window.
+const WINDOW_PAD: usize = 48;
+
+impl Window {
+    /// The distance to the pixels where `inside` holds, over the bounding box of `px` (pixel
+    /// indices of an image `iw` wide, `ih` high) grown by [`WINDOW_PAD`].
+    fn around(iw: usize, ih: usize, px: &[usize], inside: &dyn Fn(usize) -> bool) -> Window {
+        let (mut lo, mut hi) = ((usize::MAX, usize::MAX), (0, 0));
+        for &i in px {
+            let (x, y) = (i % iw, i / iw);
+            lo = (lo.0.min(x), lo.1.min(y));
+            hi = (hi.0.max(x), hi.1.max(y));
+        }
+        let x0 = lo.0.saturating_sub(WINDOW_PAD);
+        let y0 = lo.1.saturating_sub(WINDOW_PAD);
+        let x1 = (hi.0 + WINDOW_PAD + 1).min(iw);
+        let y1 = (hi.1 + WINDOW_PAD + 1).min(ih);
+        let (w, h) = (x1.saturating_sub(x0).max(2), y1.saturating_sub(y0).max(2));
+        let data = distance_transform(w, h, &|k| {
+            let (x, y) = (x0 + k % w, y0 + k / w);
+            x < iw && y < ih && inside(y * iw + x)
+        });
+        Window { x0, y0, w, h, data }
     }
 }
 
@@ -672,6 +719,22 @@ mod tests {
                     .fold(0.0, f64::max)
             })
             .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn the_distance_transform_is_exact() {
+        let (w, h) = (23, 17);
+        let inside = |i: usize| matches!(i, 40 | 41 | 200 | 333);
+        let dt = distance_transform(w, h, &inside);
+        for i in 0..w * h {
+            let brute = [40usize, 41, 200, 333]
+                .iter()
+                .map(|&k| {
+                    (((i % w) as f64 - (k % w) as f64).powi(2) + ((i / w) as f64 - (k / w) as f64).powi(2)).sqrt()
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!((dt[i] as f64 - brute).abs() < 1e-4, "pixel {i}: {} vs {brute}", dt[i]);
+        }
     }
 
     #[test]
