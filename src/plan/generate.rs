@@ -21,7 +21,7 @@ use crate::eval::set::{FNV_OFFSET, fnv1a, read_set};
 use crate::math::V3;
 use crate::plan::models::{Model, ModelCache};
 use crate::plan::physics::{BinPhysics, body_pose, insert_bin, random_rotation, rapier_pose, settle};
-use crate::plan::render::{Placed, Render, render, write_mask, write_png16};
+use crate::plan::render::{Placed, Render, SensorNoise, render, write_mask, write_png16};
 use crate::plan::scene::{Bin, Camera, SCENE_SCHEMA, Scene, SceneImages, SceneObject, ScenePose, relative_path};
 use crate::plan::truth::{GroundTruth, GtParams, ground_truth, supports};
 use rand::rngs::StdRng;
@@ -53,6 +53,12 @@ pub struct GenParams {
     /// Friction of every collider ([`BinPhysics::friction`]).
     pub friction: f64,
     pub gt: GtParams,
+    /// The sensor-noise variant: the depth image written is degraded like a structured-light
+    /// camera's (the ground truth, instance masks and the object poses stay those of the clean
+    /// render; the same seed drops the same objects). Left out of the settings' JSON when
+    /// absent, so that scenes generated before it existed keep their keys.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensor_noise: Option<SensorNoise>,
 }
 
 impl Default for GenParams {
@@ -68,6 +74,7 @@ impl Default for GenParams {
             dt: BinPhysics::default().dt,
             friction: BinPhysics::default().friction,
             gt: GtParams::default(),
+            sensor_noise: None,
         }
     }
 }
@@ -283,7 +290,16 @@ pub fn generate_or_resume(
         return read_gt(dir);
     }
     let placed = drop_objects(sources, p, crate::math::candidate_seed(seed, id as usize))?;
-    let g = assemble(sources, &placed, p, dir)?;
+    let mut g = assemble(sources, &placed, p, dir)?;
+    if let Some(n) = &p.sensor_noise {
+        let (w, h) = (g.render.width as usize, g.render.height as usize);
+        n.apply(
+            &mut g.render.depth_mm,
+            w,
+            h,
+            crate::math::candidate_seed(seed ^ NOISE_SEED, id as usize),
+        );
+    }
     write_scene(dir, &g)?;
     let rec = GenerationRecord {
         key,
@@ -295,6 +311,9 @@ pub fn generate_or_resume(
     crate::output::write_atomic(&rec_path, text.as_bytes())?;
     Ok(g.gt)
 }
+
+/// Mixed into a scene's seed for its sensor noise.
+const NOISE_SEED: u64 = 0x6e6f_6973_6500;
 
 /// Read `gt.json` of a scene folder.
 pub fn read_gt(dir: &Path) -> Result<GroundTruth> {

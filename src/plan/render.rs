@@ -10,6 +10,7 @@ use crate::plan::scene::{Bin, Camera, ScenePose};
 use parry3d_f64::math::Vector as PV;
 use parry3d_f64::query::{Ray, RayCast};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// An object placed in the world.
@@ -263,6 +264,66 @@ pub fn degrade(depth: &mut [u16], sigma_mm: f64, outliers: f64, dropout: f64, se
     }
 }
 
+/// A structured-light camera's depth faults (scene generation's sensor-noise variant,
+/// [`SensorNoise::apply`]): Gaussian noise whose σ grows with the square of the range,
+/// σ(z) = `sigma_mm` · (z / `reference_m`)², and pixels at depth edges (a 4-neighbour's depth
+/// differs by more than `edge_step_mm`, or has no return) dropped with probability
+/// `edge_dropout`, as such cameras lose the pixels their projector or camera sees at a grazing
+/// angle or in shadow.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct SensorNoise {
+    pub sigma_mm: f64,
+    pub reference_m: f64,
+    pub edge_step_mm: f64,
+    pub edge_dropout: f64,
+}
+
+impl Default for SensorNoise {
+    fn default() -> Self {
+        SensorNoise {
+            sigma_mm: 1.0,
+            reference_m: 0.8,
+            edge_step_mm: 10.0,
+            edge_dropout: 0.5,
+        }
+    }
+}
+
+impl SensorNoise {
+    /// Degrade a `w × h` depth image (mm, 0 = no return) in place, seeded; edges are found on
+    /// the clean image, so the result depends only on it and the seed.
+    pub fn apply(&self, depth: &mut [u16], w: usize, h: usize, seed: u64) {
+        use rand::{RngExt, SeedableRng};
+        use rand_distr::{Distribution, StandardNormal};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+        let clean = depth.to_vec();
+        let mut edge = vec![false; w * h];
+        for_each_neighbour_pair(w, h, |a, b| {
+            let (da, db) = (clean[a], clean[b]);
+            if (da == 0) != (db == 0) || (da as f64 - db as f64).abs() > self.edge_step_mm {
+                edge[a] = true;
+                edge[b] = true;
+            }
+        });
+        for (i, d) in depth.iter_mut().enumerate() {
+            if *d == 0 {
+                continue;
+            }
+            // two draws per pixel with a return, whatever happens to it
+            let drop: f64 = rng.random();
+            let n: f64 = StandardNormal.sample(&mut rng);
+            if edge[i] && drop < self.edge_dropout {
+                *d = 0;
+                continue;
+            }
+            let z = *d as f64;
+            let sigma = self.sigma_mm * (z / 1000.0 / self.reference_m).powi(2);
+            *d = (z + sigma * n).round().clamp(1.0, 65535.0) as u16;
+        }
+    }
+}
+
 /// Settings of a one-view capture ([`write_capture`], `dexgrasp objects render`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaptureParams {
@@ -433,6 +494,41 @@ mod tests {
     fn cube_object(half: f64) -> Object {
         let m = cuboid(V3::zeros(), V3::repeat(half));
         Object::from_part_meshes("box", Path::new("<box>"), [("body", &m)]).unwrap()
+    }
+
+    #[test]
+    fn sensor_noise_grows_with_range_and_drops_edge_pixels_only() {
+        // left half at 0.4 m, right half at 0.8 m, a no-return column in the middle
+        let (w, h) = (40usize, 400usize);
+        let clean: Vec<u16> = (0..w * h)
+            .map(|i| match i % w {
+                20 => 0,
+                x if x < 20 => 400,
+                _ => 800,
+            })
+            .collect();
+        let n = SensorNoise::default();
+        let mut a = clean.clone();
+        n.apply(&mut a, w, h, 7);
+        let mut b = clean.clone();
+        n.apply(&mut b, w, h, 7);
+        assert_eq!(a, b, "seeded");
+        let std = |lo: usize, hi: usize, z: f64| {
+            let v: Vec<f64> = (0..w * h)
+                .filter(|i| (lo..hi).contains(&(i % w)) && a[*i] > 0)
+                .map(|i| a[i] as f64 - z)
+                .collect();
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+        };
+        // σ(0.4 m) = 0.25 mm (rounding to whole mm adds ~0.29), σ(0.8 m) = 1 mm
+        let (near, far) = (std(2, 17, 400.0), std(23, 38, 800.0));
+        assert!(far > 0.9 && far < 1.2, "{far}");
+        assert!(near < 0.6, "{near}");
+        // drops only beside the no-return column (its edges), about half of them
+        let dropped: Vec<usize> = (0..w * h).filter(|&i| clean[i] > 0 && a[i] == 0).collect();
+        assert!(dropped.iter().all(|&i| matches!(i % w, 19 | 21)), "{dropped:?}");
+        let share = dropped.len() as f64 / (2 * h) as f64;
+        assert!((share - 0.5).abs() < 0.1, "{share}");
     }
 
     #[test]
