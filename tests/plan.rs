@@ -163,6 +163,17 @@ fn generate_plan_and_bench_on_small_scenes() {
     }
     run_ok(&["plan", "--scene", s0.to_str().unwrap(), "--target", &target, "--out", o]);
     assert_eq!(json(&out)["mode"], "perception");
+    run_ok(&[
+        "plan",
+        "--scene",
+        s0.to_str().unwrap(),
+        "--target",
+        &target,
+        "--model-free",
+        "--out",
+        o,
+    ]);
+    assert_eq!(json(&out)["mode"], "model-free");
     // a grasp synthesis that fails (here: a configuration it refuses) fails the plan; it
     // used to be read as "no grasp" and the plan came back "blocked"
     {
@@ -179,6 +190,49 @@ fn generate_plan_and_bench_on_small_scenes() {
         let t: u16 = target.parse().unwrap();
         let err = plan_scene(&state, None, t, Mode::Oracle, Some(&lib), &cfg, true).unwrap_err();
         assert!(err.to_string().contains("rank_eps"), "{err}");
+    }
+    // model-based perception: the fitted models explain the view and give the ground
+    // truth's edges (both scenes together)
+    {
+        use dexgrasp::plan::generate::read_gt;
+        use dexgrasp::plan::models::ModelCache;
+        use dexgrasp::plan::scene::Scene;
+        use dexgrasp::plan::world::{PlannerConfig, SceneState, fitted_graph, read_observation};
+        let cache = ModelCache::default();
+        let (mut tp, mut fp, mut fneg) = (0, 0, 0);
+        for k in ["00000", "00001"] {
+            let dir = scenes.join(k);
+            let (scene, sdir) = Scene::read(&dir).unwrap();
+            let (depth, inst) = read_observation(&scene, &sdir).unwrap();
+            let state = SceneState::load(scene, &sdir, &cache).unwrap();
+            let (graph, fitted) = fitted_graph(&state, &depth, &inst, &PlannerConfig::default()).unwrap();
+            let truth = state.render();
+            for f in &fitted {
+                let i = truth.ids.iter().position(|&x| x == f.id).unwrap();
+                if truth.visible_px[i] >= 500 {
+                    assert!(f.median_residual < 1e-3, "scene {k} object {}: {f:?}", f.id);
+                }
+            }
+            let gt = read_gt(&dir).unwrap();
+            tp += graph
+                .edges
+                .iter()
+                .filter(|e| gt.graph.edge(e.occluder, e.occluded).is_some())
+                .count();
+            fp += graph
+                .edges
+                .iter()
+                .filter(|e| gt.graph.edge(e.occluder, e.occluded).is_none())
+                .count();
+            fneg += gt
+                .graph
+                .edges
+                .iter()
+                .filter(|e| graph.edge(e.occluder, e.occluded).is_none())
+                .count();
+        }
+        let f1 = 2.0 * tp as f64 / (2 * tp + fp + fneg).max(1) as f64;
+        assert!(tp > 0 && f1 >= 0.8, "edges: {tp} right, {fp} wrong, {fneg} missed");
     }
     // bench: files UNOBench reads, oracle perfect on every level it has
     let bench = d.join("bench");
@@ -201,6 +255,8 @@ fn generate_plan_and_bench_on_small_scenes() {
     }
     let pred = std::fs::read_to_string(bench.join("unobench_pred.jsonl")).unwrap();
     assert_eq!(pred.lines().count(), n);
+    let free = std::fs::read_to_string(bench.join("unobench_pred_model_free.jsonl")).unwrap();
+    assert_eq!(free.lines().count(), n);
     let first: serde_json::Value = serde_json::from_str(pred.lines().next().unwrap()).unwrap();
     let mo = first["model_output"].as_str().unwrap();
     assert!(
@@ -212,7 +268,10 @@ fn generate_plan_and_bench_on_small_scenes() {
         assert!(v["sr_f1"].as_f64().unwrap() > 0.9999, "oracle {lvl}: {v}");
         assert!(v["mp_ned"].as_f64().unwrap() < 1e-9, "oracle {lvl}: {v}");
     }
-    assert!(String::from_utf8_lossy(&stdout.stdout).contains("| perception |"));
+    assert!(summary["model_free"]["overall"].as_f64().is_some());
+    for mode in ["| perception |", "| model-free |", "| oracle |"] {
+        assert!(String::from_utf8_lossy(&stdout.stdout).contains(mode), "{mode}");
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -18,15 +18,19 @@ pub struct PlanArgs {
     #[arg(long)]
     pub target: String,
     /// Use the full 3D scene instead of the images.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "model_free")]
     pub oracle: bool,
+    /// Perceive without the object models' poses: depth steps and amodal completion only
+    /// (default: each visible instance's model is fitted to its masked depth).
+    #[arg(long)]
+    pub model_free: bool,
     /// Simulate the plan in closed loop (grasp, lift, settle, look again, re-plan).
     #[arg(long)]
     pub execute: bool,
     /// Output plan (schema dexgrasp.plan/1); with --execute the run goes to execution.json beside it.
     #[arg(long, default_value = "plan.json")]
     pub out: PathBuf,
-    /// JSON overriding planner settings (`plan::world::PlannerConfig`: perceive, gt, plan).
+    /// JSON overriding planner settings (`plan::world::PlannerConfig`: perceive, fit, gt, plan, physics).
     #[arg(long)]
     pub config: Option<PathBuf>,
     #[command(flatten)]
@@ -46,7 +50,7 @@ pub struct PlanBenchArgs {
     /// Closed-loop executions per difficulty level (0: metrics only).
     #[arg(long, default_value_t = 0)]
     pub execute: usize,
-    /// JSON overriding planner settings (`plan::world::PlannerConfig`: perceive, gt, plan).
+    /// JSON overriding planner settings (`plan::world::PlannerConfig`: perceive, fit, gt, plan, physics).
     #[arg(long)]
     pub config: Option<PathBuf>,
     #[command(flatten)]
@@ -75,7 +79,13 @@ pub fn run(a: PlanArgs) -> Result<()> {
     let cfg = planner_config(a.config.as_deref())?;
     let (scene, dir) = Scene::read(&a.scene)?;
     let target = scene.resolve_target(&a.target)?;
-    let mode = if a.oracle { Mode::Oracle } else { Mode::Perception };
+    let mode = if a.oracle {
+        Mode::Oracle
+    } else if a.model_free {
+        Mode::ModelFree
+    } else {
+        Mode::Perception
+    };
     let obs = if a.oracle {
         None
     } else {
