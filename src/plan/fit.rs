@@ -726,14 +726,14 @@ mod tests {
         let (w, h) = (23, 17);
         let inside = |i: usize| matches!(i, 40 | 41 | 200 | 333);
         let dt = distance_transform(w, h, &inside);
-        for i in 0..w * h {
+        for (i, d) in dt.iter().enumerate() {
             let brute = [40usize, 41, 200, 333]
                 .iter()
                 .map(|&k| {
                     (((i % w) as f64 - (k % w) as f64).powi(2) + ((i / w) as f64 - (k / w) as f64).powi(2)).sqrt()
                 })
                 .fold(f64::INFINITY, f64::min);
-            assert!((dt[i] as f64 - brute).abs() < 1e-4, "pixel {i}: {} vs {brute}", dt[i]);
+            assert!((*d as f64 - brute).abs() < 1e-4, "pixel {i}: {d} vs {brute}");
         }
     }
 
