@@ -16,7 +16,7 @@
 //!   r = √`free_weight` · φ_bin(x).
 //!
 //! The pose update is a world-frame twist about the model's current centre c (its bounding
-//! box centre in the world): x ↦ c + exp([ω]×)(x − c) + δ; the residual Jacobians are
+//! box centre in the world): x ↦ c + exp(ω×)(x − c) + δ; the residual Jacobians are
 //! ∂r/∂(δ, ω) = −(n, (p − c) × n) for the surface term (n = R ∇φ, moving the object moves
 //! the point the other way in its frame) and (g, (x − c) × g) for the silhouette and bin
 //! terms (g: the residual's world gradient at x).
