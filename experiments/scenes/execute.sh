@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Closed-loop execution on the held-out test scenes (issue 5's recipe, fewer queries if asked):
 # the 300 test scenes of run.sh (generated into OUT/test unless there), then plan-bench with
-# EXEC executions per level, then the outcomes counted.
+# EXEC executions per level, then the outcomes counted (success per level with its 95 % Wilson
+# interval, and why each failed run failed).
 #   experiments/scenes/execute.sh BIN OUT [EXEC] [TAG]
 # e.g. experiments/scenes/execute.sh target/release/dexgrasp runs/exec 3 new
 # Before/after: build an older commit in a worktree and run it with another TAG on the same OUT
@@ -32,10 +33,18 @@ for r in runs:
             if o.startswith(prefix):
                 o = prefix + " ..."
         why[o] += 1
+def wilson(s, n, z=1.96):
+    # Wilson score interval of a binomial proportion (95 %)
+    p = s / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * ((p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5) / d
+    return 100 * (c - h), 100 * (c + h)
 for lvl in ["No-Occ", "Easy", "Medium", "Hard"]:
     if lvl in per:
         s, n = per[lvl]
-        print(f"{lvl}: {s}/{n}")
+        lo, hi = wilson(s, n)
+        print(f"{lvl}: {s}/{n} = {100 * s / n:.1f} % (95 % Wilson interval {lo:.1f}–{hi:.1f} %)")
 for o, n in why.most_common():
     print(f"  {n} x {o}")
 PY
