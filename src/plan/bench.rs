@@ -187,8 +187,8 @@ fn jsonl<T: Serialize>(v: &[T]) -> Result<String> {
 }
 
 /// Run the benchmark; writes `unobench_gt.json`, `unobench_pred.jsonl` (model-based
-/// perception), `unobench_pred_model_free.jsonl`, `unobench_pred_oracle.jsonl`, `timing.csv`, `executions.jsonl`, `summary.json` and
-/// `report.md` into `out`. `execute_per_level` queries of each level (the first ones in
+/// perception), `unobench_pred_model_free.jsonl`, `unobench_pred_oracle.jsonl`, `timing.csv`,
+/// `executions.jsonl`, `summary.json` and `report.md` into `out`. `execute_per_level` queries of each level (the first ones in
 /// scene order) are executed in closed loop when `lib` is given. `progress(stage, done,
 /// total)` after each scene (stage `metrics`) and each execution (`execution`).
 pub fn run_bench(

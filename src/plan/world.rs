@@ -248,7 +248,6 @@ pub fn fitted_graph(
         depth_mm: depth,
         instances: inst,
     };
-    let t0 = Instant::now();
     let fitted = fit_scene(&view, &seen, &|id| state.get(id).map(|o| o.model.fit_model()), &cfg.fit)?;
     let placed: Vec<Placed> = fitted
         .iter()
@@ -260,16 +259,7 @@ pub fn fitted_graph(
             })
         })
         .collect();
-    let t1 = Instant::now();
     let mut r = render(&scene.camera, &scene.bin, &placed);
-    if std::env::var("FIT_TIME").is_ok() {
-        eprintln!(
-            "fit {:.1} ms render {:.1} ms ({} objects)",
-            (t1 - t0).as_secs_f64() * 1e3,
-            t1.elapsed().as_secs_f64() * 1e3,
-            placed.len()
-        );
-    }
     r.instances = inst.to_vec();
     Ok((graph_from_render(&r, &cfg.gt), fitted))
 }
