@@ -1,34 +1,41 @@
 //! Pose fitting of the known object models to what the camera sees (model-based perception).
 //!
 //! For every visible instance (≥ `min_pixels` pixels with depth), its model's 6-DoF pose
-//! T = (R, t) (object frame → world) is fitted to the masked depth by Gauss–Newton
-//! (Levenberg–Marquardt damped) on two kinds of residuals:
+//! T = (R, t) (object frame → world) is fitted to the masked depth by Levenberg–Marquardt
+//! (Marquardt's per-parameter damping) on these residuals:
 //! - **surface**: for each observed point p (back-projected masked pixel, world frame, at
 //!   most `max_points`, an even stride over the mask), r = φ(Rᵀ(p − t)) with φ the model's
-//!   signed distance (trilinear grid), Huber-weighted with threshold
-//!   `huber`: the seen surface lies on the model ([`GRID_SPACING`]);
-//! - **free space** (render-and-compare): each model surface point x facing the camera
-//!   ([`MODEL_POINTS`] farthest-point samples) that projects into a pixel showing something
-//!   else (another instance or the bin) at depth D, with camera-frame depth z < D − `margin`,
-//!   gets r = √`free_weight` · (z − (D − margin)), Huber-weighted with threshold
-//!   `free_huber`: the model must not stand in front of a surface the camera sees (a pixel
-//!   whose 3 × 3 neighbourhood shows the instance itself is not tested: silhouette edges). Model points inside the bin's walls or floor get
-//!   r = √`free_weight` · φ_bin(x).
+//!   signed distance (trilinear grid of [`GRID_SPACING`]), Huber-weighted with threshold
+//!   `huber`: the seen surface lies on the model;
+//! - **silhouette** (render-and-compare): each model surface point x facing the camera
+//!   ([`MODEL_POINTS`] farthest-point samples) that would be seen — it projects to continuous
+//!   pixel coordinates (u, v) whose pixel has a return at depth D and its camera-frame depth
+//!   z ≤ D + `margin` (a point clearly behind what the camera sees is hidden) — gets
+//!   r = √`free_weight` · max(DT(u, v) − 1, 0) · z / f, with DT the exact Euclidean distance
+//!   transform of the instance's mask (px, bilinear between pixel centres, over a window
+//!   around the mask and continued by the distance to it outside; one pixel of tolerance): the
+//!   lateral distance (m) by which the model sticks out of its mask where the camera would see
+//!   it, Huber-weighted with threshold `free_huber`;
+//! - **own surface in front**: where that pixel shows the instance itself, the model must not
+//!   stand in front of the seen surface: r = √`free_weight` · (z − (D − margin)) when
+//!   negative (without it the seen top face fits the model's bottom face);
+//! - **bin**: model points inside the bin's walls or floor get r = √`free_weight` · φ_bin(x).
 //!
 //! The pose update is a world-frame twist about the model's current centre c (its bounding
 //! box centre in the world): x ↦ c + exp(ω×)(x − c) + δ; the residual Jacobians are
 //! ∂r/∂(δ, ω) = −(n, (p − c) × n) for the surface term (n = R ∇φ, moving the object moves
-//! the point the other way in its frame) and (g, (x − c) × g) for the silhouette and bin
-//! terms (g: the residual's world gradient at x).
+//! the point the other way in its frame) and (g, (x − c) × g) for the others (g: the
+//! residual's world gradient at x).
 //!
-//! Starts: objects at rest in a bin lie in one of few stable poses, any turn about the
-//! vertical; each of the model's six principal directions (±PCA axes of its surface samples)
-//! pointed at the camera, turned about the optical axis in `yaw_starts` steps, and the model's
-//! principal axes laid onto the observed points' (four proper sign choices); each placed so that
-//! the mean of its camera-facing samples falls on the observed centroid. Every start runs
-//! `coarse_iterations`, the `keep` best continue to `iterations`; the lowest cost wins (ties by
-//! start order, so the fit is deterministic). Symmetric models need nothing special: any
-//! equivalent pose renders the same masks.
+//! Starts: model directions pointed at the camera — its six principal directions (±PCA axes
+//! of its surface samples) and `sphere_directions` spread over a Fibonacci sphere — each
+//! turned about the optical axis in `yaw_starts` steps, and the model's principal axes laid
+//! onto the observed points' (four proper sign choices); each placed so that the mean of its
+//! camera-facing samples falls on the observed centroid. Three stages: every start runs
+//! `screen_iterations` on every `2 · coarse_stride`-th point, the `screen_keep` best run
+//! `coarse_iterations` on every `coarse_stride`-th point, the `keep` best `iterations` on all
+//! points; the lowest cost wins (ties by start order, so the fit is deterministic). Symmetric
+//! models need nothing special: any equivalent pose renders the same masks.
 use crate::error::{Error, Result};
 use crate::math::{M3, V3};
 use crate::object::Object;
@@ -76,7 +83,7 @@ pub struct FitParams {
 
 /// Spacing of a model's distance grid (m).
 pub const GRID_SPACING: f64 = 0.004;
-/// Model surface points checked against free space.
+/// Model surface points checked against the silhouette.
 pub const MODEL_POINTS: usize = 256;
 
 impl Default for FitParams {
@@ -144,7 +151,8 @@ pub struct FittedPose {
     pub pose: ScenePose,
     /// Median |φ| of the observed points at the fitted pose (m).
     pub median_residual: f64,
-    /// Model points seen outside the instance's mask (or inside the bin), at the fitted pose.
+    /// Model points seen outside the instance's mask, in front of its own seen surface or inside
+    /// the bin, at the fitted pose.
     pub free_violations: usize,
     /// Observed points used.
     pub points: usize,
@@ -441,7 +449,7 @@ fn problem<'a>(view: &'a View<'a>, id: u16, model: &'a FitModel, p: &'a FitParam
     })
 }
 
-/// The fit's cost, free-space violations and median |φ| (m) of instance `id` at `pose`
+/// The fit's cost, silhouette and bin violations and median |φ| (m) of instance `id` at `pose`
 /// (`None` when the instance has fewer than `min_pixels` pixels): how well a given pose
 /// explains the view.
 pub fn score_pose(
