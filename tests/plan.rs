@@ -138,16 +138,12 @@ fn generate_plan_and_bench_on_small_scenes() {
     let target = q["target"].as_u64().unwrap().to_string();
     let out = d.join("plan.json");
     let o = out.to_str().unwrap();
-    run_ok(&[
-        "plan",
-        "--scene",
-        s0.to_str().unwrap(),
-        "--target",
-        &target,
-        "--oracle",
-        "--out",
-        o,
-    ]);
+    let plan_in = |mode: &[&str]| {
+        let mut args = vec!["plan", "--scene", s0.to_str().unwrap(), "--target", &target, "--out", o];
+        args.extend_from_slice(mode);
+        run_ok(&args);
+    };
+    plan_in(&["--oracle"]);
     let plan = json(&out);
     assert_eq!(plan["schema"], "dexgrasp.plan/1");
     assert_eq!(
@@ -161,18 +157,9 @@ fn generate_plan_and_bench_on_small_scenes() {
             assert!(st["grasp"]["clearance_violation_mm"].as_f64().unwrap() <= 3.0 + 1e-9);
         }
     }
-    run_ok(&["plan", "--scene", s0.to_str().unwrap(), "--target", &target, "--out", o]);
+    plan_in(&[]);
     assert_eq!(json(&out)["mode"], "perception");
-    run_ok(&[
-        "plan",
-        "--scene",
-        s0.to_str().unwrap(),
-        "--target",
-        &target,
-        "--model-free",
-        "--out",
-        o,
-    ]);
+    plan_in(&["--model-free"]);
     assert_eq!(json(&out)["mode"], "model-free");
     // a grasp synthesis that fails (here: a configuration it refuses) fails the plan; it
     // used to be read as "no grasp" and the plan came back "blocked"

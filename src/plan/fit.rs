@@ -36,7 +36,7 @@
 //! `coarse_iterations` on every `coarse_stride`-th point, the `keep` best `iterations` on all
 //! points; the lowest cost wins (ties by start order, so the fit is deterministic). Symmetric
 //! models need nothing special: any equivalent pose renders the same masks.
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::math::{M3, V3};
 use crate::object::Object;
 use crate::object::grid::Grid;
@@ -396,14 +396,7 @@ pub fn fit_scene<'m>(
     model: &(dyn Fn(u16) -> Option<&'m FitModel> + Sync),
     p: &FitParams,
 ) -> Result<Vec<FittedPose>> {
-    let (w, h) = (view.camera.width as usize, view.camera.height as usize);
-    if view.depth_mm.len() != w * h || view.instances.len() != w * h {
-        return Err(Error::Scene(format!(
-            "images are {} and {} pixels, the camera says {w} × {h}",
-            view.depth_mm.len(),
-            view.instances.len()
-        )));
-    }
+    crate::plan::perceive::check_images(view.camera, view.depth_mm, view.instances)?;
     let fitted: Vec<Option<FittedPose>> = ids
         .par_iter()
         .map(|&id| {
@@ -702,6 +695,15 @@ mod tests {
         (cam, bin, r.depth_mm, r.instances)
     }
 
+    fn view<'a>(camera: &'a Camera, bin: &'a Bin, depth_mm: &'a [u16], instances: &'a [u16]) -> View<'a> {
+        View {
+            camera,
+            bin,
+            depth_mm,
+            instances,
+        }
+    }
+
     /// The largest distance between the bar's corners at two poses, over the bar's four
     /// symmetries (half turns about its axes).
     fn corner_error(a: &ScenePose, b: &ScenePose) -> f64 {
@@ -749,12 +751,7 @@ mod tests {
     fn the_jacobian_matches_finite_differences() {
         let (bar, cube, poses) = scene();
         let (cam, bin, depth, inst) = view_of(&[(&bar, poses[0]), (&cube, poses[1])]);
-        let view = View {
-            camera: &cam,
-            bin: &bin,
-            depth_mm: &depth,
-            instances: &inst,
-        };
+        let view = view(&cam, &bin, &depth, &inst);
         let fm = FitModel::new(&bar);
         let p = FitParams::default();
         let prob = problem(&view, 1, &fm, &p).unwrap();
@@ -788,12 +785,7 @@ mod tests {
     fn a_leaning_bar_is_fitted_from_its_masked_depth() {
         let (bar, cube, poses) = scene();
         let (cam, bin, depth, inst) = view_of(&[(&bar, poses[0]), (&cube, poses[1])]);
-        let view = View {
-            camera: &cam,
-            bin: &bin,
-            depth_mm: &depth,
-            instances: &inst,
-        };
+        let view = view(&cam, &bin, &depth, &inst);
         let fm = FitModel::new(&bar);
         let p = FitParams::default();
         // from a pose 2 cm and 20° off, the local refinement comes back

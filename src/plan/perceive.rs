@@ -133,18 +133,26 @@ fn inside(h: &[(i64, i64)], p: (i64, i64)) -> bool {
     })
 }
 
+/// The depth and instance images have the camera's `width × height` pixels (else an error
+/// naming both sizes).
+pub fn check_images(camera: &Camera, depth_mm: &[u16], instances: &[u16]) -> Result<()> {
+    let (w, h) = (camera.width as usize, camera.height as usize);
+    if depth_mm.len() != w * h || instances.len() != w * h {
+        return Err(Error::Scene(format!(
+            "images are {} and {} pixels, the camera says {w} × {h}",
+            depth_mm.len(),
+            instances.len()
+        )));
+    }
+    Ok(())
+}
+
 /// Infer the obstruction graph. `prior_area(id)` gives the expected silhouette area (m²,
 /// before `area_scale`) of the object model behind an instance id; ids it does not know are
 /// an error.
 pub fn perceive(obs: &Observation, prior_area: &dyn Fn(u16) -> Option<f64>, p: &PerceiveParams) -> Result<Perception> {
     let (w, h) = (obs.camera.width as usize, obs.camera.height as usize);
-    if obs.depth_mm.len() != w * h || obs.instances.len() != w * h {
-        return Err(Error::Scene(format!(
-            "images are {} and {} pixels, the camera says {w} × {h}",
-            obs.depth_mm.len(),
-            obs.instances.len()
-        )));
-    }
+    check_images(obs.camera, obs.depth_mm, obs.instances)?;
     // instances: pixels, depths, boundary points
     let mut px: BTreeMap<u16, Vec<usize>> = BTreeMap::new();
     for (i, &id) in obs.instances.iter().enumerate() {

@@ -4,7 +4,7 @@ use crate::error::{Error, Result};
 use crate::plan::fit::{FitParams, FittedPose, View, fit_scene};
 use crate::plan::graph::Graph;
 use crate::plan::models::{Model, ModelCache};
-use crate::plan::perceive::{Observation, PerceiveParams, perceive};
+use crate::plan::perceive::{Observation, PerceiveParams, check_images, perceive};
 use crate::plan::physics::{BinPhysics, body_pose, insert_bin, rapier_pose, settle};
 use crate::plan::planner::{GraspLibrary, LibGrasp, Plan, PlanParams, Status, WorldObject, best_grasp, order_removals};
 use crate::plan::render::{Placed, Render, read_png16, render};
@@ -225,14 +225,7 @@ pub fn fitted_graph(
     cfg: &PlannerConfig,
 ) -> Result<(Graph, Vec<FittedPose>)> {
     let scene = &state.scene;
-    let (w, h) = (scene.camera.width as usize, scene.camera.height as usize);
-    if depth.len() != w * h || inst.len() != w * h {
-        return Err(Error::Scene(format!(
-            "images are {} and {} pixels, the camera says {w} × {h}",
-            depth.len(),
-            inst.len()
-        )));
-    }
+    check_images(&scene.camera, depth, inst)?;
     let mut seen: Vec<u16> = inst.iter().copied().filter(|&i| i != 0).collect();
     seen.sort_unstable();
     seen.dedup();
