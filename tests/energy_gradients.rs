@@ -31,23 +31,28 @@ struct Fixture {
     hull: HullSampler,
 }
 
+fn make_fixture(hand: HandModel) -> Fixture {
+    let obj = demo_object().unwrap();
+    let req = parts::resolve(&obj, &["handle".into()], &[], None).unwrap();
+    let mut cfg = Config::default();
+    cfg.energy.table = Some([0.0, 0.0, 1.0, 0.02]);
+    cfg.energy.rank_eps = 0.05; // large, so the rank term is active at test poses
+    let base = EnergyModel::new(hand, &obj, &req, cfg).unwrap();
+    let hull = HullSampler::new(&obj, &req, 0.0).unwrap();
+    Fixture { base, hull }
+}
+
 fn fixture() -> &'static Fixture {
     static F: OnceLock<Fixture> = OnceLock::new();
-    F.get_or_init(|| {
-        let obj = demo_object().unwrap();
-        let req = parts::resolve(&obj, &["handle".into()], &[], None).unwrap();
-        let mut cfg = Config::default();
-        cfg.energy.table = Some([0.0, 0.0, 1.0, 0.02]);
-        cfg.energy.rank_eps = 0.05; // large, so the rank term is active at test poses
-        let base = EnergyModel::new(HandModel::default_hand(), &obj, &req, cfg).unwrap();
-        let hull = HullSampler::new(&obj, &req, 0.0).unwrap();
-        Fixture { base, hull }
-    })
+    F.get_or_init(|| make_fixture(HandModel::default_hand()))
 }
 
 /// Check one term (selected by `pick`) at `n` random poses; returns how many had it active.
 fn check_term(set: fn(&mut Weights), pick: fn(&Terms) -> f64, seed: u64) -> usize {
-    let f = fixture();
+    check_term_on(fixture(), set, pick, seed)
+}
+
+fn check_term_on(f: &Fixture, set: fn(&mut Weights), pick: fn(&Terms) -> f64, seed: u64) -> usize {
     let mut m = f.base.clone();
     let mut w = zero_weights();
     set(&mut w);
@@ -134,6 +139,36 @@ fn gradient_part() {
 fn gradient_table() {
     assert!(check_term(|w| w.table = 1.0, |t| t.table, 9) > 2);
 }
+/// Every term with a hand made from a (synthetic) MANO file, right and left, shaped.
+#[test]
+fn gradients_with_mano_hands() {
+    let Some(dir) = common::synthetic_mano_dir() else {
+        return;
+    };
+    type Term = (&'static str, fn(&mut Weights), fn(&Terms) -> f64);
+    let terms: [Term; 10] = [
+        ("fc", |w| w.fc = 1.0, |t| t.fc),
+        ("cone", |w| w.cone = 1.0, |t| t.cone),
+        ("rank", |w| w.rank = 1.0, |t| t.rank),
+        ("dis", |w| w.dis = 1.0, |t| t.dis),
+        ("pen", |w| w.pen = 1.0, |t| t.pen),
+        ("hpen", |w| w.hpen = 1.0, |t| t.hpen),
+        ("spen", |w| w.spen = 1.0, |t| t.spen),
+        ("joints", |w| w.joints = 1.0, |t| t.joints),
+        ("part", |w| w.part = 1.0, |t| t.part),
+        ("table", |w| w.table = 1.0, |t| t.table),
+    ];
+    for (file, betas) in [("MANO_RIGHT.pkl", vec![0.8, -1.2, 0.5]), ("MANO_LEFT.pkl", vec![])] {
+        let hand = HandModel::load_mano(&dir.join(file), &betas).unwrap();
+        let f = make_fixture(hand);
+        for (k, (name, set, pick)) in terms.iter().enumerate() {
+            let active = check_term_on(&f, *set, *pick, 40 + k as u64);
+            // every term is exercised somewhere (the table and self-penetration less often)
+            assert!(active >= 1, "{file}: term {name} never active");
+        }
+    }
+}
+
 #[test]
 fn gradient_total_default_weights() {
     let f = fixture();

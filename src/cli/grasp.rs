@@ -279,7 +279,10 @@ pub fn run(a: GraspArgs) -> Result<()> {
                 ("_pregrasp", g.pregrasp.pose(hand)),
                 ("_squeeze", g.squeeze.pose(hand)),
             ] {
-                let mesh = hand.posed_mesh(&hand.fk(&pose), 4);
+                // a MANO hand's own skinned mesh; other hands their link shapes
+                let mesh = hand
+                    .mano_mesh(&pose)
+                    .unwrap_or_else(|| hand.posed_mesh(&hand.fk(&pose), 4));
                 dexgrasp::hand::mesh::write_ply(&dir.join(format!("grasp_{rank:03}{suffix}.ply")), &mesh)?;
             }
         }

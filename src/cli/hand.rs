@@ -23,6 +23,15 @@ pub enum HandCmd {
         #[command(flatten)]
         hand: super::HandArg,
     },
+    /// Print what a hand file gives the optimizer: DoFs and limits, links, contact candidates
+    /// and collision spheres per digit (and, for `mano:FILE`, how closely the fitted shapes
+    /// follow the mesh); `--rerun` draws the hand at its open pose with both.
+    Check {
+        /// The hand: a hand JSON or `mano:FILE[:betas=…]` (as `--hand`).
+        file: PathBuf,
+        #[command(flatten)]
+        rerun: super::RerunArgs,
+    },
 }
 
 pub fn run(cmd: HandCmd) -> Result<()> {
@@ -35,6 +44,14 @@ pub fn run(cmd: HandCmd) -> Result<()> {
             };
             let path = dexgrasp::hand::export::export(&hand, f, &ExportParams::default(), &out)?;
             println!("{}", path.display());
+            Ok(())
+        }
+        HandCmd::Check { file, rerun } => {
+            let hand = super::load_hand(Some(&file))?;
+            print!("{}", hand.check_report());
+            if let Some(v) = super::viz::open(rerun.file.as_deref(), rerun.spawn)? {
+                super::viz::log_hand(&v, &hand)?;
+            }
             Ok(())
         }
     }

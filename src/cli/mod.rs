@@ -115,7 +115,10 @@ pub fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
 #[derive(Args, Debug, Clone, Default)]
 pub struct HandArg {
     /// Hand model JSON (the format of `hand_models/dexhand.json`, documented in
-    /// `src/hand/model.rs`); default: the embedded open MANO-style hand.
+    /// `src/hand/model.rs`), or `mano:FILE[:betas=B1,B2,…]`: the user's MANO model
+    /// (`MANO_RIGHT.pkl` / `MANO_LEFT.pkl` cleaned of chumpy, or an `.npz` of its arrays;
+    /// see `src/hand/mano_model.rs`) with that shape; default: the embedded open MANO-style
+    /// hand.
     #[arg(id = "hand", long = "hand", value_name = "FILE")]
     pub file: Option<PathBuf>,
 }
@@ -148,10 +151,44 @@ pub struct RerunArgs {
 }
 
 pub fn load_hand(path: Option<&std::path::Path>) -> Result<dexgrasp::hand::HandModel> {
-    Ok(match path {
-        Some(p) => dexgrasp::hand::HandModel::load(p)?,
-        None => dexgrasp::hand::HandModel::default_hand(),
-    })
+    let Some(p) = path else {
+        return Ok(dexgrasp::hand::HandModel::default_hand());
+    };
+    match p.to_str().and_then(|s| s.strip_prefix("mano:")) {
+        Some(spec) => {
+            let (file, betas) = parse_mano_spec(spec)?;
+            Ok(dexgrasp::hand::HandModel::load_mano(
+                std::path::Path::new(file),
+                &betas,
+            )?)
+        }
+        None => Ok(dexgrasp::hand::HandModel::load(p)?),
+    }
+}
+
+/// `FILE[:betas=B1,B2,…]` of `--hand mano:…`.
+fn parse_mano_spec(spec: &str) -> Result<(&str, Vec<f64>)> {
+    let (file, betas) = match spec.rsplit_once(":betas=") {
+        Some((f, b)) => (f, Some(b)),
+        None => (spec, None),
+    };
+    let betas = match betas {
+        None => Vec::new(),
+        Some(b) => b
+            .split(',')
+            .map(|x| {
+                x.trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| anyhow::anyhow!("--hand mano:{spec}: beta '{x}' is not a finite number"))
+            })
+            .collect::<Result<Vec<_>>>()?,
+    };
+    if file.is_empty() {
+        anyhow::bail!("--hand mano:{spec}: no file");
+    }
+    Ok((file, betas))
 }
 
 /// Configuration from `--config FILE`, or the defaults.

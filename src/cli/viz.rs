@@ -59,6 +59,17 @@ pub fn log_result(
     Ok(())
 }
 
+/// A hand at its open pose: shapes, contact candidates, collision spheres (`hand check`).
+pub fn log_hand(v: &Viz, hand: &HandModel) -> Result<()> {
+    #[cfg(feature = "viz")]
+    {
+        v.log_hand(hand)?;
+        v.flush()?;
+    }
+    let _ = (v, hand);
+    Ok(())
+}
+
 /// Object and grasps of a saved grasps file.
 pub fn log_file(v: &Viz, hand: &HandModel, obj: &Object, records: &[GraspRecord]) -> Result<()> {
     log_object(v, obj)?;

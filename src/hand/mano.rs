@@ -6,11 +6,14 @@
 //! - `hand_pose` (45): 15 × axis-angle, one per joint in MANO order
 //!   (index1–3, middle1–3, pinky1–3, ring1–3, thumb1–3), each the joint's rotation
 //!   relative to its parent, expressed in the canonical axes (rest rotations are identity).
-//! - `betas` (10): zeros (mean shape; our open hand is not a fitted MANO shape).
+//! - `betas` (10): zeros for the open hand (not a fitted MANO shape); for a hand made from
+//!   the user's MANO file ([`HandModel::from_mano`]) the betas it was made with.
 //! - `transl` (3): MANO poses vertices as `v' = R (v − J₀) + J₀ + transl`, with `J₀` the
-//!   rest wrist joint of the MANO model for the chosen betas. Our wrist sits at the
-//!   canonical origin, so we export `transl = wrist_position`; with the real MANO model
-//!   use `transl = wrist_position − J₀(betas)` (also exported as `wrist_position`).
+//!   rest wrist joint of the MANO model for the chosen betas. For a MANO-made hand we
+//!   export `transl = wrist_position − J₀(betas)`, so smplx's MANO layer with these
+//!   parameters (`flat_hand_mean=True`, `use_pca=False`) poses exactly this hand. The open
+//!   hand's wrist sits at the canonical origin and it has no `J₀`: `transl = wrist_position`
+//!   (with the real MANO model use `wrist_position − J₀(betas)`).
 use super::kinematics::HandPose;
 use super::model::HandModel;
 use crate::math::{M3, log_so3};
@@ -47,11 +50,20 @@ impl HandModel {
         }
         hand_pose.resize(45, 0.0);
         let t = [pose.translation.x, pose.translation.y, pose.translation.z];
+        let (betas, transl) = match &self.mano {
+            Some(m) => {
+                let mut b = [0.0; 10];
+                b.iter_mut().zip(&m.betas).for_each(|(o, x)| *o = *x);
+                let tr = pose.translation - m.rest_joints[0];
+                (b, [tr.x, tr.y, tr.z])
+            }
+            None => ([0.0; 10], t),
+        };
         ManoParams {
             global_orient: [go.x, go.y, go.z],
             hand_pose,
-            betas: [0.0; 10],
-            transl: t,
+            betas,
+            transl,
             wrist_position: t,
         }
     }

@@ -138,6 +138,9 @@ pub struct HandModel {
     pub palm_checks: Vec<usize>,
     /// Index of the palm link.
     pub palm_link: usize,
+    /// The MANO model and shape this hand was made from ([`HandModel::from_mano`]): its
+    /// exported `mano` parameters then carry these betas and MANO's rest wrist.
+    pub mano: Option<std::sync::Arc<super::mano_model::ManoHand>>,
 }
 
 // hand files reject unknown keys: a misspelt optional key must not be silently ignored
@@ -460,6 +463,7 @@ impl HandModel {
             self_pairs,
             palm_checks,
             palm_link,
+            mano: None,
         })
     }
 

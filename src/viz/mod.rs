@@ -291,6 +291,69 @@ impl Viz {
         Ok(())
     }
 
+    /// A hand at its open pose in the canonical frame: link shapes (`hand/shapes`), contact
+    /// candidates with their normals (`hand/contacts`, coloured by digit), collision spheres
+    /// (`hand/spheres`) and, for a MANO hand, the skinned mesh (`hand/mano`).
+    pub fn log_hand(&self, hand: &HandModel) -> Result<()> {
+        let pose = HandPose {
+            translation: crate::math::V3::zeros(),
+            rotation: crate::math::M3::identity(),
+            joints: hand.open_pose(),
+        };
+        let fk = hand.fk(&pose);
+        self.rec
+            .log("hand/shapes", &Self::hand_mesh(hand, &pose))
+            .map_err(err)?;
+        let digit = |f: crate::hand::Finger| {
+            std::iter::once(crate::hand::Finger::Palm)
+                .chain(crate::hand::Finger::DIGITS)
+                .position(|d| d == f)
+                .unwrap_or(0)
+        };
+        let f32s = |p: crate::math::V3| [p.x as f32, p.y as f32, p.z as f32];
+        let pts: Vec<[f32; 3]> = hand
+            .contacts
+            .iter()
+            .map(|c| f32s(fk.point(c.joint, &c.point)))
+            .collect();
+        let cols: Vec<rerun::Color> = hand.contacts.iter().map(|c| color(digit(c.finger))).collect();
+        self.rec
+            .log(
+                "hand/contacts",
+                &rerun::Points3D::new(pts.clone())
+                    .with_colors(cols)
+                    .with_radii([0.0015f32]),
+            )
+            .map_err(err)?;
+        let normals: Vec<[f32; 3]> = hand
+            .contacts
+            .iter()
+            .map(|c| f32s(fk.dir(c.joint, &c.normal) * 0.006))
+            .collect();
+        self.rec
+            .log(
+                "hand/contact_normals",
+                &rerun::Arrows3D::from_vectors(normals).with_origins(pts),
+            )
+            .map_err(err)?;
+        let centres: Vec<[f32; 3]> = hand
+            .spheres
+            .iter()
+            .map(|s| f32s(fk.point(s.joint, &s.center)))
+            .collect();
+        let radii: Vec<f32> = hand.spheres.iter().map(|s| s.radius as f32).collect();
+        self.rec
+            .log("hand/spheres", &rerun::Points3D::new(centres).with_radii(radii))
+            .map_err(err)?;
+        if let Some(m) = hand.mano_mesh(&pose) {
+            let v: Vec<[f32; 3]> = m.vertices.iter().map(|p| f32s(*p)).collect();
+            self.rec
+                .log("hand/mano", &rerun::Mesh3D::new(v).with_triangle_indices(m.faces))
+                .map_err(err)?;
+        }
+        Ok(())
+    }
+
     /// Bare poses (bench results) on the `grasp` timeline: hand meshes only.
     pub fn log_poses(&self, hand: &HandModel, poses: &[HandPose]) -> Result<()> {
         for (i, p) in poses.iter().enumerate() {

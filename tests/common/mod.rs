@@ -46,3 +46,27 @@ pub fn matches_central_difference(
     }
     Err(last)
 }
+
+/// A folder of synthetic MANO-layout files (`scripts/synthetic_mano.py --seed 1`), made once
+/// per test process; `None` (the test skips) when python3 has no numpy, unless
+/// `DEXGRASP_REQUIRE_MUJOCO` is set (numpy comes with MuJoCo's bindings in `.ci/run`).
+#[allow(dead_code)]
+pub fn synthetic_mano_dir() -> Option<std::path::PathBuf> {
+    use std::sync::OnceLock;
+    static DIR: OnceLock<Option<std::path::PathBuf>> = OnceLock::new();
+    DIR.get_or_init(|| {
+        if !python_imports_or_skip("numpy", "DEXGRASP_REQUIRE_MUJOCO", "numpy") {
+            return None;
+        }
+        let d = std::env::temp_dir().join(format!("dexgrasp_mano_{}", std::process::id()));
+        let o = std::process::Command::new("python3")
+            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/synthetic_mano.py"))
+            .args(["--seed", "1", "--out"])
+            .arg(&d)
+            .output()
+            .expect("python3 runs");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        Some(d)
+    })
+    .clone()
+}
