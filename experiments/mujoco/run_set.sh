@@ -6,13 +6,16 @@
 # A set line is `PATH [PART] [gt=MESH]`: a cloud's grasps are tested against its gt mesh
 # (listed in OUT/gt.tsv for compare_rapier.sh).
 # JOBS=N sets how many grasp files MuJoCo tests at once (default: all cores).
+# HAND=SPEC grasps and tests with that hand (`--hand SPEC`: a hand JSON or mano:FILE[:betas=…]).
 # Needs: pip install mujoco==4.1.0 coacd==1.0.14 trimesh
 set -euo pipefail
 bin=$(realpath "$1"); set_file=$(realpath "$2"); out=$3; num=${4:-32}; seed=${5:-1}
 extra=("${@:6}")
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
-hand=$("$bin" hand export --format mjcf --out "$out")
+hand_args=()
+[[ -n "${HAND:-}" ]] && hand_args=(--hand "$HAND")
+hand=$("$bin" hand export --format mjcf --out "$out" "${hand_args[@]}")
 files=()
 names=()
 gts=()
@@ -36,7 +39,7 @@ while read -r path rest; do
   rm -f "$out/$name.json"
   args=(grasp "$obj" --num "$num" --seed "$seed" --out "$out/$name.json")
   [[ -n "$part" ]] && args+=(--part "$part")
-  args+=("${extra[@]}")
+  args+=("${hand_args[@]}" "${extra[@]}")
   /usr/bin/time -f "$name: %e s" "$bin" "${args[@]}" 2>&1 | grep -E "grasps \(|validate:|: [0-9.]+ s$" || true
   if [[ -f "$out/$name.json" ]]; then
     files+=("$out/$name.json")

@@ -13,6 +13,7 @@ pub mod mesh;
 pub mod model;
 pub mod npy;
 pub mod pickle;
+pub mod urdf;
 
 pub use kinematics::{Fk, GradAcc, HandPose};
 pub use mano_model::{ManoInput, ManoModel, ManoOutput, Side};

@@ -202,7 +202,8 @@ pub fn initial_pose(hand: &HandModel, hull: &HullSampler, p: &InitParams, rng: &
     }
 }
 
-/// Contact slots: slot 0 on the thumb, the others on different fingers.
+/// Contact slots: slot 0 on the thumb, the others on different fingers. Digits without
+/// candidates (a four-digit robot hand's pinky) have no slot.
 #[derive(Debug, Clone)]
 pub struct ContactSlots {
     pub by_finger: Vec<(Finger, Vec<usize>)>,
@@ -211,7 +212,11 @@ pub struct ContactSlots {
 impl ContactSlots {
     pub fn new(hand: &HandModel) -> ContactSlots {
         ContactSlots {
-            by_finger: Finger::DIGITS.iter().map(|&f| (f, hand.candidates_of(f))).collect(),
+            by_finger: Finger::DIGITS
+                .iter()
+                .map(|&f| (f, hand.candidates_of(f)))
+                .filter(|(_, c)| !c.is_empty())
+                .collect(),
         }
     }
     fn finger_of(&self, hand: &HandModel, c: usize) -> Finger {
