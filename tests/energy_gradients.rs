@@ -139,12 +139,20 @@ fn gradient_part() {
 fn gradient_table() {
     assert!(check_term(|w| w.table = 1.0, |t| t.table, 9) > 2);
 }
-/// Every term with a hand made from a (synthetic) MANO file, right and left, shaped.
+/// Every term with the test URDF robot hand and hands made from a (synthetic) MANO file, right
+/// and left, shaped.
 #[test]
-fn gradients_with_mano_hands() {
-    let Some(dir) = common::synthetic_mano_dir() else {
-        return;
-    };
+fn gradients_with_other_hands() {
+    let urdf_dir = std::env::temp_dir().join(format!("dexgrasp_grad_urdf_{}", std::process::id()));
+    let mut hands = vec![(
+        "tri_hand.urdf".to_string(),
+        HandModel::load_urdf(&common::write_test_urdf(&urdf_dir)).unwrap(),
+    )];
+    if let Some(dir) = common::synthetic_mano_dir() {
+        for (file, betas) in [("MANO_RIGHT.pkl", vec![0.8, -1.2, 0.5]), ("MANO_LEFT.pkl", vec![])] {
+            hands.push((file.to_string(), HandModel::load_mano(&dir.join(file), &betas).unwrap()));
+        }
+    }
     type Term = (&'static str, fn(&mut Weights), fn(&Terms) -> f64);
     let terms: [Term; 10] = [
         ("fc", |w| w.fc = 1.0, |t| t.fc),
@@ -158,8 +166,7 @@ fn gradients_with_mano_hands() {
         ("part", |w| w.part = 1.0, |t| t.part),
         ("table", |w| w.table = 1.0, |t| t.table),
     ];
-    for (file, betas) in [("MANO_RIGHT.pkl", vec![0.8, -1.2, 0.5]), ("MANO_LEFT.pkl", vec![])] {
-        let hand = HandModel::load_mano(&dir.join(file), &betas).unwrap();
+    for (file, hand) in hands {
         let f = make_fixture(hand);
         for (k, (name, set, pick)) in terms.iter().enumerate() {
             let active = check_term_on(&f, *set, *pick, 40 + k as u64);

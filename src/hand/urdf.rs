@@ -141,7 +141,11 @@ enum Out {
 fn capsule_between(c: V3, dir: V3, half_len: f64, radius: f64) -> Out {
     let r = radius.clamp(MIN_LINK_RADIUS, MAX_LINK_SIZE);
     let h = (half_len - r).max(1e-4);
-    Out::Capsule { a: c - dir * h, b: c + dir * h, radius: r }
+    Out::Capsule {
+        a: c - dir * h,
+        b: c + dir * h,
+        radius: r,
+    }
 }
 
 impl HandModel {
@@ -162,7 +166,10 @@ impl HandModel {
         // links and their collision elements
         let mut links: Vec<(String, Vec<Collision>)> = Vec::new();
         for l in robot.children().filter(|c| c.has_tag_name("link")) {
-            let ln = l.attribute("name").ok_or_else(|| bad(path, "a <link> without a name"))?.to_string();
+            let ln = l
+                .attribute("name")
+                .ok_or_else(|| bad(path, "a <link> without a name"))?
+                .to_string();
             if links.iter().any(|(n, _)| *n == ln) {
                 return Err(bad(path, format!("link '{ln}' is defined twice")));
             }
@@ -177,7 +184,8 @@ impl HandModel {
                     .ok_or_else(|| bad(path, format!("{what}: no geometry")))?;
                 let geom = match g.tag_name().name() {
                     "box" => {
-                        let s = vec3(g.attribute("size"), V3::zeros(), &format!("{what} box size")).map_err(|m| bad(path, m))?;
+                        let s = vec3(g.attribute("size"), V3::zeros(), &format!("{what} box size"))
+                            .map_err(|m| bad(path, m))?;
                         if s.min() <= 0.0 || s.max() > 2.0 * MAX_LINK_SIZE {
                             return Err(bad(path, format!("{what}: box size {s:?} must be > 0 and ≤ 1 m")));
                         }
@@ -186,32 +194,62 @@ impl HandModel {
                     "cylinder" => {
                         let radius = num(g, "radius", &what).map_err(|m| bad(path, m))?;
                         let length = num(g, "length", &what).map_err(|m| bad(path, m))?;
-                        if !(radius >= MIN_LINK_RADIUS && radius <= MAX_LINK_SIZE && length > 0.0 && length <= 2.0 * MAX_LINK_SIZE) {
-                            return Err(bad(path, format!("{what}: cylinder radius {radius} m, length {length} m out of range (radius ≥ {MIN_LINK_RADIUS} m)")));
+                        if !((MIN_LINK_RADIUS..=MAX_LINK_SIZE).contains(&radius)
+                            && length > 0.0
+                            && length <= 2.0 * MAX_LINK_SIZE)
+                        {
+                            return Err(bad(
+                                path,
+                                format!(
+                                    "{what}: cylinder radius {radius} m, length {length} m out of range (radius ≥ {MIN_LINK_RADIUS} m)"
+                                ),
+                            ));
                         }
                         Geom::Cylinder { radius, length }
                     }
                     "sphere" => {
                         let r = num(g, "radius", &what).map_err(|m| bad(path, m))?;
                         if !(MIN_LINK_RADIUS..=MAX_LINK_SIZE).contains(&r) {
-                            return Err(bad(path, format!("{what}: sphere radius {r} m must be {MIN_LINK_RADIUS} to {MAX_LINK_SIZE} m")));
+                            return Err(bad(
+                                path,
+                                format!("{what}: sphere radius {r} m must be {MIN_LINK_RADIUS} to {MAX_LINK_SIZE} m"),
+                            ));
                         }
                         Geom::Sphere(r)
                     }
                     "capsule" => {
                         let radius = num(g, "radius", &what).map_err(|m| bad(path, m))?;
                         let length = num(g, "length", &what).map_err(|m| bad(path, m))?;
-                        if !(radius >= MIN_LINK_RADIUS && radius <= MAX_LINK_SIZE && length >= 0.0 && length <= 2.0 * MAX_LINK_SIZE) {
-                            return Err(bad(path, format!("{what}: capsule radius {radius} m, length {length} m out of range")));
+                        if !((MIN_LINK_RADIUS..=MAX_LINK_SIZE).contains(&radius)
+                            && (0.0..=2.0 * MAX_LINK_SIZE).contains(&length))
+                        {
+                            return Err(bad(
+                                path,
+                                format!("{what}: capsule radius {radius} m, length {length} m out of range"),
+                            ));
                         }
-                        Geom::Cylinder { radius, length: length + 2.0 * radius }
+                        Geom::Cylinder {
+                            radius,
+                            length: length + 2.0 * radius,
+                        }
                     }
                     "mesh" => {
-                        let file = g.attribute("filename").ok_or_else(|| bad(path, format!("{what}: mesh without a filename")))?;
-                        let scale = vec3(g.attribute("scale"), V3::repeat(1.0), &format!("{what} mesh scale")).map_err(|m| bad(path, m))?;
-                        Geom::Mesh { file: file.to_string(), scale }
+                        let file = g
+                            .attribute("filename")
+                            .ok_or_else(|| bad(path, format!("{what}: mesh without a filename")))?;
+                        let scale = vec3(g.attribute("scale"), V3::repeat(1.0), &format!("{what} mesh scale"))
+                            .map_err(|m| bad(path, m))?;
+                        Geom::Mesh {
+                            file: file.to_string(),
+                            scale,
+                        }
                     }
-                    other => return Err(bad(path, format!("{what}: geometry <{other}> is not box, cylinder, sphere, capsule or mesh"))),
+                    other => {
+                        return Err(bad(
+                            path,
+                            format!("{what}: geometry <{other}> is not box, cylinder, sphere, capsule or mesh"),
+                        ));
+                    }
                 };
                 cols.push(Collision { rot, xyz, geom });
             }
@@ -223,9 +261,15 @@ impl HandModel {
         let link_ix = |n: &str| links.iter().position(|(x, _)| x == n);
         let mut joints = Vec::new();
         for j in robot.children().filter(|c| c.has_tag_name("joint")) {
-            let jn = j.attribute("name").ok_or_else(|| bad(path, "a <joint> without a name"))?.to_string();
+            let jn = j
+                .attribute("name")
+                .ok_or_else(|| bad(path, "a <joint> without a name"))?
+                .to_string();
             let what = format!("joint '{jn}'");
-            let kind = j.attribute("type").ok_or_else(|| bad(path, format!("{what}: no type")))?.to_string();
+            let kind = j
+                .attribute("type")
+                .ok_or_else(|| bad(path, format!("{what}: no type")))?
+                .to_string();
             let link_of = |tag: &str| -> Result<String> {
                 let l = j
                     .children()
@@ -241,10 +285,15 @@ impl HandModel {
             let child = link_of("child")?;
             let (rot, xyz) = origin(j, &what).map_err(|m| bad(path, m))?;
             if j.children().any(|c| c.has_tag_name("mimic")) {
-                return Err(bad(path, format!("{what}: mimic (coupled) joints are not supported yet")));
+                return Err(bad(
+                    path,
+                    format!("{what}: mimic (coupled) joints are not supported yet"),
+                ));
             }
             let axis = vec3(
-                j.children().find(|c| c.has_tag_name("axis")).and_then(|a| a.attribute("xyz")),
+                j.children()
+                    .find(|c| c.has_tag_name("axis"))
+                    .and_then(|a| a.attribute("xyz")),
                 V3::x(),
                 &format!("{what} axis"),
             )
@@ -253,7 +302,10 @@ impl HandModel {
                 "fixed" => (0.0, 0.0),
                 "continuous" => (-std::f64::consts::PI, std::f64::consts::PI),
                 "revolute" => {
-                    let l = j.children().find(|c| c.has_tag_name("limit")).ok_or_else(|| bad(path, format!("{what}: revolute without <limit>")))?;
+                    let l = j
+                        .children()
+                        .find(|c| c.has_tag_name("limit"))
+                        .ok_or_else(|| bad(path, format!("{what}: revolute without <limit>")))?;
                     let lo = num(l, "lower", &what).map_err(|m| bad(path, m))?;
                     let hi = num(l, "upper", &what).map_err(|m| bad(path, m))?;
                     if lo > hi {
@@ -261,31 +313,70 @@ impl HandModel {
                     }
                     (lo, hi)
                 }
-                other => return Err(bad(path, format!("{what}: type '{other}' is not supported (revolute, continuous, fixed)"))),
+                other => {
+                    return Err(bad(
+                        path,
+                        format!("{what}: type '{other}' is not supported (revolute, continuous, fixed)"),
+                    ));
+                }
             };
-            if kind != "fixed" && !(axis.norm() > 1e-9) {
+            if kind != "fixed" && (axis.norm().is_nan() || axis.norm() <= 1e-9) {
                 return Err(bad(path, format!("{what}: axis has zero length")));
             }
             if parent == child {
                 return Err(bad(path, format!("{what}: link '{parent}' is its own parent")));
             }
-            joints.push(UJoint { name: jn, kind, parent, child, rot, xyz, axis, limits });
+            joints.push(UJoint {
+                name: jn,
+                kind,
+                parent,
+                child,
+                rot,
+                xyz,
+                axis,
+                limits,
+            });
         }
         // the tree: one parent joint per link, one root, no cycle
         let mut parent_joint: HashMap<&str, usize> = HashMap::new();
         for (k, j) in joints.iter().enumerate() {
             if let Some(&o) = parent_joint.get(j.child.as_str()) {
-                return Err(bad(path, format!("link '{}' has two parent joints ('{}', '{}')", j.child, joints[o].name, j.name)));
+                return Err(bad(
+                    path,
+                    format!(
+                        "link '{}' has two parent joints ('{}', '{}')",
+                        j.child, joints[o].name, j.name
+                    ),
+                ));
             }
             parent_joint.insert(j.child.as_str(), k);
         }
-        let roots: Vec<&str> = links.iter().map(|(n, _)| n.as_str()).filter(|n| !parent_joint.contains_key(n)).collect();
+        let roots: Vec<&str> = links
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .filter(|n| !parent_joint.contains_key(n))
+            .collect();
         let root = match roots.as_slice() {
             [r] => r.to_string(),
-            [] => return Err(bad(path, format!("no root link: the joints form a cycle (e.g. through joint '{}')", joints[0].name))),
+            [] => {
+                return Err(bad(
+                    path,
+                    format!(
+                        "no root link: the joints form a cycle (e.g. through joint '{}')",
+                        joints[0].name
+                    ),
+                ));
+            }
             many => {
                 // a link with no joint at all, or a cycle elsewhere
-                return Err(bad(path, format!("{} links have no parent joint ({}): one root expected (a cycle, or a link not joined)", many.len(), many.join(", "))));
+                return Err(bad(
+                    path,
+                    format!(
+                        "{} links have no parent joint ({}): one root expected (a cycle, or a link not joined)",
+                        many.len(),
+                        many.join(", ")
+                    ),
+                ));
             }
         };
         // depth-first from the root, parents first; links never reached sit on a cycle
@@ -295,7 +386,14 @@ impl HandModel {
             our_joint: usize,
         }
         let mut state: HashMap<String, LinkState> = HashMap::new();
-        state.insert(root.clone(), LinkState { rot: M3::identity(), pos: V3::zeros(), our_joint: 0 });
+        state.insert(
+            root.clone(),
+            LinkState {
+                rot: M3::identity(),
+                pos: V3::zeros(),
+                our_joint: 0,
+            },
+        );
         // our joints: (name, parent, rest position, axis, limits, digit root urdf joint)
         struct Ours {
             name: String,
@@ -304,7 +402,13 @@ impl HandModel {
             axis: V3,
             limits: (f64, f64),
         }
-        let mut ours = vec![Ours { name: root.clone(), parent: None, pos: V3::zeros(), axis: V3::zeros(), limits: (0.0, 0.0) }];
+        let mut ours = vec![Ours {
+            name: root.clone(),
+            parent: None,
+            pos: V3::zeros(),
+            axis: V3::zeros(),
+            limits: (0.0, 0.0),
+        }];
         // joints in document order as soon as their parent link is placed (parents first)
         let mut order: Vec<String> = vec![root.clone()];
         let mut done = vec![false; joints.len()];
@@ -334,7 +438,17 @@ impl HandModel {
                     });
                     ours.len() - 1
                 };
-                if state.insert(j.child.clone(), LinkState { rot, pos, our_joint: our }).is_some() {
+                if state
+                    .insert(
+                        j.child.clone(),
+                        LinkState {
+                            rot,
+                            pos,
+                            our_joint: our,
+                        },
+                    )
+                    .is_some()
+                {
                     return Err(bad(path, format!("joint '{}': the tree has a cycle", j.name)));
                 }
                 order.push(j.child.clone());
@@ -344,7 +458,13 @@ impl HandModel {
             }
         }
         if let Some(j) = joints.iter().find(|j| !state.contains_key(&j.child)) {
-            return Err(bad(path, format!("joint '{}': link '{}' is on a cycle, not reached from the root '{root}'", j.name, j.child)));
+            return Err(bad(
+                path,
+                format!(
+                    "joint '{}': link '{}' is on a cycle, not reached from the root '{root}'",
+                    j.name, j.child
+                ),
+            ));
         }
         if ours.len() < 2 {
             return Err(bad(path, "no moving joints"));
@@ -367,15 +487,36 @@ impl HandModel {
             .collect();
         let mut bases: Vec<usize> = (1..ours.len()).filter(|&k| ours[k].parent == Some(0)).collect();
         if bases.len() < 2 || bases.len() > 5 {
-            return Err(bad(path, format!("{} branches leave the root link '{root}': a hand has 2 to 5 digits", bases.len())));
+            return Err(bad(
+                path,
+                format!(
+                    "{} branches leave the root link '{root}': a hand has 2 to 5 digits",
+                    bases.len()
+                ),
+            ));
         }
         // the thumb: its base lies farthest from its nearest other base (or its name says so)
-        let nearest = |b: usize| bases.iter().filter(|&&o| o != b).map(|&o| (ours[o].pos - ours[b].pos).norm()).fold(f64::INFINITY, f64::min);
+        let nearest = |b: usize| {
+            bases
+                .iter()
+                .filter(|&&o| o != b)
+                .map(|&o| (ours[o].pos - ours[b].pos).norm())
+                .fold(f64::INFINITY, f64::min)
+        };
         let thumb = bases
             .iter()
             .copied()
-            .find(|&b| (b..ours.len()).filter(|&k| branch[k] == Some(b)).any(|k| ours[k].name.to_lowercase().contains("thumb")))
-            .unwrap_or_else(|| *bases.iter().max_by(|&&a, &&b| nearest(a).total_cmp(&nearest(b))).unwrap_or(&bases[0]));
+            .find(|&b| {
+                (b..ours.len())
+                    .filter(|&k| branch[k] == Some(b))
+                    .any(|k| ours[k].name.to_lowercase().contains("thumb"))
+            })
+            .unwrap_or_else(|| {
+                *bases
+                    .iter()
+                    .max_by(|&&a, &&b| nearest(a).total_cmp(&nearest(b)))
+                    .unwrap_or(&bases[0])
+            });
         bases.retain(|&b| b != thumb);
         // the others along their line (the two bases farthest apart), from the thumb's end
         let (mut ea, mut eb, mut far) = (bases[0], bases[0], -1.0);
@@ -389,7 +530,11 @@ impl HandModel {
         }
         let u = ours[eb].pos - ours[ea].pos;
         let proj = |x: usize| ours[x].pos.dot(&u);
-        let sign = if (proj(thumb) - proj(ea)).abs() <= (proj(thumb) - proj(eb)).abs() { 1.0 } else { -1.0 };
+        let sign = if (proj(thumb) - proj(ea)).abs() <= (proj(thumb) - proj(eb)).abs() {
+            1.0
+        } else {
+            -1.0
+        };
         bases.sort_by(|&a, &b| (sign * proj(a)).total_cmp(&(sign * proj(b))));
         let mut digit_of_base: HashMap<usize, Finger> = HashMap::new();
         digit_of_base.insert(thumb, Finger::Thumb);
@@ -413,37 +558,68 @@ impl HandModel {
                         if k == 0 && signed_perm {
                             let half = rot.abs() * h;
                             let r = (0.4 * half.min()).min(0.01);
-                            Out::Box { center, half: half.add_scalar(-r).map(|x| x.max(0.0)), radius: r }
+                            Out::Box {
+                                center,
+                                half: half.add_scalar(-r).map(|x| x.max(0.0)),
+                                radius: r,
+                            }
                         } else {
                             let i = h.imax();
                             let others: Vec<f64> = (0..3).filter(|&a| a != i).map(|a| h[a]).collect();
                             capsule_between(center, rot.column(i).into_owned(), h[i], (others[0] * others[1]).sqrt())
                         }
                     }
-                    Geom::Cylinder { radius, length } => capsule_between(center, rot.column(2).into_owned(), length / 2.0, *radius),
+                    Geom::Cylinder { radius, length } => {
+                        capsule_between(center, rot.column(2).into_owned(), length / 2.0, *radius)
+                    }
                     Geom::Sphere(r) => {
                         // along the digit: from its joint toward the sphere
-                        let d = if center.norm() > 1e-9 { center.normalize() } else { V3::z() };
+                        let d = if center.norm() > 1e-9 {
+                            center.normalize()
+                        } else {
+                            V3::z()
+                        };
                         capsule_between(center, d, *r + 1e-4, *r)
                     }
                     Geom::Mesh { file, scale } => {
-                        let mp = resolve_mesh(path, file).ok_or_else(|| bad(path, format!("{what}: mesh '{file}' not found")))?;
+                        let mp = resolve_mesh(path, file)
+                            .ok_or_else(|| bad(path, format!("{what}: mesh '{file}' not found")))?;
                         let raw = match crate::object::io::read_object(&mp) {
                             Ok(crate::object::io::RawObject::Mesh(m)) => m,
-                            Ok(_) => return Err(bad(path, format!("{what}: '{}' is a point cloud, not a mesh", mp.display()))),
+                            Ok(_) => {
+                                return Err(bad(
+                                    path,
+                                    format!("{what}: '{}' is a point cloud, not a mesh", mp.display()),
+                                ));
+                            }
                             Err(e) => return Err(bad(path, format!("{what}: {e}"))),
                         };
-                        let pts: Vec<V3> = raw.vertices.iter().map(|v| center + rot * v.component_mul(scale)).collect();
+                        let pts: Vec<V3> = raw
+                            .vertices
+                            .iter()
+                            .map(|v| center + rot * v.component_mul(scale))
+                            .collect();
                         if pts.len() < 4 {
-                            return Err(bad(path, format!("{what}: mesh '{}' has fewer than 4 vertices", mp.display())));
+                            return Err(bad(
+                                path,
+                                format!("{what}: mesh '{}' has fewer than 4 vertices", mp.display()),
+                            ));
                         }
                         let mean = pts.iter().sum::<V3>() / pts.len() as f64;
-                        let cov = pts.iter().fold(M3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose());
+                        let cov = pts
+                            .iter()
+                            .fold(M3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose());
                         let eig = cov.symmetric_eigen();
                         let dir = eig.eigenvectors.column(eig.eigenvalues.imax()).into_owned().normalize();
                         let s: Vec<f64> = pts.iter().map(|p| (p - mean).dot(&dir)).collect();
-                        let (lo, hi) = s.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-                        let mut d: Vec<f64> = pts.iter().zip(&s).map(|(p, si)| (p - mean - dir * *si).norm()).collect();
+                        let (lo, hi) = s
+                            .iter()
+                            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+                        let mut d: Vec<f64> = pts
+                            .iter()
+                            .zip(&s)
+                            .map(|(p, si)| (p - mean - dir * *si).norm())
+                            .collect();
                         d.sort_by(f64::total_cmp);
                         let r = d[(d.len() - 1) * 9 / 10];
                         capsule_between(mean + dir * ((lo + hi) / 2.0), dir, (hi - lo) / 2.0 + r, r)
@@ -453,10 +629,15 @@ impl HandModel {
             }
         }
         if !shapes.iter().any(|(k, _)| *k == 0) {
-            return Err(bad(path, format!("the root link '{root}' has no collision geometry (the palm)")));
+            return Err(bad(
+                path,
+                format!("the root link '{root}' has no collision geometry (the palm)"),
+            ));
         }
         // palmar direction per digit: where its flexion joints move its shapes at rest
-        let digits: Vec<Finger> = std::iter::once(Finger::Thumb).chain(bases.iter().map(|&b| digit_of_base[&b])).collect();
+        let digits: Vec<Finger> = std::iter::once(Finger::Thumb)
+            .chain(bases.iter().map(|&b| digit_of_base[&b]))
+            .collect();
         let mut palmar: HashMap<Finger, V3> = HashMap::new();
         for &f in &digits {
             let mut acc = V3::zeros();
@@ -480,14 +661,25 @@ impl HandModel {
                 }
             }
             if acc.norm() < 1e-9 {
-                return Err(bad(path, format!("digit {}: no flexion joint (upper limit > |lower|) to tell its palm side", f.name())));
+                return Err(bad(
+                    path,
+                    format!(
+                        "digit {}: no flexion joint (upper limit > |lower|) to tell its palm side",
+                        f.name()
+                    ),
+                ));
             }
             palmar.insert(f, acc.normalize());
         }
-        let fingers: Vec<V3> = digits.iter().filter(|&&f| f != Finger::Thumb).map(|f| palmar[f]).collect();
+        let fingers: Vec<V3> = digits
+            .iter()
+            .filter(|&&f| f != Finger::Thumb)
+            .map(|f| palmar[f])
+            .collect();
         let palm_dir = (fingers.iter().sum::<V3>()).normalize();
         // the hand JSON, then the shared builder (validation, contact and sphere rules)
-        let mut raw: serde_json::Value = serde_json::from_str(DEFAULT_HAND_JSON).map_err(|e| Error::Hand(e.to_string()))?;
+        let mut raw: serde_json::Value =
+            serde_json::from_str(DEFAULT_HAND_JSON).map_err(|e| Error::Hand(e.to_string()))?;
         let arr = |x: V3| serde_json::json!([x.x, x.y, x.z]);
         let mut jj = Vec::new();
         for (k, o) in ours.iter().enumerate() {
@@ -520,8 +712,14 @@ impl HandModel {
             if let Out::Capsule { a, b, radius } = s {
                 let base = ours[branch[*k].unwrap_or(*k)].pos;
                 let (pa, pb) = (ours[*k].pos + a, ours[*k].pos + b);
-                let (end, other) = if (pb - base).norm() >= (pa - base).norm() { (pb, pa) } else { (pa, pb) };
-                let dir = (end - other).try_normalize(1e-12).unwrap_or_else(|| (end - base).normalize());
+                let (end, other) = if (pb - base).norm() >= (pa - base).norm() {
+                    (pb, pa)
+                } else {
+                    (pa, pb)
+                };
+                let dir = (end - other)
+                    .try_normalize(1e-12)
+                    .unwrap_or_else(|| (end - base).normalize());
                 let tip = end + dir * *radius;
                 let reach = (tip - base).norm();
                 if tip_shape.get(&f).is_none_or(|t| reach > t.1) {
@@ -538,18 +736,25 @@ impl HandModel {
                     let d = (b - a).normalize();
                     let pp = p - d * d.dot(&p);
                     let pp = if pp.norm() > 1e-6 { pp.normalize() } else { p };
-                    (serde_json::json!({"capsule": {"a": arr(*a), "b": arr(*b), "radius": radius}}), pp)
+                    (
+                        serde_json::json!({"capsule": {"a": arr(*a), "b": arr(*b), "radius": radius}}),
+                        pp,
+                    )
                 }
                 Out::Box { center, half, radius } => {
                     let ax = palm_dir.iamax();
                     let mut p = V3::zeros();
                     p[ax] = palm_dir[ax].signum();
-                    (serde_json::json!({"rounded_box": {"center": arr(*center), "half_extents": arr(*half), "radius": radius}}), p)
+                    (
+                        serde_json::json!({"rounded_box": {"center": arr(*center), "half_extents": arr(*half), "radius": radius}}),
+                        p,
+                    )
                 }
             };
             let tip = tip_shape.get(&f).filter(|t| t.0 == i).map(|t| arr(t.2));
             // the palm link first: the model's palm frame is its first palm link
-            let mut l = serde_json::json!({"joint": ours[*k].name, "finger": f.name(), "shape": shape, "palmar": arr(pal)});
+            let mut l =
+                serde_json::json!({"joint": ours[*k].name, "finger": f.name(), "shape": shape, "palmar": arr(pal)});
             if let Some(t) = tip {
                 l["tip"] = t;
             }

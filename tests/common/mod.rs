@@ -70,3 +70,151 @@ pub fn synthetic_mano_dir() -> Option<std::path::PathBuf> {
     })
     .clone()
 }
+
+/// One joint of [`TEST_URDF_JOINTS`]: name, type, parent, child, origin xyz, rpy, axis, limits.
+#[allow(dead_code)]
+pub type UrdfJoint = (
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+    [f64; 3],
+    [f64; 3],
+    [f64; 3],
+    [f64; 2],
+);
+
+/// A small three-digit robot hand (thumb and two fingers) with rotated joint origins, a fixed
+/// fingertip, a continuous joint and every collision geometry kind.
+#[allow(dead_code)]
+pub const TEST_URDF_JOINTS: [UrdfJoint; 8] = [
+    (
+        "th_base",
+        "revolute",
+        "base",
+        "th1",
+        [0.02, -0.03, 0.0],
+        [0.3, 0.0, 0.5],
+        [0.0, 0.0, 1.0],
+        [0.0, 1.2],
+    ),
+    (
+        "th_flex",
+        "revolute",
+        "th1",
+        "th2",
+        [0.0, 0.0, 0.04],
+        [0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [-0.2, 1.4],
+    ),
+    (
+        "th_tip",
+        "fixed",
+        "th2",
+        "th2_tip",
+        [0.0, 0.0, 0.03],
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 0.0],
+    ),
+    (
+        "f1_abd",
+        "revolute",
+        "base",
+        "f1a",
+        [0.0, 0.01, 0.09],
+        [0.1, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [-0.4, 0.4],
+    ),
+    (
+        "f1_flex",
+        "revolute",
+        "f1a",
+        "f1b",
+        [0.0, 0.0, 0.01],
+        [0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [-0.1, 1.6],
+    ),
+    (
+        "f1_dist",
+        "revolute",
+        "f1b",
+        "f1c",
+        [0.0, 0.0, 0.04],
+        [0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 1.5],
+    ),
+    (
+        "f2_flex",
+        "revolute",
+        "base",
+        "f2a",
+        [0.0, -0.01, 0.09],
+        [0.0, 0.0, 0.2],
+        [0.0, 1.0, 0.0],
+        [-0.1, 1.6],
+    ),
+    (
+        "f2_dist",
+        "continuous",
+        "f2a",
+        "f2b",
+        [0.0, 0.0, 0.045],
+        [0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0],
+    ),
+];
+
+/// Write the test hand's URDF (and the phalanx mesh it names, an octagonal prism in mm) to
+/// `dir`; returns the URDF's path.
+#[allow(dead_code)]
+pub fn write_test_urdf(dir: &std::path::Path) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let mut obj = String::new();
+    for z in [0.0, 30.0] {
+        for k in 0..8 {
+            let a = k as f64 * std::f64::consts::PI / 4.0;
+            obj.push_str(&format!("v {} {} {z}\n", 8.0 * a.cos(), 8.0 * a.sin()));
+        }
+    }
+    for k in 0..8 {
+        let (a, b) = (k + 1, (k + 1) % 8 + 1);
+        obj.push_str(&format!("f {a} {b} {}\nf {a} {} {}\n", b + 8, b + 8, a + 8));
+    }
+    for k in 1..7 {
+        obj.push_str(&format!("f 1 {} {}\nf 9 {} {}\n", k + 2, k + 1, k + 9, k + 10));
+    }
+    std::fs::write(dir.join("meshes/phalanx.obj"), obj).unwrap();
+    let geom = |link: &str| -> &'static str {
+        match link {
+            "base" => r#"<origin xyz="0 0 0.045"/><geometry><box size="0.03 0.08 0.09"/></geometry>"#,
+            "th1" => r#"<origin xyz="0 0 0.02"/><geometry><cylinder radius="0.01" length="0.04"/></geometry>"#,
+            "th2" => r#"<origin xyz="0 0 0.015" rpy="0 0 0.3"/><geometry><box size="0.016 0.018 0.03"/></geometry>"#,
+            "th2_tip" => r#"<geometry><sphere radius="0.009"/></geometry>"#,
+            "f1a" => r#"<origin xyz="0 0 0.005"/><geometry><sphere radius="0.009"/></geometry>"#,
+            "f1b" => r#"<origin xyz="0 0 0.02"/><geometry><cylinder radius="0.009" length="0.04"/></geometry>"#,
+            "f1c" => r#"<geometry><mesh filename="meshes/phalanx.obj" scale="0.001 0.001 0.001"/></geometry>"#,
+            "f2a" => r#"<origin xyz="0 0 0.0225"/><geometry><box size="0.018 0.02 0.045"/></geometry>"#,
+            _ => r#"<origin xyz="0 0 0.015"/><geometry><capsule radius="0.008" length="0.02"/></geometry>"#,
+        }
+    };
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<robot name=\"tri_hand\">\n");
+    for l in ["base", "th1", "th2", "th2_tip", "f1a", "f1b", "f1c", "f2a", "f2b"] {
+        s.push_str(&format!("  <link name=\"{l}\"><visual><geometry><box size=\"1 1 1\"/></geometry></visual><collision>{}</collision></link>\n", geom(l)));
+    }
+    for (n, t, p, c, xyz, rpy, axis, lim) in TEST_URDF_JOINTS {
+        s.push_str(&format!(
+            "  <joint name=\"{n}\" type=\"{t}\"><parent link=\"{p}\"/><child link=\"{c}\"/><origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/><axis xyz=\"{} {} {}\"/><limit lower=\"{}\" upper=\"{}\" effort=\"1\" velocity=\"1\"/></joint>\n",
+            xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2], axis[0], axis[1], axis[2], lim[0], lim[1]
+        ));
+    }
+    s.push_str("</robot>\n");
+    let p = dir.join("tri_hand.urdf");
+    std::fs::write(&p, s).unwrap();
+    p
+}
