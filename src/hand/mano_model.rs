@@ -37,6 +37,7 @@
 //! open hand's documented rules on these shapes.
 use super::model::{DEFAULT_HAND_JSON, HandModel, MIN_LINK_RADIUS};
 use super::npy::NdArray;
+use super::pickle::Value;
 use crate::error::{Error, Result};
 use crate::math::{M3, V3, exp_so3};
 use std::path::Path;
@@ -400,8 +401,6 @@ impl ManoModel {
         }
     }
 }
-
-use super::pickle::Value;
 
 /// A MANO hand in use: the model and its shape, kept on the [`HandModel`] made from it.
 #[derive(Debug, Clone)]
