@@ -76,11 +76,14 @@ def build_model(hand_xml, pieces):
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.noslip_iterations = 2
     spec.option.impratio = 10
-    root = spec.body("wrist")
+    # the hand's root body: the first under <worldbody> (`wrist` for the open and MANO hands, the
+    # URDF's root link for a robot hand)
+    root = spec.worldbody.first_body()
+    root_name = root.name
     root.add_freejoint(name="hand_root")
     spec.worldbody.add_body(name="hand_mocap", mocap=True)
     weld = spec.add_equality(
-        type=mujoco.mjtEq.mjEQ_WELD, name1="hand_mocap", name2="wrist", objtype=mujoco.mjtObj.mjOBJ_BODY
+        type=mujoco.mjtEq.mjEQ_WELD, name1="hand_mocap", name2=root_name, objtype=mujoco.mjtObj.mjOBJ_BODY
     )
     # MjSpec's default weld data is not the XML default (its anchor is (0, 1, 0) m, 1 m from the
     # wrist, and a 1 N push then swings the hand by ~4 cm): set the XML one, anchor and relative

@@ -27,7 +27,7 @@ pub enum HandCmd {
     /// and collision spheres per digit (and, for `mano:FILE`, how closely the fitted shapes
     /// follow the mesh); `--rerun` draws the hand at its open pose with both.
     Check {
-        /// The hand: a hand JSON or `mano:FILE[:betas=…]` (as `--hand`).
+        /// The hand: a hand JSON, a `.urdf` or `mano:FILE[:betas=…]` (as `--hand`).
         file: PathBuf,
         #[command(flatten)]
         rerun: super::RerunArgs,
