@@ -106,6 +106,15 @@ pub struct ManoOutput {
     pub vertices: Vec<V3>,
 }
 
+/// Offset of vertex `i` by blend directions `dirs` (`[v][axis][k]`, `n` per vertex axis)
+/// weighted by `coeffs` (the first `coeffs.len()` of them).
+fn blend(dirs: &[f64], n: usize, i: usize, coeffs: &[f64]) -> V3 {
+    V3::from_fn(|c, _| {
+        let row = &dirs[(i * 3 + c) * n..(i * 3 + c + 1) * n];
+        row.iter().zip(coeffs).map(|(a, b)| a * b).sum::<f64>()
+    })
+}
+
 fn bad(path: &Path, m: impl Into<String>) -> Error {
     Error::malformed("MANO model", path, m)
 }
@@ -280,19 +289,11 @@ impl ManoModel {
                 self.n_betas
             )));
         }
-        let nb = self.n_betas;
         Ok(self
             .v_template
             .iter()
             .enumerate()
-            .map(|(i, v)| {
-                let mut o = *v;
-                for c in 0..3 {
-                    let row = &self.shapedirs[(i * 3 + c) * nb..(i * 3 + c + 1) * nb];
-                    o[c] += row.iter().zip(betas).map(|(a, b)| a * b).sum::<f64>();
-                }
-                o
-            })
+            .map(|(i, v)| v + blend(&self.shapedirs, self.n_betas, i, betas))
             .collect())
     }
 
@@ -380,11 +381,7 @@ impl ManoModel {
             .iter()
             .enumerate()
             .map(|(i, v)| {
-                let mut vp = *v;
-                for c in 0..3 {
-                    let row = &self.posedirs[(i * 3 + c) * MANO_POSE_FEATURES..(i * 3 + c + 1) * MANO_POSE_FEATURES];
-                    vp[c] += row.iter().zip(&pf).map(|(a, b)| a * b).sum::<f64>();
-                }
+                let vp = v + blend(&self.posedirs, MANO_POSE_FEATURES, i, &pf);
                 let w = &self.weights[i * MANO_JOINTS..(i + 1) * MANO_JOINTS];
                 let mut rot = M3::zeros();
                 let mut t = V3::zeros();
