@@ -15,8 +15,8 @@
 //!   config {…every weight and schedule…},
 //!   grasps: [ { rank, candidate, parent?, energy, energy_terms {fc, cone, rank, dis, pen, hpen, spen,
 //!               joints, part, table}, wrist {translation, rotation (3×3 row-major),
-//!               axis_angle}, joints {name: rad}, mano {global_orient, hand_pose, betas,
-//!               transl, wrist_position}, contacts [{point, normal, link, finger, part,
+//!               axis_angle}, joints {name: rad}, mano? {global_orient, hand_pose, betas,
+//!               transl, wrist_position} (MANO-layout hands only), contacts [{point, normal, link, finger, part,
 //!               distance_mm}], metrics {max_penetration_mm, hand_in_object_mm,
 //!               object_in_hand_mm, fingers_in_contact, contact_count, target_share,
 //!               touches_avoided, joints_in_limits, load_residual, valid, holds,
@@ -126,7 +126,10 @@ pub struct GraspRecord {
     pub energy_terms: Terms,
     pub wrist: WristRecord,
     pub joints: BTreeMap<String, f64>,
-    pub mano: ManoParams,
+    /// MANO parameters of the grasp, for hands in MANO's joint layout (the open hand, a MANO
+    /// file's); absent for robot hands, whose `joints` drive them directly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mano: Option<ManoParams>,
     pub selected_contacts: Vec<usize>,
     pub contacts: Vec<Contact>,
     pub metrics: QuickMetrics,
@@ -320,7 +323,7 @@ pub fn grasp_record(hand: &HandModel, rank: usize, g: &GraspResult) -> GraspReco
             axis_angle: arr(&crate::math::log_so3(r)),
         },
         joints: joint_map(hand, &g.pose.joints),
-        mano: hand.mano_params(&g.pose),
+        mano: hand.mano_layout.then(|| hand.mano_params(&g.pose)),
         selected_contacts: g.selected.clone(),
         contacts: g.contacts.clone(),
         metrics: g.metrics.clone(),

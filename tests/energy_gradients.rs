@@ -148,6 +148,27 @@ fn gradients_with_other_hands() {
         "tri_hand.urdf".to_string(),
         HandModel::load_urdf(&common::write_test_urdf(&urdf_dir)).unwrap(),
     )];
+    let mjcf_dir = std::env::temp_dir().join(format!("dexgrasp_grad_mjcf_{}", std::process::id()));
+    hands.push((
+        "hand.xml (MJCF)".to_string(),
+        HandModel::load_mjcf(&common::write_test_mjcf(&mjcf_dir)).unwrap(),
+    ));
+    // the fetched robot hands (scripts/fetch_hands.sh; .ci/run sets DEXGRASP_ROBOT_HANDS)
+    if let Some(dir) = common::robot_hands_dir() {
+        for f in [
+            "allegro/urdf/allegro_right_hand.urdf",
+            "leap/urdf/ghand_right.urdf",
+            "shadow/hand/shadow_hand.xml",
+        ] {
+            let p = dir.join(f);
+            let hand = if f.ends_with(".xml") {
+                HandModel::load_mjcf(&p)
+            } else {
+                HandModel::load_urdf(&p)
+            };
+            hands.push((f.to_string(), hand.unwrap()));
+        }
+    }
     if let Some(dir) = common::synthetic_mano_dir() {
         for (file, betas) in [("MANO_RIGHT.pkl", vec![0.8, -1.2, 0.5]), ("MANO_LEFT.pkl", vec![])] {
             hands.push((file.to_string(), HandModel::load_mano(&dir.join(file), &betas).unwrap()));
@@ -203,4 +224,60 @@ fn gradient_total_default_weights() {
         assert!((fd - g[i]).abs() <= 1e-4 * fd.abs().max(1.0), "{i}: {fd} vs {}", g[i]);
     }
     let _ = (V3::zeros(), exp_so3(&V3::zeros()));
+}
+
+/// A coupled DoF (URDF `<mimic>`: f2_dist = 0.8 f2_flex + 0.1): the optimizer's gradient,
+/// [`HandModel::fold_coupled`] of the energy's, is the gradient of `E(couple(q))` — central
+/// differences of the coupled energy agree with it in every parameter (zero along the coupled
+/// DoF itself), with all terms at their default weights.
+#[test]
+fn coupled_dof_gradient_is_the_chain_rule() {
+    let d = std::env::temp_dir().join(format!("dexgrasp_grad_mimic_{}", std::process::id()));
+    let text = std::fs::read_to_string(common::write_test_urdf(&d)).unwrap();
+    let coupled = text.replacen(
+        "<child link=\"f2b\"/>",
+        "<child link=\"f2b\"/><mimic joint=\"f2_flex\" multiplier=\"0.8\" offset=\"0.1\"/>",
+        1,
+    );
+    let p = d.join("mimic.urdf");
+    std::fs::write(&p, coupled).unwrap();
+    let hand = HandModel::load_urdf(&p).unwrap();
+    let k = hand.dofs.iter().position(|x| x.name == "f2_dist").unwrap();
+    let src = hand.dofs.iter().position(|x| x.name == "f2_flex").unwrap();
+    let mimic = hand.dofs[k].mimic.expect("f2_dist is coupled");
+    assert_eq!((mimic.source, mimic.multiplier, mimic.offset), (src, 0.8, 0.1));
+    let f = make_fixture(hand);
+    let m = &f.base;
+    let slots = ContactSlots::new(&m.hand);
+    let mut rng = StdRng::seed_from_u64(31);
+    let mut ip = m.config.init.clone();
+    ip.standoff = [-0.035, 0.0];
+    for _ in 0..6 {
+        let pose = initial_pose(&m.hand, &f.hull, &ip, &mut rng);
+        // the initial pose is coupled already
+        assert!((pose.joints[k] - (0.8 * pose.joints[src] + 0.1)).abs() < 1e-12);
+        let contacts = slots.initial(&mut rng, 3);
+        let r_ref: M3 = pose.rotation;
+        let mut q = pose.to_params();
+        for (j, dd) in m.hand.dofs.iter().enumerate() {
+            q[6 + j] = q[6 + j].clamp(dd.lo + 1e-3, dd.hi - 1e-3);
+        }
+        m.hand.couple(&mut q[6..]);
+        let mut g = vec![0.0; q.len()];
+        let mut acc = GradAcc::new(&m.hand);
+        let t = m.evaluate(&q, &r_ref, &contacts, Some((&mut g, &mut acc)));
+        m.hand.fold_coupled(&mut g[6..]);
+        assert_eq!(g[6 + k], 0.0);
+        let e0 = t.total(&m.config.weights);
+        let energy = |x: &[f64]| {
+            let mut x = x.to_vec();
+            m.hand.couple(&mut x[6..]);
+            m.evaluate(&x, &r_ref, &contacts, None).total(&m.config.weights)
+        };
+        for (i, &gi) in g.iter().enumerate() {
+            if let Err((fd, h)) = common::matches_central_difference(energy, &q, i, gi, e0) {
+                panic!("param {i}: finite difference {fd} (h {h}) vs folded analytic {gi}");
+            }
+        }
+    }
 }

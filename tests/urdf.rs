@@ -156,9 +156,9 @@ fn bad_urdf_files_are_errors() {
         ),
         (
             "<child link=\"f2b\"/>",
-            "<child link=\"f2b\"/><mimic joint=\"f2_flex\"/>",
+            "<child link=\"f2b\"/><mimic joint=\"nowhere\"/>",
             "",
-            &["f2_dist", "mimic"],
+            &["f2_dist", "mimics 'nowhere'"],
         ),
         (
             "<cylinder radius=\"0.01\" length=\"0.04\"/>",
@@ -192,6 +192,288 @@ fn bad_urdf_files_are_errors() {
         let p = d.join(name);
         std::fs::write(&p, text).unwrap();
         assert!(HandModel::load_urdf(&p).unwrap_err().to_string().contains(name));
+    }
+}
+
+/// The same robot with every revolute joint's axis and limits reversed (flexion negative, as
+/// LEAP's URDF has it) is the same hand: the same shapes, palm side and palmar directions, each
+/// DoF's axis and open angle negated.
+#[test]
+fn reversed_joint_conventions_give_the_same_hand() {
+    let d = tmp("reversed");
+    let urdf = common::write_test_urdf(&d);
+    let text = std::fs::read_to_string(&urdf).unwrap();
+    let mut rev = text.clone();
+    for (n, kind, _, _, _, _, axis, lim) in common::TEST_URDF_JOINTS {
+        if kind != "revolute" {
+            continue;
+        }
+        let from = format!(
+            "<axis xyz=\"{} {} {}\"/><limit lower=\"{}\" upper=\"{}\"",
+            axis[0], axis[1], axis[2], lim[0], lim[1]
+        );
+        let to = format!(
+            "<axis xyz=\"{} {} {}\"/><limit lower=\"{}\" upper=\"{}\"",
+            -axis[0], -axis[1], -axis[2], -lim[1], -lim[0]
+        );
+        assert!(rev.contains(&from), "{n}");
+        rev = rev.replacen(&from, &to, 1);
+    }
+    let p = d.join("reversed.urdf");
+    std::fs::write(&p, rev).unwrap();
+    let (a, b) = (HandModel::load_urdf(&urdf).unwrap(), HandModel::load_urdf(&p).unwrap());
+    assert_eq!(a.links.len(), b.links.len());
+    for (la, lb) in a.links.iter().zip(&b.links) {
+        assert_eq!((la.joint, la.finger), (lb.joint, lb.finger));
+        assert!((la.palmar - lb.palmar).norm() < 1e-12, "{:?}", la.finger);
+        match (&la.shape, &lb.shape) {
+            (
+                dexgrasp::hand::Shape::Capsule { a: a1, b: b1, .. },
+                dexgrasp::hand::Shape::Capsule { a: a2, b: b2, .. },
+            ) => {
+                assert!((a1 - a2).norm() < 1e-12 && (b1 - b2).norm() < 1e-12)
+            }
+            (
+                dexgrasp::hand::Shape::RoundedBox { center: c1, .. },
+                dexgrasp::hand::Shape::RoundedBox { center: c2, .. },
+            ) => {
+                assert!((c1 - c2).norm() < 1e-12)
+            }
+            _ => panic!("shape kinds differ"),
+        }
+    }
+    assert!((a.palm_frame().1 - b.palm_frame().1).norm() < 1e-12);
+    for (da, db) in a.dofs.iter().zip(&b.dofs) {
+        if da.name == "f2_dist" {
+            continue; // continuous: ±π either way
+        }
+        assert!((da.axis + db.axis).norm() < 1e-12, "{}", da.name);
+        assert!(
+            (da.open + db.open).abs() < 1e-12 && (da.lo + db.hi).abs() < 1e-12,
+            "{}",
+            da.name
+        );
+    }
+}
+
+/// A URDF without collision elements (a CAD export such as ghand's LEAP) uses its visual
+/// meshes, pooled per moving joint: two 30 mm prisms stacked on one link, one of them on a
+/// fixed child, become one capsule spanning both.
+#[test]
+fn visual_meshes_are_pooled_when_there_is_no_collision() {
+    let d = tmp("visual");
+    let text = std::fs::read_to_string(common::write_test_urdf(&d)).unwrap();
+    let mut vis = text
+        .replace(
+            "<visual><geometry><box size=\"1 1 1\"/></geometry></visual><collision>",
+            "<visual>",
+        )
+        .replace("</collision>", "</visual>");
+    assert!(!vis.contains("collision"));
+    // a second prism 30 mm further along f1c, on a fixed child link
+    vis = vis.replace(
+        "</robot>",
+        "<link name=\"f1c_more\"><visual><origin xyz=\"0 0 0.03\"/><geometry><mesh filename=\"meshes/phalanx.obj\" scale=\"0.001 0.001 0.001\"/></geometry></visual></link>\n  <joint name=\"f1c_fix\" type=\"fixed\"><parent link=\"f1c\"/><child link=\"f1c_more\"/></joint>\n</robot>",
+    );
+    let p = d.join("visual.urdf");
+    std::fs::write(&p, vis).unwrap();
+    let hand = HandModel::load_urdf(&p).unwrap();
+    let k = hand.joints.iter().position(|j| j.name == "f1_dist").unwrap();
+    let shapes: Vec<_> = hand.links.iter().filter(|l| l.joint == k).collect();
+    assert_eq!(shapes.len(), 1, "one pooled shape on f1_dist");
+    match shapes[0].shape {
+        dexgrasp::hand::Shape::Capsule { a, b, radius } => {
+            // the prisms span 60 mm along the link: the capsule's segment does
+            let len = (b - a).norm();
+            assert!((len - 0.06).abs() < 1e-9, "length {len}");
+            assert!((radius - 0.008).abs() < 1e-3, "radius {radius}");
+        }
+        _ => panic!("a capsule expected"),
+    }
+}
+
+/// The fetched robot hands (`scripts/fetch_hands.sh`, which `.ci/run` runs): Allegro and
+/// LEAP (ghand's CAD URDF: no collision elements, flexion negative) load with their digits, and
+/// their forward kinematics equal yourdfpy's (`tests/py/urdf_fk.py`) at 20 random joint vectors.
+#[test]
+fn fetched_robot_hands_equal_yourdfpys_kinematics() {
+    let Some(dir) = common::robot_hands_dir() else { return };
+    let d = tmp("fetched");
+    std::fs::create_dir_all(&d).unwrap();
+    for (file, ndof, digits) in [
+        ("allegro/urdf/allegro_right_hand.urdf", 16, 4),
+        ("leap/urdf/ghand_right.urdf", 16, 4),
+    ] {
+        let path = dir.join(file);
+        let hand = HandModel::load_urdf(&path).unwrap();
+        assert_eq!(hand.ndof(), ndof, "{file}");
+        let mut fingers: Vec<Finger> = Vec::new();
+        for l in &hand.links {
+            if l.finger != Finger::Palm && !fingers.contains(&l.finger) {
+                fingers.push(l.finger);
+            }
+        }
+        assert_eq!(fingers.len(), digits, "{file}");
+        assert!(fingers.contains(&Finger::Thumb), "{file}");
+        // flexion closes toward the palm: each digit's tip moves palmward when its flexion DoFs
+        // move 0.3 rad from the open pose toward their flexion side
+        let (_, palmar) = hand.palm_frame();
+        for f in &fingers {
+            let tip_link = hand.links.iter().find(|l| l.finger == *f && l.tip.is_some()).unwrap();
+            let tip = |joints: Vec<f64>| {
+                let fk = hand.fk(&HandPose {
+                    translation: V3::zeros(),
+                    rotation: M3::identity(),
+                    joints,
+                });
+                fk.point(tip_link.joint, &tip_link.tip.unwrap())
+            };
+            let open = hand.open_pose();
+            let mut closed = open.clone();
+            for (i, dof) in hand.dofs.iter().enumerate() {
+                let side = if dof.hi >= 2.0 * dof.lo.abs() && dof.hi > 0.0 {
+                    1.0
+                } else if -dof.lo >= 2.0 * dof.hi.max(0.0) {
+                    -1.0
+                } else {
+                    0.0
+                };
+                closed[i] = (open[i] + 0.3 * side).clamp(dof.lo, dof.hi);
+            }
+            assert!(
+                (tip(closed) - tip(open)).dot(&palmar) > 0.0,
+                "{file}: {f:?} does not close palmward"
+            );
+        }
+        if !common::python_imports_or_skip("yourdfpy", "DEXGRASP_REQUIRE_MUJOCO", "yourdfpy==0.0.60") {
+            continue;
+        }
+        let mut rng = StdRng::seed_from_u64(9);
+        let configs: Vec<Vec<f64>> = (0..20)
+            .map(|_| hand.dofs.iter().map(|x| rng.random_range(x.lo..x.hi)).collect())
+            .collect();
+        let cfg: Vec<serde_json::Value> = configs
+            .iter()
+            .map(|c| {
+                serde_json::Value::Object(
+                    hand.dofs
+                        .iter()
+                        .zip(c)
+                        .map(|(x, v)| (x.name.clone(), serde_json::json!(v)))
+                        .collect(),
+                )
+            })
+            .collect();
+        let cp = d.join("configs.json");
+        std::fs::write(&cp, serde_json::to_string(&cfg).unwrap()).unwrap();
+        let o = std::process::Command::new("python3")
+            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/py/urdf_fk.py"))
+            .arg(&path)
+            .arg(&cp)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let theirs: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).unwrap();
+        for (c, t) in configs.iter().zip(&theirs) {
+            let fk = hand.fk(&HandPose {
+                translation: V3::zeros(),
+                rotation: M3::identity(),
+                joints: c.clone(),
+            });
+            for (i, dof) in hand.dofs.iter().enumerate() {
+                let j = &t[dof.name.as_str()];
+                let o = V3::new(
+                    j["origin"][0].as_f64().unwrap(),
+                    j["origin"][1].as_f64().unwrap(),
+                    j["origin"][2].as_f64().unwrap(),
+                );
+                let a = V3::new(
+                    j["axis"][0].as_f64().unwrap(),
+                    j["axis"][1].as_f64().unwrap(),
+                    j["axis"][2].as_f64().unwrap(),
+                );
+                assert!(
+                    (fk.pos[dof.joint] - o).norm() < 1e-9,
+                    "{file} {}: {:?} vs {o:?}",
+                    dof.name,
+                    fk.pos[dof.joint]
+                );
+                assert!((fk.dof_axis[i] - a).norm() < 1e-9, "{file} {} axis", dof.name);
+            }
+        }
+    }
+}
+
+/// Coupled joints (URDF `<mimic>`): every stage of every grasp keeps the coupling, the limits
+/// of the source are narrowed to keep the coupled joint in its own, a robot hand's grasps carry
+/// no MANO block, and the exported MJCF (an `<equality><joint>`) and URDF (`<mimic>`) say so;
+/// MuJoCo loads the MJCF with its one equality.
+#[test]
+fn grasp_with_coupled_joints() {
+    let d = tmp("mimic");
+    let text = std::fs::read_to_string(common::write_test_urdf(&d)).unwrap();
+    // f1_dist = 0.5 f1_flex + 0.2 (f1_dist's limits [0, 1.5] leave f1_flex its own [-0.1, 1.6])
+    let from = "<child link=\"f1c\"/>";
+    assert!(text.contains(from));
+    let p = d.join("mimic.urdf");
+    std::fs::write(
+        &p,
+        text.replacen(
+            from,
+            "<child link=\"f1c\"/><mimic joint=\"f1_flex\" multiplier=\"0.5\" offset=\"0.2\"/>",
+            1,
+        ),
+    )
+    .unwrap();
+    let out = d.join("g.json");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+        .args(["grasp", "--num", "2", "--seed", "1", "--hand"])
+        .arg(&p)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let g = v["grasps"].as_array().unwrap();
+    assert!(!g.is_empty());
+    for x in g {
+        assert!(x.get("mano").is_none(), "a robot hand's grasp has no MANO block");
+        for stage in [&x["joints"], &x["pregrasp"]["joints"], &x["squeeze"]["joints"]] {
+            let (a, b) = (stage["f1_dist"].as_f64().unwrap(), stage["f1_flex"].as_f64().unwrap());
+            assert!((a - (0.5 * b + 0.2)).abs() < 1e-9, "f1_dist {a} vs f1_flex {b}");
+        }
+    }
+    let export = |format: &str| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+            .args(["hand", "export", "--format", format, "--out"])
+            .arg(d.join("export"))
+            .arg("--hand")
+            .arg(&p)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::path::PathBuf::from(String::from_utf8_lossy(&o.stdout).trim())
+    };
+    let mj = export("mjcf");
+    let mj_text = std::fs::read_to_string(&mj).unwrap();
+    assert!(
+        mj_text.contains(r#"<joint joint1="f1_dist" joint2="f1_flex" polycoef="0.2 0.5 0 0 0"/>"#),
+        "{mj_text}"
+    );
+    let ur_text = std::fs::read_to_string(export("urdf")).unwrap();
+    assert!(ur_text.contains(r#"<mimic joint="f1_flex" multiplier="0.5" offset="0.2"/>"#));
+    if common::python_imports_or_skip("mujoco", "DEXGRASP_REQUIRE_MUJOCO", "mujoco==4.1.0") {
+        let o = std::process::Command::new("python3")
+            .args([
+                "-c",
+                "import mujoco, sys; m = mujoco.MjModel.from_xml_path(sys.argv[1]); print(m.neq)",
+            ])
+            .arg(&mj)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "1");
     }
 }
 

@@ -115,7 +115,8 @@ pub fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
 #[derive(Args, Debug, Clone, Default)]
 pub struct HandArg {
     /// Hand model JSON (the format of `hand_models/dexhand.json`, documented in
-    /// `src/hand/model.rs`), a robot hand's `.urdf` (`src/hand/urdf.rs`), or
+    /// `src/hand/model.rs`), a robot hand's `.urdf` (`src/hand/urdf.rs`) or MJCF `.xml`
+    /// (`src/hand/mjcf.rs`; see `docs/hands.md`), or
     /// `mano:FILE[:betas=B1,B2,…]`: the user's MANO model
     /// (`MANO_RIGHT.pkl` / `MANO_LEFT.pkl` cleaned of chumpy, or an `.npz` of its arrays;
     /// see `src/hand/mano_model.rs`) with that shape; default: the embedded open MANO-style
@@ -165,6 +166,9 @@ pub fn load_hand(path: Option<&std::path::Path>) -> Result<dexgrasp::hand::HandM
         }
         None if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")) => {
             Ok(dexgrasp::hand::HandModel::load_urdf(p)?)
+        }
+        None if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("xml")) => {
+            Ok(dexgrasp::hand::HandModel::load_mjcf(p)?)
         }
         None => Ok(dexgrasp::hand::HandModel::load(p)?),
     }

@@ -49,6 +49,9 @@ impl HandModel {
             self.ndof(),
             self.links.len()
         );
+        if !self.frame.is_empty() {
+            let _ = writeln!(s, "frame: {}", self.frame);
+        }
         let _ = writeln!(
             s,
             "{:<20} {:<10} {:>24} {:>8} {:>8} {:>8}",
@@ -66,6 +69,13 @@ impl HandModel {
                 d.hi,
                 d.open
             );
+            if let Some(m) = d.mimic {
+                let _ = writeln!(
+                    s,
+                    "{:<20} = {} × {} + {} (coupled)",
+                    "", m.multiplier, self.dofs[m.source].name, m.offset
+                );
+            }
         }
         let _ = writeln!(s, "{:<10} {:<7} shape", "link", "digit");
         for l in &self.links {

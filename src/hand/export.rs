@@ -233,7 +233,25 @@ pub fn to_mjcf(hand: &HandModel, p: &ExportParams) -> String {
             f(d.hi)
         );
     }
-    s.push_str("  </actuator>\n</mujoco>\n");
+    s.push_str("  </actuator>\n");
+    // coupled DoFs: θ = m θ_source + c (their actuators' targets follow the same coupling)
+    if hand.has_coupled() {
+        s.push_str("  <equality>\n");
+        for d in &hand.dofs {
+            if let Some(m) = d.mimic {
+                let _ = writeln!(
+                    s,
+                    "    <joint joint1=\"{}\" joint2=\"{}\" polycoef=\"{} {} 0 0 0\"/>",
+                    xml_escape(&d.name),
+                    xml_escape(&hand.dofs[m.source].name),
+                    f(m.offset),
+                    f(m.multiplier)
+                );
+            }
+        }
+        s.push_str("  </equality>\n");
+    }
+    s.push_str("</mujoco>\n");
     s
 }
 
@@ -348,9 +366,20 @@ pub fn to_urdf(hand: &HandModel, p: &ExportParams) -> String {
                 format!("{}__{}", xml_escape(&jt.name), xml_escape(&d.name))
             };
             let origin = if n == 0 { jt.origin } else { V3::zeros() };
+            let mimic = d
+                .mimic
+                .map(|m| {
+                    format!(
+                        "<mimic joint=\"{}\" multiplier=\"{}\" offset=\"{}\"/>",
+                        xml_escape(&hand.dofs[m.source].name),
+                        f(m.multiplier),
+                        f(m.offset)
+                    )
+                })
+                .unwrap_or_default();
             let _ = writeln!(
                 s,
-                "  <joint name=\"{}\" type=\"revolute\"><parent link=\"{from}\"/><child link=\"{to}\"/><origin xyz=\"{}\" rpy=\"0 0 0\"/><axis xyz=\"{}\"/><limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"10\"/><dynamics damping=\"{}\"/></joint>",
+                "  <joint name=\"{}\" type=\"revolute\"><parent link=\"{from}\"/><child link=\"{to}\"/><origin xyz=\"{}\" rpy=\"0 0 0\"/><axis xyz=\"{}\"/><limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"10\"/><dynamics damping=\"{}\"/>{mimic}</joint>",
                 xml_escape(&d.name),
                 v3(&origin),
                 v3(&d.axis),

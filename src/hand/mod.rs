@@ -10,9 +10,11 @@ pub mod kinematics;
 pub mod mano;
 pub mod mano_model;
 pub mod mesh;
+pub mod mjcf;
 pub mod model;
 pub mod npy;
 pub mod pickle;
+pub(crate) mod tree;
 pub mod urdf;
 
 pub use kinematics::{Fk, GradAcc, HandPose};

@@ -57,6 +57,22 @@ pub struct Dof {
     pub hi: f64,
     /// Angle of the canonical open pose used by initialization (rad).
     pub open: f64,
+    /// A coupled DoF: its angle follows another's (see [`Mimic`]).
+    pub mimic: Option<Mimic>,
+}
+
+/// A DoF driven by another, as URDF's `<mimic>` and MJCF's `<equality><joint>` couple joints:
+/// `θ = multiplier · θ_source + offset` (rad). It stays a coordinate of the joint vector (so
+/// every file and energy sees all joints), and the optimizer works on the coupled subspace:
+/// [`HandModel::clamp`] sets it from its source, [`HandModel::fold_coupled`] moves its gradient
+/// onto the source (`∂E/∂θ_s += multiplier · ∂E/∂θ`, the chain rule of the coupling). The
+/// source's limits are narrowed at load so that the coupled angle stays within its own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mimic {
+    /// Index of the source DoF (itself not coupled).
+    pub source: usize,
+    pub multiplier: f64,
+    pub offset: f64,
 }
 
 /// A joint of the kinematic tree.
@@ -141,6 +157,13 @@ pub struct HandModel {
     /// The MANO model and shape this hand was made from ([`HandModel::from_mano`]): its
     /// exported `mano` parameters then carry these betas and MANO's rest wrist.
     pub mano: Option<std::sync::Arc<super::mano_model::ManoHand>>,
+    /// What the hand frame is (the hand file's `frame`; for a robot hand read from URDF or
+    /// MJCF, which link it is and which joints above the palm are held).
+    pub frame: String,
+    /// Whether joints 1–15 are MANO's 15 in MANO's order, so that [`HandModel::mano_params`]
+    /// means something: hand JSON files with 16 joints (the open hand), MANO-made hands; not
+    /// robot hands read from URDF or MJCF.
+    pub mano_layout: bool,
 }
 
 // hand files reject unknown keys: a misspelt optional key must not be silently ignored
@@ -151,6 +174,17 @@ struct RawDof {
     axis: [f64; 3],
     limits: [f64; 2],
     open: f64,
+    /// `{"dof": SOURCE, "multiplier": m, "offset": c}`: θ = m θ_SOURCE + c.
+    #[serde(default)]
+    mimic: Option<RawMimic>,
+}
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMimic {
+    dof: String,
+    multiplier: f64,
+    #[serde(default)]
+    offset: f64,
 }
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -205,13 +239,14 @@ struct RawSphereRule {
 #[serde(deny_unknown_fields)]
 struct RawHand {
     name: String,
-    /// Descriptive metadata (read, not used): "right", the units, the frame, the licence.
+    /// Descriptive metadata (read, not used): "right", the units, the licence; the frame is
+    /// kept for `hand check`.
     #[serde(default, rename = "side")]
     _side: Option<String>,
     #[serde(default, rename = "units")]
     _units: Option<String>,
-    #[serde(default, rename = "frame")]
-    _frame: Option<String>,
+    #[serde(default)]
+    frame: Option<String>,
     #[serde(default, rename = "licence")]
     _licence: Option<String>,
     joints: Vec<RawJoint>,
@@ -280,6 +315,7 @@ impl HandModel {
                     lo: d.limits[0],
                     hi: d.limits[1],
                     open: d.open,
+                    mimic: None,
                 });
             }
             joints.push(Joint {
@@ -291,6 +327,52 @@ impl HandModel {
         }
         if joints.is_empty() {
             return Err(Error::Hand("no joints".into()));
+        }
+        // couplings: resolve the sources, narrow their limits, follow them at the open pose
+        let raw_dofs: Vec<&RawDof> = raw.joints.iter().flat_map(|j| j.dofs.iter()).collect();
+        for (k, d) in raw_dofs.iter().enumerate() {
+            let Some(m) = &d.mimic else { continue };
+            let source = raw_dofs
+                .iter()
+                .position(|x| x.name == m.dof)
+                .ok_or_else(|| Error::Hand(format!("dof '{}': mimics '{}', which is not a DoF", d.name, m.dof)))?;
+            if raw_dofs[source].mimic.is_some() || source == k {
+                return Err(Error::Hand(format!(
+                    "dof '{}': mimics '{}', which is itself coupled",
+                    d.name, m.dof
+                )));
+            }
+            if !(m.multiplier.is_finite() && m.multiplier.abs() > 1e-9 && m.offset.is_finite()) {
+                return Err(Error::Hand(format!(
+                    "dof '{}': mimic multiplier {} / offset {} (finite, multiplier ≠ 0)",
+                    d.name, m.multiplier, m.offset
+                )));
+            }
+            // the source's angles whose coupled angle lies within this DoF's limits
+            let (a, b) = (
+                (dofs[k].lo - m.offset) / m.multiplier,
+                (dofs[k].hi - m.offset) / m.multiplier,
+            );
+            let (lo, hi) = (dofs[source].lo.max(a.min(b)), dofs[source].hi.min(a.max(b)));
+            if lo > hi {
+                return Err(Error::Hand(format!(
+                    "dof '{}': no angle of '{}' keeps it within its limits",
+                    d.name, m.dof
+                )));
+            }
+            dofs[source].lo = lo;
+            dofs[source].hi = hi;
+            dofs[source].open = dofs[source].open.clamp(lo, hi);
+            dofs[k].mimic = Some(Mimic {
+                source,
+                multiplier: m.multiplier,
+                offset: m.offset,
+            });
+        }
+        for k in 0..dofs.len() {
+            if let Some(m) = dofs[k].mimic {
+                dofs[k].open = (m.multiplier * dofs[m.source].open + m.offset).clamp(dofs[k].lo, dofs[k].hi);
+            }
         }
         let mut links = Vec::new();
         for rl in &raw.links {
@@ -453,6 +535,7 @@ impl HandModel {
             .filter(|(_, s)| s.for_self && s.finger != Finger::Palm && s.phalanx >= 1)
             .map(|(i, _)| i)
             .collect();
+        let mano_layout = joints.len() == 16;
         Ok(HandModel {
             name: raw.name,
             joints,
@@ -464,6 +547,8 @@ impl HandModel {
             palm_checks,
             palm_link,
             mano: None,
+            frame: raw.frame.unwrap_or_default(),
+            mano_layout,
         })
     }
 
@@ -477,10 +562,37 @@ impl HandModel {
         self.dofs.iter().map(|d| d.open).collect()
     }
 
-    /// Clamp joint angles into their limits.
+    /// Clamp joint angles into their limits, and set each coupled DoF from its source
+    /// ([`Mimic`]).
     pub fn clamp(&self, q: &mut [f64]) {
         for (x, d) in q.iter_mut().zip(&self.dofs) {
             *x = x.clamp(d.lo, d.hi);
+        }
+        self.couple(q);
+    }
+
+    /// Set each coupled DoF from its source: `θ = m θ_s + c` (limits untouched otherwise).
+    pub fn couple(&self, q: &mut [f64]) {
+        for (k, d) in self.dofs.iter().enumerate() {
+            if let Some(m) = d.mimic {
+                q[k] = (m.multiplier * q[m.source] + m.offset).clamp(d.lo, d.hi);
+            }
+        }
+    }
+
+    /// Whether any DoF is coupled.
+    pub fn has_coupled(&self) -> bool {
+        self.dofs.iter().any(|d| d.mimic.is_some())
+    }
+
+    /// Move the gradient of coupled DoFs onto their sources (`g` over the joint angles):
+    /// `g_s += m g_k`, `g_k = 0` — the gradient of `E(couple(θ))` at a coupled `θ`.
+    pub fn fold_coupled(&self, g: &mut [f64]) {
+        for (k, d) in self.dofs.iter().enumerate() {
+            if let Some(m) = d.mimic {
+                g[m.source] += m.multiplier * g[k];
+                g[k] = 0.0;
+            }
         }
     }
 

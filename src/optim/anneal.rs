@@ -51,6 +51,7 @@ pub fn anneal(
     let mut acc = GradAcc::new(hand);
     let mut g = vec![0.0; n];
     let mut terms = m.evaluate(&q, &r_ref, &sel, Some((&mut g, &mut acc)));
+    hand.fold_coupled(&mut g[6..]);
     let mut e = terms.total(w);
     let mut ema = vec![0.0; n];
     let mut best = Annealed {
@@ -85,6 +86,7 @@ pub fn anneal(
             }
         }
         let tn = m.evaluate(&qn, &r_ref, &seln, Some((&mut gn, &mut acc)));
+        hand.fold_coupled(&mut gn[6..]);
         let en = tn.total(w);
         let temp = p.temperature * p.temp_decay.powi((t / p.temp_period.max(1)) as i32);
         let u: f64 = rng.random();

@@ -177,7 +177,7 @@ pub fn initial_pose(hand: &HandModel, hull: &HullSampler, p: &InitParams, rng: &
     let palm_world = pt + d * stand;
     let t = palm_world - r * palm_c;
     let normal = Normal::new(0.0, 1.0).unwrap_or_else(|_| unreachable!());
-    let joints = hand
+    let mut joints: Vec<f64> = hand
         .dofs
         .iter()
         .map(|dof| {
@@ -195,6 +195,7 @@ pub fn initial_pose(hand: &HandModel, hull: &HullSampler, p: &InitParams, rng: &
             (dof.open + sigma * z).clamp(dof.lo, dof.hi)
         })
         .collect();
+    hand.couple(&mut joints);
     HandPose {
         translation: t,
         rotation: r,

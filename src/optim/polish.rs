@@ -43,7 +43,10 @@ impl CostFunction for Problem<'_> {
     type Output = f64;
     fn cost(&self, q: &Vec<f64>) -> Result<f64, ArgminError> {
         self.count()?;
-        let t = self.m.evaluate(q, &self.r_ref, self.contacts, None);
+        // coupled DoFs follow their sources: the cost is E(couple(q))
+        let mut q = q.clone();
+        self.m.hand.couple(&mut q[6..]);
+        let t = self.m.evaluate(&q, &self.r_ref, self.contacts, None);
         let e = t.total(&self.m.config.weights);
         if e.is_nan() {
             return Err(ArgminError::msg("polish: NaN energy"));
@@ -59,7 +62,11 @@ impl Gradient for Problem<'_> {
         self.count()?;
         let mut g = vec![0.0; q.len()];
         let mut acc = GradAcc::new(&self.m.hand);
-        self.m.evaluate(q, &self.r_ref, self.contacts, Some((&mut g, &mut acc)));
+        let mut q = q.clone();
+        self.m.hand.couple(&mut q[6..]);
+        self.m
+            .evaluate(&q, &self.r_ref, self.contacts, Some((&mut g, &mut acc)));
+        self.m.hand.fold_coupled(&mut g[6..]);
         Ok(g)
     }
 }

@@ -117,6 +117,8 @@ pub fn limited_dls(
             break;
         }
     }
+    // a coupled DoF follows its source in every stage
+    hand.couple(&mut out);
     out
 }
 

@@ -218,3 +218,100 @@ pub fn write_test_urdf(dir: &std::path::Path) -> std::path::PathBuf {
     std::fs::write(&p, s).unwrap();
     p
 }
+
+/// Write a small MJCF test hand to `dir` (`hand.xml` including `defaults.xml`, the phalanx
+/// mesh of [`write_test_urdf`] under `meshes/`): a floating mount with an arm and a wrist hinge
+/// above the palm, a thumb and two fingers; degrees, `euler` / `quat` / `axisangle` /
+/// `xyaxes` / `zaxis` frames, default classes with `childclass`, a joint pivot off its body's
+/// origin, two joints in one body, an unlimited joint, `fromto`, sphere, ellipsoid and mesh
+/// geoms, a visual geom and a 1 mm marker (both skipped). Returns `hand.xml`'s path.
+#[allow(dead_code)]
+pub fn write_test_mjcf(dir: &std::path::Path) -> std::path::PathBuf {
+    write_test_urdf(dir);
+    std::fs::write(
+        dir.join("defaults.xml"),
+        r#"<mujoco>
+  <default>
+    <geom contype="1" conaffinity="1"/>
+    <default class="hand">
+      <joint damping="0.1"/>
+      <default class="visual"><geom contype="0" conaffinity="0"/></default>
+      <default class="phalanx"><geom type="capsule" size="0.009 0.014"/></default>
+      <default class="flexer"><joint axis="1 0 0" range="0 80"/></default>
+    </default>
+  </default>
+</mujoco>
+"#,
+    )
+    .unwrap();
+    let hand = r#"<mujoco model="test_mjcf_hand">
+  <compiler angle="degree" eulerseq="xyz" meshdir="meshes"/>
+  <include file="defaults.xml"/>
+  <asset><mesh name="tipmesh" file="phalanx.obj" scale="0.001 0.001 0.001"/></asset>
+  <worldbody>
+    <geom name="floor" type="plane" size="1 1 0.1"/>
+    <body name="marker" pos="0 0 1"><geom type="sphere" size="0.01"/></body>
+    <body name="mount" pos="0.3 -0.2 0.5" euler="90 0 180">
+      <freejoint name="float"/>
+      <geom name="arm" type="capsule" fromto="0 0 -0.1 0 0 0" size="0.02"/>
+      <body name="wrist" pos="0 0 0.02">
+        <joint name="wrist_flex" axis="1 0 0" range="-30 30"/>
+        <body name="palm" pos="0 0 0.03" childclass="hand">
+          <geom name="palm_box" type="box" size="0.04 0.01 0.05" pos="0 0 0.05"/>
+          <geom name="palm_vis" class="visual" type="box" size="0.045 0.012 0.055" pos="0 0 0.05"/>
+          <geom name="marker_box" type="box" size="0.001 0.001 0.001"/>
+          <body name="f1_base" pos="0.02 0 0.1" quat="0.9990482 0 0 0.0436194">
+            <joint name="f1_abd" axis="0 1 0" range="-20 20"/>
+            <joint name="f1_flex" axis="1 0 0.1" pos="0 0 0.005" range="0 90"/>
+            <geom name="f1_prox" type="capsule" size="0.009 0.02" pos="0 0 0.025"/>
+            <body name="f1_dist" pos="0 0 0.05" axisangle="0 0 1 10">
+              <joint name="f1_dist" axis="1 0 0" range="0 100"/>
+              <geom name="f1_tip" type="mesh" mesh="tipmesh" pos="0 0 0.002"/>
+            </body>
+          </body>
+          <body name="f2_base" pos="-0.02 0 0.1" xyaxes="1 0 0 0 0.9961947 0.0871557">
+            <joint name="f2_flex" axis="1 0 0" range="0 90"/>
+            <geom name="f2_prox" type="cylinder" fromto="0 0.002 0 0 0 0.045" size="0.008"/>
+            <body name="f2_dist" pos="0 0 0.05" zaxis="0 0.1 1">
+              <joint name="f2_dist" axis="1 0 0" limited="false"/>
+              <geom name="f2_pad" type="sphere" size="0.009" pos="0 0 0.012"/>
+              <geom name="f2_tip" type="ellipsoid" size="0.008 0.007 0.014" pos="0 0 0.02"/>
+            </body>
+          </body>
+          <body name="th_base" pos="0.04 -0.02 0.03" euler="0 45 0">
+            <joint name="th_rot" axis="0 0 -1" range="-60 60"/>
+            <joint name="th_flex" axis="1 0 0" range="0 70"/>
+            <geom name="th_prox" class="phalanx" size="0.011 0.018" pos="0 0 0.02"/>
+            <body name="th_dist" pos="0 0 0.04">
+              <joint name="th_dist" class="flexer"/>
+              <geom name="th_tip" class="phalanx" pos="0 0 0.015"/>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"#;
+    let p = dir.join("hand.xml");
+    std::fs::write(&p, hand).unwrap();
+    p
+}
+
+/// The robot hands fetched by `scripts/fetch_hands.sh` (`DEXGRASP_ROBOT_HANDS`, which `.ci/run`
+/// sets after fetching them from the Python registry); `None` (the test says it skipped) when
+/// unset, unless `DEXGRASP_REQUIRE_ROBOT_HANDS` is set.
+#[allow(dead_code)]
+pub fn robot_hands_dir() -> Option<std::path::PathBuf> {
+    match std::env::var_os("DEXGRASP_ROBOT_HANDS") {
+        Some(d) => Some(std::path::PathBuf::from(d)),
+        None => {
+            assert!(
+                std::env::var("DEXGRASP_REQUIRE_ROBOT_HANDS").is_err(),
+                "DEXGRASP_ROBOT_HANDS must name scripts/fetch_hands.sh's folder (DEXGRASP_REQUIRE_ROBOT_HANDS is set)"
+            );
+            eprintln!("skipped: DEXGRASP_ROBOT_HANDS is not set (scripts/fetch_hands.sh DIR fetches the hands)");
+            None
+        }
+    }
+}
