@@ -143,6 +143,33 @@ fn compare_with_mujoco(
     Some(matched)
 }
 
+/// `hand export --format mjcf` of the hand in `model`, loaded by MuJoCo (every moving body has
+/// mass, also a knuckle between two joints without a shape); false when MuJoCo is missing.
+fn export_loads_in_mujoco(model: &std::path::Path, dir: &std::path::Path) -> bool {
+    let o = Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+        .args(["hand", "export", "--format", "mjcf", "--out"])
+        .arg(dir.join("export"))
+        .arg("--hand")
+        .arg(model)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let xml = String::from_utf8_lossy(&o.stdout).trim().to_string();
+    if !common::python_imports_or_skip("mujoco", "DEXGRASP_REQUIRE_MUJOCO", "mujoco==4.1.0") {
+        return false;
+    }
+    let o = Command::new("python3")
+        .args([
+            "-c",
+            "import mujoco, sys; m = mujoco.MjModel.from_xml_path(sys.argv[1]); print(m.nu)",
+        ])
+        .arg(&xml)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{xml}: {}", String::from_utf8_lossy(&o.stderr));
+    true
+}
+
 #[test]
 fn mjcf_kinematics_equal_mujocos_own() {
     let d = tmp("fk");
@@ -185,6 +212,7 @@ fn mjcf_kinematics_equal_mujocos_own() {
     if let Some(n) = compare_with_mujoco(&hand, &path, "mount", "wrist_flex", &["mount", "marker", "world"], &d) {
         assert_eq!(n, 6, "palm_box, f1_prox, f2_prox, f2_pad, th_prox, th_tip");
     }
+    export_loads_in_mujoco(&path, &d);
 }
 
 /// The real Shadow hand (gymnasium-robotics' MJCF, fetched by `scripts/fetch_hands.sh`, which
@@ -231,6 +259,7 @@ fn shadow_hand_equals_mujocos_own() {
             "two palm boxes, 3 phalanges × 4 fingers, the metacarpal, 3 thumb"
         );
     }
+    export_loads_in_mujoco(&path, &d);
 }
 
 #[test]

@@ -477,6 +477,60 @@ fn grasp_with_coupled_joints() {
     }
 }
 
+/// A sidecar `<file>.dexgrasp.json` overrides the rules: digits named (index and middle
+/// swapped), a flexion sense and an open angle set, a link skipped, the contact rule replaced;
+/// a bad sidecar is an error naming it.
+#[test]
+fn a_sidecar_overrides_the_rules() {
+    let d = tmp("sidecar");
+    let urdf = common::write_test_urdf(&d);
+    let plain = HandModel::load_urdf(&urdf).unwrap();
+    let digit = |h: &HandModel, j: &str| h.links.iter().find(|l| h.joints[l.joint].name == j).unwrap().finger;
+    let side = d.join("tri_hand.urdf.dexgrasp.json");
+    let write = |v: serde_json::Value| std::fs::write(&side, v.to_string()).unwrap();
+    let plain_f1 = digit(&plain, "f1_flex");
+    let other = if plain_f1 == Finger::Index {
+        Finger::Middle
+    } else {
+        Finger::Index
+    };
+    write(serde_json::json!({
+        "doc": "swap the two fingers",
+        "digits": {"thumb": "th_flex", other.name(): "f1_dist", plain_f1.name(): "f2_flex"},
+        "flexion": {"f1_abd": 0},
+        "open": {"f1_flex": 0.5},
+        "skip_links": ["th2_tip"],
+        "contact_rule": {"axial_fractions": [0.5], "angles_deg": [0.0], "palm_grid": [2, 2]}
+    }));
+    let h = HandModel::load_urdf(&urdf).unwrap();
+    assert_eq!(digit(&h, "f1_flex"), other);
+    assert_eq!(digit(&h, "f2_flex"), plain_f1);
+    assert_eq!(digit(&h, "th_base"), Finger::Thumb);
+    assert_eq!(h.dofs.iter().find(|x| x.name == "f1_flex").unwrap().open, 0.5);
+    assert_eq!(h.links.len() + 1, plain.links.len(), "th2_tip's sphere skipped");
+    assert!(h.contacts.len() < plain.contacts.len());
+    // errors name the sidecar and the key
+    for (v, needle) in [
+        (serde_json::json!({"digit": {}}), "unknown field"),
+        (serde_json::json!({"open": {"nowhere": 0.1}}), "nowhere"),
+        (serde_json::json!({"open": {"f1_flex": 9.0}}), "outside"),
+        (serde_json::json!({"flexion": {"f1_flex": 2}}), "not 1, -1 or 0"),
+        (serde_json::json!({"skip_links": ["ghost"]}), "ghost"),
+        (serde_json::json!({"digits": {"thumb": "th_flex"}}), "not named"),
+        (
+            serde_json::json!({"digits": {"thumb": "th_flex", "index": "f1_flex", "middle": "f1_dist"}}),
+            "twice",
+        ),
+    ] {
+        write(v);
+        let e = HandModel::load_urdf(&urdf).unwrap_err().to_string();
+        assert!(
+            e.contains(needle) && e.contains("tri_hand.urdf.dexgrasp.json"),
+            "{needle}: {e}"
+        );
+    }
+}
+
 /// `grasp` and `hand check` with the URDF hand.
 #[test]
 fn grasp_with_a_urdf_hand() {

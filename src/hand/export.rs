@@ -15,7 +15,8 @@
 //!   box of half extents h + r (it differs from ours only near edges and corners, by at
 //!   most r(√3 − 1));
 //! - masses and inertias from the shapes at [`ExportParams::density`] (capsule = cylinder +
-//!   two hemispheres; box solid), combined per body about its centre of mass;
+//!   two hemispheres; box solid), combined per body about its centre of mass; a moving body
+//!   without a shape gets [`JOINT_BODY_MASS`];
 //! - MJCF only: one `<position>` actuator per DoF (`joint=` the DoF, gain
 //!   [`ExportParams::kp`] N·m/rad, torque limit ±[`ExportParams::force_limit`] N·m, control
 //!   range = the DoF's limits), joint damping [`ExportParams::damping`] and armature
@@ -96,8 +97,14 @@ pub fn shape_inertia(shape: &Shape, density: f64) -> (f64, V3, M3) {
     }
 }
 
+/// Mass (kg) given to a moving body that has no shape ([`body_inertia`]).
+pub const JOINT_BODY_MASS: f64 = 1e-3;
+/// Its rotational inertia about each axis (kg·m²): a 1 g ball of 5 mm radius.
+pub const JOINT_BODY_INERTIA: f64 = 1e-8;
+
 /// Mass, centre of mass and inertia about it of everything attached to joint `j`
-/// (parallel-axis sum over its links). `None` when no link is attached.
+/// (parallel-axis sum over its links); a moving joint without links gets [`JOINT_BODY_MASS`]
+/// at its origin. `None` for a fixed joint without links.
 pub fn body_inertia(hand: &HandModel, j: usize, density: f64) -> Option<(f64, V3, M3)> {
     let parts: Vec<(f64, V3, M3)> = hand
         .links
@@ -106,7 +113,10 @@ pub fn body_inertia(hand: &HandModel, j: usize, density: f64) -> Option<(f64, V3
         .map(|l| shape_inertia(&l.shape, density))
         .collect();
     if parts.is_empty() {
-        return None;
+        // a joint body without a shape (a knuckle between two joints, as Shadow's): a small
+        // point mass, since a simulator needs mass on every moving body
+        return (!hand.joints[j].dofs.is_empty())
+            .then(|| (JOINT_BODY_MASS, V3::zeros(), M3::identity() * JOINT_BODY_INERTIA));
     }
     let m: f64 = parts.iter().map(|p| p.0).sum();
     let c = parts.iter().map(|p| p.1 * p.0).sum::<V3>() / m;

@@ -28,6 +28,10 @@
 //! of their 2–98 % extents along the canonical axes. These are approximations of the robot's
 //! real surfaces: `hand check` prints them.
 //!
+//! ## Overrides
+//! A sidecar `<hand file>.dexgrasp.json` ([`Sidecar`]) may name the digits, set flexion senses
+//! and open angles, skip links, and replace the contact and sphere rules.
+//!
 //! ## Digits
 //! Each branch leaving the root is one digit. The thumb is the branch whose name says `thumb`,
 //! else the one whose base lies farthest from its nearest other base; the others are index,
@@ -100,6 +104,52 @@ pub(crate) struct Tree {
     pub joints: Vec<TreeJoint>,
     /// What the hand frame is, for the hand JSON's `frame`.
     pub frame: String,
+}
+
+/// Optional overrides of the rules above, read from `<hand file>.dexgrasp.json` beside the
+/// URDF / MJCF (e.g. `allegro_right_hand.urdf.dexgrasp.json`) when it exists; unknown keys are
+/// errors. Every joint and link is named as in the hand file.
+#[derive(Debug, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Sidecar {
+    /// Free text (read, not used).
+    #[serde(default, rename = "doc")]
+    _doc: Option<String>,
+    /// Digit name (`thumb`, `index`, `middle`, `ring`, `pinky`) → any moving joint of its
+    /// branch; when given, every branch leaving the palm must be named.
+    #[serde(default)]
+    digits: std::collections::BTreeMap<String, String>,
+    /// Joint → its flexion sense: 1 (positive angles close the hand), −1, or 0 (not flexion).
+    #[serde(default)]
+    flexion: std::collections::BTreeMap<String, f64>,
+    /// Joint → its open angle (rad), within its limits.
+    #[serde(default)]
+    open: std::collections::BTreeMap<String, f64>,
+    /// Links whose geometry is ignored (e.g. a cable guide that is no surface to grasp with).
+    #[serde(default)]
+    skip_links: Vec<String>,
+    /// The hand JSON's `contact_rule` / `sphere_rule` (`src/hand/model.rs`), replacing the open
+    /// hand's.
+    #[serde(default)]
+    contact_rule: Option<serde_json::Value>,
+    #[serde(default)]
+    sphere_rule: Option<serde_json::Value>,
+}
+
+impl Sidecar {
+    /// The sidecar of hand file `path`, if there is one: its path and contents.
+    fn load(path: &Path) -> Result<Option<(PathBuf, Sidecar)>> {
+        let mut name = path.as_os_str().to_owned();
+        name.push(".dexgrasp.json");
+        let p = PathBuf::from(name);
+        if !p.exists() {
+            return Ok(None);
+        }
+        let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
+        let sc: Sidecar =
+            serde_json::from_str(&text).map_err(|e| Error::malformed("hand sidecar", &p, e.to_string()))?;
+        Ok(Some((p, sc)))
+    }
 }
 
 /// Parse `s` as three finite numbers (a missing attribute gives `default`).
@@ -225,6 +275,16 @@ pub(crate) fn build(tree: &Tree, path: &Path, kind: &'static str) -> Result<Hand
     let joints = &tree.joints;
     if links.is_empty() {
         return Err(bad("no links".into()));
+    }
+    let (sc_path, sc) = match Sidecar::load(path)? {
+        Some((p, s)) => (Some(p), s),
+        None => (None, Sidecar::default()),
+    };
+    let sc_bad = |m: String| Error::malformed("hand sidecar", sc_path.clone().unwrap_or_default(), m);
+    for l in &sc.skip_links {
+        if !links.iter().any(|(n, _)| n == l) {
+            return Err(sc_bad(format!("skip_links: no link '{l}'")));
+        }
     }
     let link_ix = |n: &str| links.iter().position(|(x, _)| x == n);
     for j in joints {
@@ -473,13 +533,73 @@ pub(crate) fn build(tree: &Tree, path: &Path, kind: &'static str) -> Result<Hand
     for (i, &b) in bases.iter().enumerate() {
         digit_of_base.insert(b, [Finger::Index, Finger::Middle, Finger::Ring, Finger::Pinky][i]);
     }
+    if !sc.digits.is_empty() {
+        let all: Vec<usize> = std::iter::once(thumb).chain(bases.iter().copied()).collect();
+        let mut named: HashMap<usize, Finger> = HashMap::new();
+        for (dn, jn) in &sc.digits {
+            let f = [
+                Finger::Thumb,
+                Finger::Index,
+                Finger::Middle,
+                Finger::Ring,
+                Finger::Pinky,
+            ]
+            .into_iter()
+            .find(|f| f.name() == dn)
+            .ok_or_else(|| sc_bad(format!("digits: '{dn}' is not thumb, index, middle, ring or pinky")))?;
+            let k = ours
+                .iter()
+                .position(|o| &o.name == jn)
+                .filter(|&k| k > 0)
+                .ok_or_else(|| sc_bad(format!("digits: '{jn}' is not a moving joint of the hand")))?;
+            let b = branch[k].ok_or_else(|| sc_bad(format!("digits: joint '{jn}' is on no digit")))?;
+            if named.insert(b, f).is_some() || named.values().filter(|&&x| x == f).count() > 1 {
+                return Err(sc_bad(format!("digits: '{dn}' ('{jn}') names a digit or branch twice")));
+            }
+        }
+        if let Some(b) = all.iter().find(|b| !named.contains_key(b)) {
+            return Err(sc_bad(format!(
+                "digits: the branch from joint '{}' is not named (name every digit, or none)",
+                ours[*b].name
+            )));
+        }
+        if !named.values().any(|&f| f == Finger::Thumb) {
+            return Err(sc_bad("digits: no thumb".into()));
+        }
+        digit_of_base = named;
+        let t = *digit_of_base
+            .iter()
+            .find(|(_, f)| **f == Finger::Thumb)
+            .map(|(b, _)| b)
+            .unwrap_or(&thumb);
+        bases = all.into_iter().filter(|&b| b != t).collect();
+        bases.sort_by_key(|b| digit_of_base[b] as usize);
+    }
     let digit = |k: usize| branch[k].map(|b| digit_of_base[&b]).unwrap_or(Finger::Palm);
+    // flexion senses and open angles, the sidecar's first
+    for (jn, v) in sc.flexion.iter().chain(sc.open.iter()) {
+        if !ours.iter().skip(1).any(|o| &o.name == jn) {
+            return Err(sc_bad(format!("'{jn}' is not a moving joint of the hand")));
+        }
+        if sc.flexion.get(jn) == Some(v) && ![-1.0, 0.0, 1.0].contains(v) {
+            return Err(sc_bad(format!("flexion of '{jn}': {v} is not 1, -1 or 0")));
+        }
+    }
+    let sense = |k: usize| {
+        sc.flexion
+            .get(&ours[k].name)
+            .copied()
+            .unwrap_or_else(|| flexion_sense(ours[k].limits))
+    };
     // shapes per our joint, in its frame; pooled meshes gathered per joint
     let mut shapes: Vec<(usize, Out)> = Vec::new();
     let mut pools: Vec<Vec<V3>> = vec![Vec::new(); ours.len()];
     for ln in &order {
         let st = &state[ln];
         let k = st.our_joint;
+        if sc.skip_links.contains(ln) {
+            continue;
+        }
         let cols = &links[link_ix(ln).unwrap_or(0)].1;
         for c in cols {
             let rot = st.rot * c.rot;
@@ -559,9 +679,9 @@ pub(crate) fn build(tree: &Tree, path: &Path, kind: &'static str) -> Result<Hand
             // every flexion joint from this shape's joint up to the digit's base
             let mut j = *k;
             while j != 0 {
-                let sense = flexion_sense(ours[j].limits);
-                if sense != 0.0 {
-                    acc += ours[j].axis.cross(&(world - ours[j].pos)) * sense;
+                let sj = sense(j);
+                if sj != 0.0 {
+                    acc += ours[j].axis.cross(&(world - ours[j].pos)) * sj;
                 }
                 j = ours[j].parent.unwrap_or(0);
             }
@@ -589,9 +709,15 @@ pub(crate) fn build(tree: &Tree, path: &Path, kind: &'static str) -> Result<Hand
             serde_json::json!([])
         } else {
             let (lo, hi) = o.limits;
-            let open = match flexion_sense(o.limits) {
-                s if s > 0.0 => 0.0f64.clamp(lo, hi) + 0.15 * hi,
-                s if s < 0.0 => 0.0f64.clamp(lo, hi) + 0.15 * lo,
+            let open = match (sc.open.get(&o.name), sense(k)) {
+                (Some(&v), _) => {
+                    if !(lo..=hi).contains(&v) {
+                        return Err(sc_bad(format!("open angle of '{}': {v} outside [{lo}, {hi}]", o.name)));
+                    }
+                    v
+                }
+                (None, s) if s > 0.0 => 0.0f64.clamp(lo, hi) + 0.15 * hi,
+                (None, s) if s < 0.0 => 0.0f64.clamp(lo, hi) + 0.15 * lo,
                 _ => 0.0f64.clamp(lo, hi),
             };
             let mut dof = serde_json::json!({"name": o.name, "axis": arr(o.axis), "limits": [lo, hi], "open": open.clamp(lo, hi)});
@@ -690,14 +816,22 @@ pub(crate) fn build(tree: &Tree, path: &Path, kind: &'static str) -> Result<Hand
         .into()
     };
     raw["licence"] = "the file's own (see its package)".into();
+    if let Some(r) = &sc.contact_rule {
+        raw["contact_rule"] = r.clone();
+    }
+    if let Some(r) = &sc.sphere_rule {
+        raw["sphere_rule"] = r.clone();
+    }
     raw["joints"] = serde_json::Value::Array(jj);
     raw["links"] = serde_json::Value::Array(ll.into_iter().map(|(_, l)| l).collect());
     if let Some(o) = raw.as_object_mut() {
         o.remove("side");
     }
-    let mut hand = HandModel::from_json_str(&raw.to_string()).map_err(|e| match e {
-        Error::Hand(m) => bad(m),
-        other => other,
+    let mut hand = HandModel::from_json_str(&raw.to_string()).map_err(|e| match (e, &sc_path) {
+        // a rule the sidecar replaced may be what is wrong: name both files
+        (Error::Hand(m), Some(p)) => bad(format!("{m} (with the sidecar {})", p.display())),
+        (Error::Hand(m), None) => bad(m),
+        (other, _) => other,
     })?;
     hand.mano_layout = false;
     Ok(hand)
