@@ -104,6 +104,24 @@ pub fn uniform_rotation(rng: &mut rand::rngs::StdRng) -> M3 {
     *quat.to_rotation_matrix().matrix()
 }
 
+/// The smallest rotation taking the direction of `a` to that of `b` (both normalized here); a
+/// half turn about an axis perpendicular to `a` when they are opposite.
+pub fn rotation_between(a: &V3, b: &V3) -> M3 {
+    let (a, b) = (a.normalize(), b.normalize());
+    let c = a.cross(&b);
+    let s = c.norm();
+    let d = a.dot(&b);
+    if s < 1e-9 {
+        if d > 0.0 {
+            return M3::identity();
+        }
+        // half turn about any axis perpendicular to a
+        let q = if a.x.abs() < 0.9 { V3::x() } else { V3::y() };
+        return axis_angle(&a.cross(&q).normalize(), std::f64::consts::PI);
+    }
+    axis_angle(&(c / s), s.atan2(d))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

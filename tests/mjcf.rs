@@ -48,21 +48,9 @@ fn compare_with_mujoco(
     for _ in 0..20 {
         configs.push(hand.dofs.iter().map(|x| rng.random_range(x.lo..x.hi)).collect());
     }
-    let cfg_json: Vec<serde_json::Value> = configs
-        .iter()
-        .map(|c| {
-            serde_json::Value::Object(
-                hand.dofs
-                    .iter()
-                    .zip(c)
-                    .map(|(x, v)| (x.name.clone(), serde_json::json!(v)))
-                    .collect(),
-            )
-        })
-        .collect();
     std::fs::create_dir_all(dir).unwrap();
     let cfg_path = dir.join("configs.json");
-    std::fs::write(&cfg_path, serde_json::to_string(&cfg_json).unwrap()).unwrap();
+    common::write_joint_configs(hand, &configs, &cfg_path);
     let o = Command::new("python3")
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/py/mjcf_fk.py"))
         .arg(model)
@@ -322,16 +310,7 @@ fn bad_mjcf_files_are_errors() {
 fn grasp_with_an_mjcf_hand() {
     let d = tmp("grasp");
     let path = common::write_test_mjcf(&d);
-    let out = d.join("g.json");
-    let o = Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
-        .args(["grasp", "--num", "2", "--seed", "3", "--hand"])
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let v = common::grasp_with_hand(&path, 3, &d.join("g.json"));
     assert_eq!(v["hand"]["name"], "test_mjcf_hand");
     let g = v["grasps"].as_array().unwrap();
     assert!(!g.is_empty());

@@ -352,20 +352,8 @@ fn fetched_robot_hands_equal_yourdfpys_kinematics() {
         let configs: Vec<Vec<f64>> = (0..20)
             .map(|_| hand.dofs.iter().map(|x| rng.random_range(x.lo..x.hi)).collect())
             .collect();
-        let cfg: Vec<serde_json::Value> = configs
-            .iter()
-            .map(|c| {
-                serde_json::Value::Object(
-                    hand.dofs
-                        .iter()
-                        .zip(c)
-                        .map(|(x, v)| (x.name.clone(), serde_json::json!(v)))
-                        .collect(),
-                )
-            })
-            .collect();
         let cp = d.join("configs.json");
-        std::fs::write(&cp, serde_json::to_string(&cfg).unwrap()).unwrap();
+        common::write_joint_configs(&hand, &configs, &cp);
         let o = std::process::Command::new("python3")
             .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/py/urdf_fk.py"))
             .arg(&path)
@@ -425,16 +413,7 @@ fn grasp_with_coupled_joints() {
         ),
     )
     .unwrap();
-    let out = d.join("g.json");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
-        .args(["grasp", "--num", "2", "--seed", "1", "--hand"])
-        .arg(&p)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let v = common::grasp_with_hand(&p, 1, &d.join("g.json"));
     let g = v["grasps"].as_array().unwrap();
     assert!(!g.is_empty());
     for x in g {
@@ -536,16 +515,7 @@ fn a_sidecar_overrides_the_rules() {
 fn grasp_with_a_urdf_hand() {
     let d = tmp("grasp");
     let urdf = common::write_test_urdf(&d);
-    let out = d.join("g.json");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
-        .args(["grasp", "--num", "2", "--seed", "1", "--hand"])
-        .arg(&urdf)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let v = common::grasp_with_hand(&urdf, 1, &d.join("g.json"));
     assert_eq!(v["hand"]["name"], "tri_hand");
     let g = v["grasps"].as_array().unwrap();
     assert!(!g.is_empty());

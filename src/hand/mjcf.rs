@@ -25,7 +25,7 @@
 use super::model::{HandModel, MAX_LINK_SIZE, MIN_LINK_RADIUS};
 use super::tree::{Collision, Geom, Tree, TreeJoint, numbers, vec3};
 use crate::error::{Error, Result};
-use crate::math::{M3, V3, exp_so3};
+use crate::math::{M3, V3, exp_so3, rotation_between};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -216,25 +216,9 @@ fn orientation(e: &El, defs: &Defaults, class: &str, cc: &Compiler, what: &str) 
         let z = vec3(Some(s), V3::z(), &format!("{what} zaxis"))?
             .try_normalize(1e-12)
             .ok_or(format!("{what}: zaxis is zero"))?;
-        return Ok(rotation_between(V3::z(), z));
+        return Ok(rotation_between(&V3::z(), &z));
     }
     Ok(M3::identity())
-}
-
-/// The smallest rotation taking unit `a` to unit `b`.
-fn rotation_between(a: V3, b: V3) -> M3 {
-    let c = a.cross(&b);
-    let s = c.norm();
-    let d = a.dot(&b);
-    if s < 1e-12 {
-        if d > 0.0 {
-            return M3::identity();
-        }
-        // half turn about any axis perpendicular to a
-        let p = if a.x.abs() < 0.9 { V3::x() } else { V3::y() };
-        return exp_so3(&(a.cross(&p).normalize() * std::f64::consts::PI));
-    }
-    exp_so3(&(c / s * s.atan2(d)))
 }
 
 impl HandModel {
@@ -572,7 +556,7 @@ fn walk(
                 return Err(b(format!("{gw}: fromto has zero length")));
             }
             gpos = (p0 + p1) / 2.0;
-            grot = rotation_between(V3::z(), d.normalize());
+            grot = rotation_between(&V3::z(), &d);
             half_from_to = Some(d.norm() / 2.0);
         }
         let s = |i: usize| -> Result<f64> {

@@ -480,7 +480,7 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
     let mut rots: Vec<M3> = Vec::new();
     let yaws = p.yaw_starts.max(1);
     for a in &dirs {
-        let base = rotation_between(a, &up);
+        let base = crate::math::rotation_between(a, &up);
         for y in 0..yaws {
             let yaw = crate::math::axis_angle(&up, y as f64 * std::f64::consts::TAU / yaws as f64);
             rots.push(yaw * base);
@@ -635,23 +635,6 @@ pub fn distance_transform(w: usize, h: usize, inside: &dyn Fn(usize) -> bool) ->
         pass(&mut f, h, w, x, &mut buf);
     }
     f.iter().map(|&d| d.min(FAR).sqrt() as f32).collect()
-}
-
-/// The smallest rotation taking unit vector `a` to unit vector `b`.
-fn rotation_between(a: &V3, b: &V3) -> M3 {
-    let (a, b) = (a.normalize(), b.normalize());
-    let c = a.cross(&b);
-    let s = c.norm();
-    let d = a.dot(&b);
-    if s < 1e-9 {
-        if d > 0.0 {
-            return M3::identity();
-        }
-        // half turn about any axis perpendicular to a
-        let q = if a.x.abs() < 0.9 { V3::x() } else { V3::y() };
-        return crate::math::axis_angle(&a.cross(&q).normalize(), std::f64::consts::PI);
-    }
-    crate::math::axis_angle(&(c / s), s.atan2(d))
 }
 
 #[cfg(test)]

@@ -315,3 +315,37 @@ pub fn robot_hands_dir() -> Option<std::path::PathBuf> {
         }
     }
 }
+
+/// Write joint vectors (in `hand.dofs` order) as a JSON list of `{dof name: angle}` objects,
+/// the input of `tests/py/mjcf_fk.py` and `tests/py/urdf_fk.py`.
+#[allow(dead_code)]
+pub fn write_joint_configs(hand: &dexgrasp::hand::HandModel, configs: &[Vec<f64>], path: &std::path::Path) {
+    let v: Vec<serde_json::Value> = configs
+        .iter()
+        .map(|c| {
+            serde_json::Value::Object(
+                hand.dofs
+                    .iter()
+                    .zip(c)
+                    .map(|(x, v)| (x.name.clone(), serde_json::json!(v)))
+                    .collect(),
+            )
+        })
+        .collect();
+    std::fs::write(path, serde_json::to_string(&v).unwrap()).unwrap();
+}
+
+/// `dexgrasp grasp --num 2 --seed SEED --hand HAND --out OUT` on the embedded object; asserts it
+/// succeeded and returns the grasps file.
+#[allow(dead_code)]
+pub fn grasp_with_hand(hand: &std::path::Path, seed: u64, out: &std::path::Path) -> serde_json::Value {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_dexgrasp"))
+        .args(["grasp", "--num", "2", "--seed", &seed.to_string(), "--hand"])
+        .arg(hand)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap()
+}
