@@ -155,3 +155,54 @@ fn schedule_tail_is_the_end_of_the_schedule() {
     assert!(t.temperature < a.temperature);
     assert_eq!(a.tail(a.iterations), a);
 }
+
+/// The training log's sample check: measured on the epochs asked and after the last, finite,
+/// and it sees training: the CVAE's samples after 150 epochs lie nearer the dataset's grasps
+/// than after one. (This tiny diffusion model does not learn to sample in 450 steps —
+/// measured 32 → 38 cm — so only its figures' presence is checked.)
+#[test]
+fn the_sample_check_follows_training() {
+    let _torch = TORCH.lock().unwrap_or_else(|e| e.into_inner());
+    let hand = HandModel::default_hand();
+    let data = tiny_data(&hand);
+    let params = |kind: ModelKind, epochs: usize, eval_every: usize| TrainParams {
+        epochs,
+        eval_every,
+        eval_clouds: 1,
+        eval_samples: 6,
+        ..small(kind, 3)
+    };
+    let (_, log) = train(&data, &hand, &params(ModelKind::Cvae, 5, 2), &|_| {}).unwrap();
+    let measured: Vec<usize> = log
+        .epochs
+        .iter()
+        .filter(|e| e.sample.is_some())
+        .map(|e| e.epoch)
+        .collect();
+    assert_eq!(measured, vec![1, 3, 4], "every second epoch and the last");
+    for kind in [ModelKind::Cvae, ModelKind::Diffusion] {
+        let run = |epochs: usize| {
+            let (_, log) = train(&data, &hand, &params(kind, epochs, 0), &|_| {}).unwrap();
+            assert_eq!(log.epochs.iter().filter(|e| e.sample.is_some()).count(), 1);
+            let s = log.epochs.last().unwrap().sample.clone().unwrap();
+            for v in [s.nearest_cm, s.spread_cm, s.penetration_cm, s.contact_cm] {
+                assert!(v.is_finite() && v >= 0.0, "{}: {s:?}", kind.name());
+            }
+            s
+        };
+        let early = run(1);
+        if kind == ModelKind::Diffusion {
+            continue;
+        }
+        let late = run(EPOCHS_TRAINED);
+        assert!(
+            late.nearest_cm < 0.7 * early.nearest_cm,
+            "{}: nearest {} cm after {EPOCHS_TRAINED} epochs vs {} after 1",
+            kind.name(),
+            late.nearest_cm,
+            early.nearest_cm
+        );
+    }
+}
+
+const EPOCHS_TRAINED: usize = 150;

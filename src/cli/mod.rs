@@ -386,6 +386,10 @@ impl Bar {
     pub fn message(&self, m: String) {
         self.0.set_message(m);
     }
+    /// A line on stderr above the bar (printed whether or not the bar is drawn).
+    pub fn line(&self, m: String) {
+        self.0.suspend(|| eprintln!("{m}"));
+    }
 }
 
 impl Drop for Bar {

@@ -77,6 +77,17 @@ pub fn run(a: TrainArgs) -> Result<()> {
     let (loaded, log) = train(&data, &hand, &p, &|e| {
         bar.set(e.epoch + 1, p.epochs);
         bar.message(format!("loss {:.4}", e.total));
+        if let Some(s) = &e.sample {
+            bar.line(format!(
+                "epoch {}: loss {:.4}; samples: nearest grasp {:.2} cm, spread {:.2} cm, penetration {:.3} cm, contact {:.3} cm",
+                e.epoch + 1,
+                e.total,
+                s.nearest_cm,
+                s.spread_cm,
+                s.penetration_cm,
+                s.contact_cm
+            ));
+        }
     })?;
     drop(bar);
     let mut extra = std::collections::BTreeMap::new();

@@ -7,7 +7,9 @@
 //!   (plus the geometric losses on the implied `x̂₀`, [`super::train`]).
 //! - `ε_θ`: MLP `[f, x_t, sinusoidal embedding of t (64)] → hidden → hidden → hidden → G`.
 //! - Sampling (DDIM, η = 0, deterministic given `x_T`): `sampling_steps` evenly spaced
-//!   timesteps from T − 1 to 0; `x̂₀ = (x_t − √(1 − ᾱ_t) ε_θ) / √ᾱ_t` (clamped to ±3),
+//!   timesteps from T − 1 to 0; `x̂₀ = (x_t − √(1 − ᾱ_t) ε_θ) / √ᾱ_t` clamped to the grasp
+//!   vector's range ([`clamp_x0`]: ±3 for the translation — 30 cm from the centroid — and ±1
+//!   for the rotation columns and the scaled joints, which cannot leave it),
 //!   `x_{t'} = √ᾱ_{t'} x̂₀ + √(1 − ᾱ_{t'}) ε_θ`.
 use super::net::{ModelConfig, PointNet, mlp};
 use tch::nn::{self, Module};
@@ -36,6 +38,19 @@ pub fn alpha_bar(t_steps: usize) -> Vec<f64> {
             acc
         })
         .collect()
+}
+
+/// `x̂₀` clamped to the grasp vector's range: translation (first 3) to ±3 (×0.1 m), the
+/// rest (rotation columns, joints scaled to their limits) to ±1.
+pub fn clamp_x0(x: &Tensor) -> Tensor {
+    let g = x.size()[1];
+    Tensor::cat(
+        &[
+            x.narrow(1, 0, 3).clamp(-3.0, 3.0),
+            x.narrow(1, 3, g - 3).clamp(-1.0, 1.0),
+        ],
+        1,
+    )
 }
 
 /// Sinusoidal embedding `[B, 64]` of integer timesteps.
@@ -85,7 +100,7 @@ impl Diffusion {
         let xt = &sa * x0 + &sb * noise;
         let e = self.eps(&f, &xt, t);
         // clamped as in sampling: at large t the implied x̂₀ is dominated by noise
-        let x0h = ((&xt - &sb * &e) / &sa).clamp(-3.0, 3.0);
+        let x0h = clamp_x0(&((&xt - &sb * &e) / &sa));
         (e, x0h)
     }
     /// DDIM sampling from `x_T` (`[B,G]`).
@@ -104,7 +119,7 @@ impl Diffusion {
         for (k, &t) in steps.iter().enumerate() {
             let e = self.eps(f, &x, &vec![t; b]);
             let ab = self.alpha_bar[t];
-            let x0 = ((&x - e.shallow_clone() * (1.0 - ab).sqrt()) / ab.sqrt()).clamp(-3.0, 3.0);
+            let x0 = clamp_x0(&((&x - e.shallow_clone() * (1.0 - ab).sqrt()) / ab.sqrt()));
             x = match steps.get(k + 1) {
                 Some(&tn) => {
                     let abn = self.alpha_bar[tn];

@@ -10,9 +10,8 @@
 //! Shared per-point layers 7 → 64 → 128 → `feature` (ReLU between), max-pooled over the
 //! points: a `feature`-long code of the cloud and request.
 use super::data::Cloud;
-use super::{GraspCoding, centroid};
+use super::{CloudFrame, GraspCoding};
 use crate::error::{Error, Result};
-use crate::math::V3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -60,6 +59,10 @@ pub struct ModelConfig {
     pub lo: Vec<f64>,
     pub hi: Vec<f64>,
     pub hand: String,
+    /// Clouds and grasps in the cloud's canonical frame ([`super::CloudFrame`]); false in
+    /// checkpoints from before it (centred frame).
+    #[serde(default)]
+    pub canonical: bool,
 }
 
 impl ModelConfig {
@@ -121,13 +124,14 @@ pub fn mlp(vs: nn::Path, dims: &[i64]) -> nn::Sequential {
     s
 }
 
-/// Cloud features `[P, 7]` (row-major) and the centroid they are relative to.
-pub fn cloud_features(c: &Cloud) -> (Vec<f32>, V3) {
-    let cen = centroid(&c.points);
+/// Cloud features `[P, 7]` (row-major) in the model frame ([`super::CloudFrame`], the
+/// canonical one when `canonical`): position / 0.1 m, normal, request channel; and the frame.
+pub fn cloud_features(c: &Cloud, canonical: bool) -> (Vec<f32>, CloudFrame) {
+    let f = CloudFrame::of(&c.points, canonical);
     let mut out = Vec::with_capacity(c.points.len() * 7);
     for i in 0..c.points.len() {
-        let p = (c.points[i] - cen) / super::TRANSLATION_SCALE;
-        let n = c.normals[i];
+        let p = f.point_in(&c.points[i]) / super::TRANSLATION_SCALE;
+        let n = f.vector_in(&c.normals[i]);
         out.extend_from_slice(&[
             p.x as f32,
             p.y as f32,
@@ -138,7 +142,7 @@ pub fn cloud_features(c: &Cloud) -> (Vec<f32>, V3) {
             c.channel[i],
         ]);
     }
-    (out, cen)
+    (out, f)
 }
 
 /// Stack `[P, 7]` feature rows of equal `P` into `[B, P, 7]`.

@@ -93,7 +93,7 @@ impl Proposer for LearnedProposer {
         let cfg = &inner.config;
         let cloud = object_cloud(obj, req, cfg.points);
         let p = cloud.points.len();
-        let (feat, cen) = cloud_features(&cloud);
+        let (feat, frame) = cloud_features(&cloud, cfg.canonical);
         let dim = inner.model.noise_dim(cfg) as usize;
         // whole aligned chunks of CHUNK candidates: a candidate's row is always computed in the
         // same batch (GEMM results depend on the batch shape in the last bits)
@@ -130,7 +130,7 @@ impl Proposer for LearnedProposer {
             .chunks_exact(g)
             .skip(skip)
             .take(n)
-            .map(|v| coding.decode(v, &cen))
+            .map(|v| coding.decode(v, &frame))
             .collect())
     }
 }

@@ -36,7 +36,7 @@
 use super::data::parse_safetensors;
 use super::net::{POINT_FEATURES, PointNet, checkpoint_config, fill_variables, mlp, write_checkpoint};
 use crate::error::{Error, Result};
-use crate::math::{M3, V3};
+use crate::math::V3;
 use crate::object::{Geometry, Object};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -129,31 +129,7 @@ pub struct SegmenterConfig {
     pub hidden: i64,
 }
 
-/// Centroid and rotation of the canonical frame (module docs): canonical coordinates are
-/// `Rᵀ (p − c)`; `R`'s columns are the principal axes.
-pub fn canonical_frame(points: &[V3]) -> (V3, M3) {
-    let c = super::centroid(points);
-    let mut cov = M3::zeros();
-    for p in points {
-        let d = p - c;
-        cov += d * d.transpose();
-    }
-    let eig = nalgebra::SymmetricEigen::try_new(cov, 1e-12, 100);
-    let Some(eig) = eig else {
-        return (c, M3::identity());
-    };
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
-    let mut axes: Vec<V3> = order.iter().map(|&i| eig.eigenvectors.column(i).into_owned()).collect();
-    for a in axes.iter_mut().take(2) {
-        let m3: f64 = points.iter().map(|p| (p - c).dot(a).powi(3)).sum();
-        if m3 < 0.0 {
-            *a = -*a;
-        }
-    }
-    axes[2] = axes[0].cross(&axes[1]);
-    (c, M3::from_columns(&axes))
-}
+pub use super::canonical_frame;
 
 /// Per-point features `[P, 7]` in the canonical frame (module docs).
 pub fn features(points: &[V3]) -> Vec<f32> {

@@ -21,15 +21,15 @@
 //!   (`w_contact`);
 //! - CVAE: `+ β · KL`; diffusion: the noise loss `‖ε − ε̂‖²` plus `w_geometry` × the
 //!   geometric terms above on the implied clean sample `x̂₀`.
-use super::GraspCoding;
 use super::cvae::Cvae;
 use super::data::{Cloud, Unit};
 use super::fk::TchFk;
 use super::net::{Loaded, Model, ModelConfig, ModelKind, batch_clouds, cloud_features, decode_tensor};
+use super::{CloudFrame, GraspCoding};
 use crate::error::{Error, Result};
 use crate::hand::{HandModel, HandPose};
 use crate::learn::data::{rotate_cloud, rotate_pose};
-use crate::math::uniform_rotation;
+use crate::math::{M3, uniform_rotation};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
@@ -53,11 +53,17 @@ pub struct TrainParams {
     pub torch_threads: i32,
     /// Random rotation per sample.
     pub augment_rotation: bool,
+    /// Clouds and grasps in the cloud's canonical frame ([`super::CloudFrame`]).
+    pub canonical: bool,
     pub feature: i64,
     pub hidden: i64,
     pub latent: i64,
     pub diffusion_steps: usize,
     pub sampling_steps: usize,
+    /// CVAE: weight of the KL term. 1 (the plain VAE bound): on the development dataset's
+    /// sample check (20 epochs, `experiments/train/README.md`) 0.01 / 0.1 / 1 gave samples
+    /// 11.2 / 8.5 / 6.7 cm from the nearest dataset grasp — at 0.01 the posterior strays far
+    /// from the prior (KL ≈ 140) and prior draws decode off the data.
     pub beta_kl: f64,
     pub w_param: f64,
     pub w_pen: f64,
@@ -66,6 +72,12 @@ pub struct TrainParams {
     /// `x̂₀` is mostly noise and these terms swamped the noise loss — with 0.01 it stalled at
     /// 1.16 over 150 epochs on the development dataset, barely below the 1.0 of predicting 0).
     pub w_geometry: f64,
+    /// Sample quality ([`SampleLog`]) is measured every `eval_every` epochs and after the
+    /// last (0: only after the last).
+    pub eval_every: usize,
+    /// Clouds (dataset units) of the sample-quality check, `eval_samples` samples each.
+    pub eval_clouds: usize,
+    pub eval_samples: usize,
 }
 
 impl Default for TrainParams {
@@ -79,16 +91,20 @@ impl Default for TrainParams {
             points: 512,
             torch_threads: 2,
             augment_rotation: true,
+            canonical: true,
             feature: 256,
             hidden: 256,
             latent: 64,
             diffusion_steps: 100,
             sampling_steps: 10,
-            beta_kl: 0.01,
+            beta_kl: 1.0,
             w_param: 1.0,
             w_pen: 1.0,
             w_contact: 0.1,
             w_geometry: 0.0,
+            eval_every: 10,
+            eval_clouds: 16,
+            eval_samples: 8,
         }
     }
 }
@@ -178,6 +194,10 @@ pub struct EpochLog {
     /// CVAE: KL; diffusion: the noise loss.
     pub kl_or_noise: f64,
     pub wall_s: f64,
+    /// Sample quality on the check set, on the epochs it was measured
+    /// ([`TrainParams::eval_every`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample: Option<SampleLog>,
 }
 
 /// A training run's record.
@@ -211,6 +231,46 @@ fn sub_cloud(c: &Cloud, idx: &[usize]) -> Cloud {
     }
 }
 
+/// A sample's cloud: a random `points`-subset of `c` (a smaller cloud padded by repeating
+/// points), turned by a fresh uniform random rotation when `augment` (else the identity);
+/// returns the cloud and the rotation (apply it to the sample's grasps).
+fn sample_cloud(rng: &mut StdRng, c: &Cloud, points: usize, augment: bool) -> (Cloud, M3) {
+    let idx = subset(rng, c.points.len(), points);
+    let mut cl = sub_cloud(c, &idx);
+    let mut r = M3::identity();
+    if augment {
+        r = uniform_rotation(rng);
+        cl = rotate_cloud(&cl, &r);
+    }
+    while cl.points.len() < points {
+        let k = cl.points.len() % c.points.len().max(1);
+        cl.points.push(cl.points[k]);
+        cl.normals.push(cl.normals[k]);
+        cl.labels.push(cl.labels[k]);
+        cl.channel.push(cl.channel[k]);
+    }
+    (cl, r)
+}
+
+/// Append a cloud's features, points and normals in its model frame (f32, metres) to a
+/// batch; returns the frame (the grasp vector's, [`super::CloudFrame`]).
+fn push_cloud(
+    cl: &Cloud,
+    canonical: bool,
+    feats: &mut Vec<Vec<f32>>,
+    pts: &mut Vec<f32>,
+    nrm: &mut Vec<f32>,
+) -> CloudFrame {
+    let (f, frame) = cloud_features(cl, canonical);
+    for (q, n) in cl.points.iter().zip(&cl.normals) {
+        let (q, n) = (frame.point_in(q), frame.vector_in(n));
+        pts.extend_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+        nrm.extend_from_slice(&[n.x as f32, n.y as f32, n.z as f32]);
+    }
+    feats.push(f);
+    frame
+}
+
 fn gaussian(rng: &mut StdRng, n: usize) -> Vec<f32> {
     (0..n).map(|_| StandardNormal.sample(rng)).collect()
 }
@@ -225,7 +285,24 @@ pub struct Geometry<'a> {
     pub radii: Tensor,
 }
 
-impl Geometry<'_> {
+impl<'a> Geometry<'a> {
+    /// For a hand's keypoints and grasp coding.
+    pub fn new(fk: &'a TchFk, coding: &GraspCoding) -> Geometry<'a> {
+        let row = |v: &[f64]| Tensor::from_slice(&v.iter().map(|&x| x as f32).collect::<Vec<_>>()).view([1, -1]);
+        Geometry {
+            fk,
+            lo: row(&coding.lo),
+            hi: row(&coding.hi),
+            radii: row(&fk.keypoints.radii),
+        }
+    }
+    /// Skeleton keypoints (joint origins and fingertips, `[B, S, 3]`, m) of grasp vectors.
+    pub fn skeleton(&self, x: &Tensor) -> Tensor {
+        let (r, t, th) = decode_tensor(x, &self.lo, &self.hi);
+        self.fk
+            .keypoints(&r, &t, &th)
+            .narrow(1, 0, self.fk.keypoints.skeleton as i64)
+    }
     /// `points`, `normals`: `[B, P, 3]` in the cloud frame (metres).
     pub fn losses(&self, xh: &Tensor, x: &Tensor, points: &Tensor, normals: &Tensor) -> (Tensor, Tensor, Tensor) {
         let (r, t, th) = decode_tensor(xh, &self.lo, &self.hi);
@@ -254,6 +331,135 @@ impl Geometry<'_> {
         let contact = ((dt - 0.005).relu() * 100.0).mean(Kind::Float);
         (kp, pen, contact)
     }
+}
+
+/// Quality of the model's own samples — noise to grasp, as the proposer draws them — on a
+/// fixed check set: `eval_clouds` dataset clouds, each under one random point subset and
+/// rotation, `eval_samples` samples each from fixed noise (all drawn from `seed ⊕`
+/// [`EVAL_SEED`], so the training stream is the same with or without the check). A CVAE
+/// whose posterior strays far from its prior (a large KL) reconstructs well and samples
+/// badly; the training losses do not show it, these figures do. The clouds are training
+/// clouds: this measures sampling, not generalization to new objects (`bench` does that).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampleLog {
+    /// Mean over samples of the RMS distance (cm) of the skeleton keypoints (joint origins
+    /// and fingertips) to those of the nearest dataset grasp of the same cloud.
+    pub nearest_cm: f64,
+    /// Mean RMS keypoint distance (cm) between two samples of the same cloud (0: collapse).
+    pub spread_cm: f64,
+    /// The samples' penetration and contact losses (as in training, cm).
+    pub penetration_cm: f64,
+    pub contact_cm: f64,
+}
+
+/// Seed offset of the sample-quality check set.
+pub const EVAL_SEED: u64 = 0x5A3B_1E0F_0C4E_C4E5;
+
+/// The fixed check set of [`SampleLog`].
+struct EvalSet {
+    /// `[E, P, 7]` cloud features.
+    clouds: Tensor,
+    /// `[E·k, P, 3]` centred points and normals, each cloud's repeated `k` times.
+    points: Tensor,
+    normals: Tensor,
+    /// `[E·k, noise_dim]`.
+    noise: Tensor,
+    /// Per cloud, `[G, S, 3]` skeleton keypoints of its dataset grasps (m).
+    truth: Vec<Tensor>,
+    k: i64,
+}
+
+impl EvalSet {
+    fn new(data: &TrainData, p: &TrainParams, coding: &GraspCoding, geo: &Geometry, noise_dim: i64) -> EvalSet {
+        let mut rng = StdRng::seed_from_u64(p.seed ^ EVAL_SEED);
+        let picked = subset(&mut rng, data.clouds.len(), p.eval_clouds.max(1));
+        let (mut feats, mut pts, mut nrm, mut truth) = (vec![], vec![], vec![], vec![]);
+        for &ci in &picked {
+            let (cl, r) = sample_cloud(&mut rng, &data.clouds[ci], p.points, true);
+            let frame = push_cloud(&cl, p.canonical, &mut feats, &mut pts, &mut nrm);
+            let xs: Vec<f32> = data
+                .grasps
+                .iter()
+                .filter(|(c, _)| *c == ci)
+                .flat_map(|(_, g)| coding.encode(&rotate_pose(g, &r), &frame))
+                .collect();
+            let x = Tensor::from_slice(&xs).view([-1, coding.len() as i64]);
+            truth.push(tch::no_grad(|| geo.skeleton(&x)));
+        }
+        let (e, k, np) = (picked.len() as i64, p.eval_samples.max(1) as i64, p.points as i64);
+        let rep = |v: &[f32]| {
+            Tensor::from_slice(v)
+                .view([e, np, 3])
+                .repeat_interleave_self_int(k, 0, None)
+        };
+        EvalSet {
+            clouds: batch_clouds(&feats, p.points, Device::Cpu),
+            points: rep(&pts),
+            normals: rep(&nrm),
+            noise: Tensor::from_slice(&gaussian(&mut rng, (e * k * noise_dim) as usize)).view([e * k, noise_dim]),
+            truth,
+            k,
+        }
+    }
+
+    fn measure(&self, model: &Model, geo: &Geometry) -> SampleLog {
+        tch::no_grad(|| {
+            let code = model.encode(&self.clouds).repeat_interleave_self_int(self.k, 0, None);
+            let xh = model.sample_from(&code, &self.noise);
+            let (_, pen, con) = geo.losses(&xh, &xh, &self.points, &self.normals);
+            let kh = geo.skeleton(&xh);
+            let rms = |a: &Tensor, b: &Tensor| {
+                // [A, S, 3] × [B, S, 3] → [A, B] RMS distances in cm
+                (a.unsqueeze(1) - b.unsqueeze(0))
+                    .square()
+                    .sum_dim_intlist([3].as_slice(), false, Kind::Float)
+                    .mean_dim([2].as_slice(), false, Kind::Float)
+                    .sqrt()
+                    * 100.0
+            };
+            let (mut near, mut spread) = (0.0, 0.0);
+            for (i, t) in self.truth.iter().enumerate() {
+                let s = kh.narrow(0, i as i64 * self.k, self.k);
+                near += rms(&s, t)
+                    .amin([1].as_slice(), false)
+                    .mean(Kind::Float)
+                    .double_value(&[]);
+                if self.k > 1 {
+                    let d = rms(&s, &s).sum(Kind::Float).double_value(&[]);
+                    spread += d / (self.k * (self.k - 1)) as f64;
+                }
+            }
+            let n = self.truth.len().max(1) as f64;
+            SampleLog {
+                nearest_cm: near / n,
+                spread_cm: spread / n,
+                penetration_cm: pen.double_value(&[]),
+                contact_cm: con.double_value(&[]),
+            }
+        })
+    }
+}
+
+/// The sample check ([`SampleLog`]) of a trained model on `data` with `p`'s check settings
+/// (`seed`, `points`, `eval_clouds`, `eval_samples`): the figures its training log's last
+/// epoch would show for this data.
+pub fn check_samples(loaded: &Loaded, hand: &HandModel, data: &TrainData, p: &TrainParams) -> Result<SampleLog> {
+    let dofs: Vec<String> = hand.dofs.iter().map(|d| d.name.clone()).collect();
+    if dofs != data.dofs || dofs != loaded.config.dofs {
+        return Err(Error::Config(
+            "the dataset's, the model's and the hand's DoFs differ".into(),
+        ));
+    }
+    let coding = loaded.config.coding();
+    let fk = TchFk::new(hand, Device::Cpu);
+    let geo = Geometry::new(&fk, &coding);
+    let p = TrainParams {
+        points: loaded.config.points,
+        canonical: loaded.config.canonical,
+        ..p.clone()
+    };
+    let check = EvalSet::new(data, &p, &coding, &geo, loaded.model.noise_dim(&loaded.config));
+    Ok(check.measure(&loaded.model, &geo))
 }
 
 /// Train a model on `data` for `hand` (whose DoFs must be the data's).
@@ -289,6 +495,7 @@ pub fn train(
         lo: coding.lo.clone(),
         hi: coding.hi.clone(),
         hand: hand.name.clone(),
+        canonical: p.canonical,
     };
     let vs = nn::VarStore::new(device);
     let model = Model::new(&vs.root(), &config);
@@ -296,12 +503,7 @@ pub fn train(
         .build(&vs, p.lr)
         .map_err(|e| Error::Config(format!("optimizer: {e}")))?;
     let fk = TchFk::new(hand, device);
-    let geo = Geometry {
-        fk: &fk,
-        lo: Tensor::from_slice(&coding.lo.iter().map(|&x| x as f32).collect::<Vec<_>>()).view([1, -1]),
-        hi: Tensor::from_slice(&coding.hi.iter().map(|&x| x as f32).collect::<Vec<_>>()).view([1, -1]),
-        radii: Tensor::from_slice(&fk.keypoints.radii.iter().map(|&x| x as f32).collect::<Vec<_>>()).view([1, -1]),
-    };
+    let geo = Geometry::new(&fk, &coding);
     let mut rng = StdRng::seed_from_u64(p.seed);
     let g = config.grasp_dim();
     let mut log = TrainLog {
@@ -312,6 +514,7 @@ pub fn train(
         epochs: vec![],
         wall_s: 0.0,
     };
+    let check = EvalSet::new(data, p, &coding, &geo, model.noise_dim(&config));
     for epoch in 0..p.epochs {
         let order = subset(&mut rng, data.grasps.len(), data.grasps.len());
         let mut sums = [0.0f64; 6];
@@ -324,31 +527,9 @@ pub fn train(
             let mut xs = Vec::with_capacity(b * g as usize);
             for &gi in chunk {
                 let (ci, pose) = &data.grasps[gi];
-                let c = &data.clouds[*ci];
-                let idx = subset(&mut rng, c.points.len(), p.points);
-                let mut cl = sub_cloud(c, &idx);
-                let mut pose = pose.clone();
-                if p.augment_rotation {
-                    let r = uniform_rotation(&mut rng);
-                    cl = rotate_cloud(&cl, &r);
-                    pose = rotate_pose(&pose, &r);
-                }
-                // pad a small cloud by repeating points
-                while cl.points.len() < p.points {
-                    let k = cl.points.len() % c.points.len().max(1);
-                    cl.points.push(cl.points[k]);
-                    cl.normals.push(cl.normals[k]);
-                    cl.labels.push(cl.labels[k]);
-                    cl.channel.push(cl.channel[k]);
-                }
-                let (f, cen) = cloud_features(&cl);
-                for (q, n) in cl.points.iter().zip(&cl.normals) {
-                    let q = q - cen;
-                    pts.extend_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
-                    nrm.extend_from_slice(&[n.x as f32, n.y as f32, n.z as f32]);
-                }
-                feats.push(f);
-                xs.extend(coding.encode(&pose, &cen));
+                let (cl, r) = sample_cloud(&mut rng, &data.clouds[*ci], p.points, p.augment_rotation);
+                let frame = push_cloud(&cl, p.canonical, &mut feats, &mut pts, &mut nrm);
+                xs.extend(coding.encode(&rotate_pose(pose, &r), &frame));
             }
             let clouds = batch_clouds(&feats, p.points, device);
             let points = Tensor::from_slice(&pts).view([b as i64, p.points as i64, 3]);
@@ -393,7 +574,13 @@ pub fn train(
             contact_cm: m(4),
             kl_or_noise: m(5),
             wall_s: t0.elapsed().as_secs_f64(),
+            sample: None,
         };
+        let mut e = e;
+        let last = epoch + 1 == p.epochs;
+        if last || (p.eval_every > 0 && (epoch + 1).is_multiple_of(p.eval_every)) {
+            e.sample = Some(check.measure(&model, &geo));
+        }
         if !e.total.is_finite() {
             return Err(Error::Config(format!(
                 "training diverged at epoch {epoch} (loss {})",
