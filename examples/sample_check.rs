@@ -1,6 +1,7 @@
 //! The training log's sample check ([`dexgrasp::learn::train::check_samples`]) of checkpoints
 //! on a dataset: how near their noise-to-grasp samples come to the dataset's grasps.
 //!   cargo run --release --example sample_check -- DATA_DIR CHECKPOINT [CHECKPOINT …]
+//! `SAMPLING_STEPS=N` samples a diffusion checkpoint with N DDIM steps instead of its own.
 use dexgrasp::hand::HandModel;
 use dexgrasp::learn::net::load_checkpoint;
 use dexgrasp::learn::train::{TrainData, TrainParams, check_samples};
@@ -15,7 +16,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let hand = HandModel::default_hand();
     let p = TrainParams::default();
     for c in &a[2..] {
-        let (loaded, _) = load_checkpoint(&std::fs::read(c)?, Path::new(c), tch::Device::Cpu)?;
+        let (mut loaded, _) = load_checkpoint(&std::fs::read(c)?, Path::new(c), tch::Device::Cpu)?;
+        if let (Ok(n), dexgrasp::learn::net::Model::Diffusion(m)) = (std::env::var("SAMPLING_STEPS"), &mut loaded.model)
+        {
+            m.sampling_steps = n.parse()?;
+        }
         let s = check_samples(&loaded, &hand, &data, &p)?;
         println!(
             "{c}: nearest {:.2} cm, spread {:.2} cm, penetration {:.3} cm, contact {:.3} cm",

@@ -4,8 +4,8 @@
 //! Each epoch visits every grasp (the `grasp` stage) once in a seeded random order, in
 //! batches of `batch`. Each sample is augmented with a fresh uniform random rotation of its
 //! cloud and grasp (on top of the unit's own), and its cloud is a random `points`-subset of
-//! the unit's points; the grasp is coded relative to that subset's centroid
-//! ([`super::GraspCoding`]). All randomness (order, rotations, subsets, latent and diffusion
+//! the unit's points; the cloud and the grasp are coded in that subset's model frame
+//! ([`super::CloudFrame`]: its principal axes when `canonical`, [`super::GraspCoding`]). All randomness (order, rotations, subsets, latent and diffusion
 //! noise, timesteps) comes from one `StdRng` seeded with `seed`; weights are initialized
 //! after `tch::manual_seed(seed)`; libtorch runs on `torch_threads` intra-op threads. So a
 //! seed and a thread setting give the same checkpoint bytes on CPU — as long as nothing else in
@@ -21,6 +21,13 @@
 //!   (`w_contact`);
 //! - CVAE: `+ β · KL`; diffusion: the noise loss `‖ε − ε̂‖²` plus `w_geometry` × the
 //!   geometric terms above on the implied clean sample `x̂₀`.
+//!
+//! ## Sample check
+//! The losses judge reconstructions (the CVAE decodes the posterior's `z`) or denoising steps,
+//! not the samples the proposer draws. Every `eval_every` epochs and after the last, the log
+//! records [`SampleLog`]: how near noise-to-grasp samples on a fixed set of dataset clouds
+//! come to that cloud's dataset grasps, how spread they are, and their penetration and
+//! contact losses ([`check_samples`] measures a checkpoint the same way).
 use super::cvae::Cvae;
 use super::data::{Cloud, Unit};
 use super::fk::TchFk;
