@@ -5,7 +5,8 @@
 //! batches of `batch`. Each sample is augmented with a fresh uniform random rotation of its
 //! cloud and grasp (on top of the unit's own), and its cloud is a random `points`-subset of
 //! the unit's points; the cloud and the grasp are coded in that subset's model frame
-//! ([`super::CloudFrame`]: its principal axes when `canonical`, [`super::GraspCoding`]). All randomness (order, rotations, subsets, latent and diffusion
+//! ([`super::CloudFrame`]: its principal axes when `canonical`; [`super::GraspCoding`]).
+//! All randomness (order, rotations, subsets, latent and diffusion
 //! noise, timesteps) comes from one `StdRng` seeded with `seed`; weights are initialized
 //! after `tch::manual_seed(seed)`; libtorch runs on `torch_threads` intra-op threads. So a
 //! seed and a thread setting give the same checkpoint bytes on CPU — as long as nothing else in
@@ -366,7 +367,7 @@ pub const EVAL_SEED: u64 = 0x5A3B_1E0F_0C4E_C4E5;
 struct EvalSet {
     /// `[E, P, 7]` cloud features.
     clouds: Tensor,
-    /// `[E·k, P, 3]` centred points and normals, each cloud's repeated `k` times.
+    /// `[E·k, P, 3]` points and normals in the model frame, each cloud's repeated `k` times.
     points: Tensor,
     normals: Tensor,
     /// `[E·k, noise_dim]`.
