@@ -387,6 +387,7 @@ impl Bar {
         self.0.set_message(m);
     }
     /// A line on stderr above the bar (printed whether or not the bar is drawn).
+    #[cfg(feature = "learn")]
     pub fn line(&self, m: String) {
         self.0.suspend(|| eprintln!("{m}"));
     }
