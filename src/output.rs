@@ -71,6 +71,44 @@ pub struct ObjectRecord {
     /// checkpoint, and per predicted part its points and mean confidence.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub predicted_parts: Option<PredictedParts>,
+    /// A one-view cloud with a known camera: how its unseen side was modelled
+    /// ([`crate::object::unseen`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unseen: Option<UnseenRecord>,
+}
+
+/// The unseen-side model of a one-view cloud (object frame, metres).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct UnseenRecord {
+    /// `mirror` or `open` ([`crate::object::unseen::Unseen`]).
+    pub model: String,
+    pub camera: [f64; 3],
+    /// Points observed (after outlier removal) and points added behind them.
+    pub observed: usize,
+    pub added: usize,
+    /// Silhouette points the mid-plane was fitted to.
+    pub silhouette: usize,
+    /// The mid-plane `n · p = offset`, `n` toward the camera (mirror only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plane_normal: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plane_offset_m: Option<f64>,
+}
+
+impl UnseenRecord {
+    /// The record of an object's completion.
+    pub fn of(c: &crate::object::unseen::Completion) -> UnseenRecord {
+        UnseenRecord {
+            model: c.model.name().into(),
+            camera: arr(&c.camera),
+            observed: c.observed,
+            added: c.added,
+            silhouette: c.silhouette,
+            plane_normal: c.plane.map(|(n, _)| arr(&n)),
+            plane_offset_m: c.plane.map(|(_, o)| o),
+        }
+    }
 }
 
 /// Part labels predicted for an unlabelled cloud.
@@ -365,6 +403,7 @@ pub fn grasp_file(
             grid_spacing_m: model.sdf.spacing,
             outliers_removed: obj.outliers_removed,
             predicted_parts: None,
+            unseen: obj.unseen.as_ref().map(UnseenRecord::of),
         },
         hand: HandRecord {
             name: model.hand.name.clone(),

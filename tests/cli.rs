@@ -1114,3 +1114,63 @@ fn segmenter_labels_an_unlabelled_cloud_for_grasp() {
         "not a point cloud",
     );
 }
+
+/// A one-view cloud with its camera sidecar (`objects render --cloud`): `grasp` completes its
+/// unseen side and records how (`object.unseen`), `--unseen open` leaves it and says so, and
+/// `eval` reloads either as it was made (the bounding box check passes); a bad model name is
+/// a clear error.
+#[test]
+fn a_one_view_cloud_records_its_unseen_side_model() {
+    let d = tmp("unseen");
+    let view = d.join("view");
+    let apple = Path::new(env!("CARGO_MANIFEST_DIR")).join("objects/ycb/013_apple.stl");
+    let o = bin()
+        .args(["objects", "render"])
+        .arg(&apple)
+        .arg("--out")
+        .arg(&view)
+        .args(["--noise-mm", "1", "--cloud"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cloud = view.join("view.ply");
+    let cfg = d.join("quick.json");
+    std::fs::write(&cfg, r#"{"anneal": {"iterations": 60}}"#).unwrap();
+    for (model, flag) in [("mirror", None), ("open", Some("open"))] {
+        let out = d.join(format!("{model}.json"));
+        let mut c = bin();
+        c.arg("grasp")
+            .arg(&cloud)
+            .args(["--num", "1", "--seed", "1", "--config"])
+            .arg(&cfg);
+        if let Some(f) = flag {
+            c.args(["--unseen", f]);
+        }
+        let o = c.arg("--out").arg(&out).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let g: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let u = &g["object"]["unseen"];
+        assert_eq!(u["model"], model, "{u}");
+        let added = u["added"].as_u64().unwrap();
+        assert_eq!(added > 0, model == "mirror", "{u}");
+        if model == "mirror" {
+            assert!(String::from_utf8_lossy(&o.stderr).contains("unseen side"));
+        }
+        let e = d.join(format!("{model}.eval.json"));
+        let o = bin().arg("eval").arg(&out).arg("--out").arg(&e).output().unwrap();
+        assert!(o.status.success(), "{model}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+    let out = d.join("bad.json");
+    expect_error(
+        &[
+            "grasp",
+            cloud.to_str().unwrap(),
+            "--unseen",
+            "guess",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &out,
+        "mirror, open",
+    );
+}

@@ -305,6 +305,91 @@ fn a_rendered_depth_view_lands_on_the_mesh() {
     assert!(p95_off > 2.0 * p95, "{p95_off} vs {p95}");
 }
 
+/// A one-view cloud with its camera sidecar (`objects render --cloud`) is completed behind its
+/// visible surface (object::unseen): the partners lie near the hidden half of the mesh, the
+/// mesh is covered far better than by the view alone; `open` leaves the view as it is, and a
+/// malformed sidecar is an error naming it.
+#[test]
+fn a_one_view_cloud_is_completed_behind_what_the_camera_saw() {
+    use dexgrasp::object::kdtree::KdTree;
+    use dexgrasp::object::unseen::Unseen;
+    let apple = Object::load(&repo("objects/ycb/013_apple.stl"), 1.0).unwrap();
+    let d = std::env::temp_dir().join(format!("dexgrasp_unseen_{}", std::process::id()));
+    let p = dexgrasp::plan::render::CaptureParams {
+        distance: 0.45,
+        azimuth_deg: 30.0,
+        elevation_deg: 30.0,
+        width: 320,
+        height: 240,
+        focal: 300.0,
+        noise_mm: 1.0,
+        outliers: 0.02,
+        dropout: 0.01,
+        seed: 1,
+        cloud: true,
+    };
+    dexgrasp::plan::render::write_capture(&apple, &p, &d).unwrap();
+    let view = d.join("view.ply");
+    assert!(d.join("view.camera.json").exists());
+    let open = Object::load_with(&view, 1.0, Unseen::Open).unwrap();
+    let full = Object::load(&view, 1.0).unwrap();
+    let (ro, rf) = (open.unseen.clone().unwrap(), full.unseen.clone().unwrap());
+    assert_eq!((ro.model, ro.added, open.samples.len()), (Unseen::Open, 0, ro.observed));
+    assert_eq!(rf.model, Unseen::Mirror);
+    assert_eq!(rf.observed, ro.observed);
+    assert!(rf.added > rf.observed / 2, "{rf:?}");
+    assert_eq!(full.samples.len(), rf.observed + rf.added);
+    // the partners are behind the view (farther from the camera than the apple's centre on
+    // average) and near the mesh
+    let c = apple.mass_center;
+    let behind = full.samples[rf.observed..]
+        .iter()
+        .filter(|s| (s.0 - rf.camera).norm() > (c - rf.camera).norm())
+        .count();
+    assert!(behind > rf.added * 3 / 4, "{behind} of {} behind the centre", rf.added);
+    let mut e: Vec<f64> = full.samples[rf.observed..]
+        .iter()
+        .map(|s| apple.sdf(&s.0).abs())
+        .collect();
+    e.sort_by(f64::total_cmp);
+    assert!(e[e.len() / 2] < 0.01, "partners' median distance {} m", e[e.len() / 2]);
+    let covered = |o: &Object| {
+        let pts: Vec<V3> = o.samples.iter().map(|s| s.0).collect();
+        let t = KdTree::new(&pts);
+        apple
+            .samples
+            .iter()
+            .filter(|s| t.nearest(&s.0).1.sqrt() < 0.005)
+            .count() as f64
+            / apple.samples.len() as f64
+    };
+    let (co, cf) = (covered(&open), covered(&full));
+    eprintln!(
+        "apple view: {rf:?}, partners' median {} m, covered {co} → {cf}",
+        e[e.len() / 2]
+    );
+    assert!(co < 0.65 && cf > co + 0.08, "covered {co} → {cf}");
+    // partners face away from the camera (reflected through the centre, a point near the
+    // silhouette may face sideways)
+    let away = full.samples[rf.observed..]
+        .iter()
+        .filter(|s| s.1.dot(&(s.0 - rf.camera)) > 0.0)
+        .count();
+    assert!(away * 100 >= rf.added * 95, "{away} of {} face away", rf.added);
+    // a sidecar with an unknown key: an error naming it
+    std::fs::write(
+        d.join("view.camera.json"),
+        r#"{"translation": [0, 0, 1], "rotation": [[1,0,0],[0,1,0],[0,0,1]], "fov": 3}"#,
+    )
+    .unwrap();
+    let err = Object::load(&view, 1.0)
+        .err()
+        .expect("a malformed camera sidecar loads")
+        .to_string();
+    assert!(err.contains("view.camera.json") && err.contains("fov"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
 /// A parts sidecar with a misspelt key is an error naming it (it used to be ignored, and the
 /// whole mesh became its default part).
 #[test]

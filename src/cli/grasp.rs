@@ -70,6 +70,11 @@ pub struct GraspArgs {
     pub refine_steps: Option<usize>,
     #[command(flatten)]
     pub depth: super::DepthArgs,
+    /// The unseen side of a one-view cloud (a depth image, or a cloud with a camera sidecar
+    /// `<stem>.camera.json`): mirror (completed behind the visible surface about the
+    /// silhouette's mid-plane) or open (nothing modelled behind it).
+    #[arg(long, default_value = "mirror")]
+    pub unseen: dexgrasp::object::unseen::Unseen,
 }
 
 pub fn run(a: GraspArgs) -> Result<()> {
@@ -97,8 +102,8 @@ pub fn run(a: GraspArgs) -> Result<()> {
     }
     let hand = a.hand.load()?;
     let obj = match a.depth.input(a.object.is_some())? {
-        Some(d) => dexgrasp::object::Object::from_depth(&d, a.scale.value)?,
-        None => super::load_object(a.object.as_deref(), a.scale.value)?,
+        Some(d) => dexgrasp::object::Object::from_depth(&d, a.scale.value, a.unseen)?,
+        None => super::load_object_with(a.object.as_deref(), a.scale.value, a.unseen)?,
     };
     for w in &obj.warnings {
         eprintln!("warning: {w}");

@@ -261,8 +261,17 @@ impl DepthArgs {
 
 /// The object from a path (scaled), or the embedded demo mug.
 pub fn load_object(path: Option<&std::path::Path>, scale: f64) -> Result<dexgrasp::object::Object> {
+    load_object_with(path, scale, Default::default())
+}
+
+/// [`load_object`] with the unseen-side model of one-view clouds named.
+pub fn load_object_with(
+    path: Option<&std::path::Path>,
+    scale: f64,
+    unseen: dexgrasp::object::unseen::Unseen,
+) -> Result<dexgrasp::object::Object> {
     Ok(match path {
-        Some(p) => dexgrasp::object::Object::load(p, scale)?,
+        Some(p) => dexgrasp::object::Object::load_with(p, scale, unseen)?,
         None => {
             // the embedded mug is in metres: a scale for it is a mistake, not a no-op
             if scale != 1.0 {
@@ -299,7 +308,15 @@ pub fn object_of_file(
                 rec.source
             );
         }
-        load_object(Some(&path), scale)?
+        // as it was made: the recorded unseen-side model (files without one: none modelled)
+        let unseen = match &rec.unseen {
+            Some(u) => u
+                .model
+                .parse()
+                .map_err(|e: String| anyhow::anyhow!("{}: {e}", grasps.display()))?,
+            None => dexgrasp::object::unseen::Unseen::Open,
+        };
+        load_object_with(Some(&path), scale, unseen)?
     };
     let (lo, hi) = obj.bbox;
     let size = (hi - lo).norm().max(1e-6);

@@ -92,7 +92,8 @@ pub fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
 }
 
 impl SetEntry {
-    /// Every file the object is read from: the file and its `<stem>.parts.json`, or every
+    /// Every file the object is read from: the file, its `<stem>.parts.json` and
+    /// `<stem>.camera.json`, or every
     /// file of a part folder in name order; then the `gt=` mesh.
     pub fn files(&self) -> Vec<PathBuf> {
         let mut files = Vec::new();
@@ -110,6 +111,7 @@ impl SetEntry {
                 .map(|s| s.to_string_lossy().to_string())
                 .unwrap_or_default();
             files.push(self.path.with_file_name(format!("{stem}.parts.json")));
+            files.push(crate::object::camera_sidecar(&self.path));
         }
         files.extend(self.gt.clone());
         files

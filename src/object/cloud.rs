@@ -20,7 +20,10 @@
 //! gently curved regions of a 10k-point cloud of a mug; at sharp edges and across parts thinner
 //! than the sample spacing (a knife blade) the sign can be wrong. A partial (one-view) cloud has no
 //! back surface: points behind it read as "inside" only within the local normal's half
-//! space, so penetration through the unseen side is not detected.
+//! space, so penetration through the unseen side is not detected — unless its camera is known
+//! and the view is completed ([`super::unseen`]): then, farther than
+//! [`super::unseen::VIEW_SIGN_BAND`] × ρ from the nearest sample, the sign is the view
+//! solid's (inside the silhouette and between the observed range and the partners').
 //!
 //! Outliers: [`isolated_points`] finds samples with fewer than [`OUTLIER_NEIGHBOURS`]
 //! neighbours within [`OUTLIER_RADIUS_FACTOR`] × the cloud's median spacing, far sparser
@@ -347,6 +350,9 @@ pub struct CloudField {
     pub tree: KdTree,
     /// One tree per part (over that part's points).
     pub part_trees: Vec<(KdTree, Vec<usize>)>,
+    /// A completed one-view cloud: the solid its view implies, which decides the sign
+    /// farther than [`super::unseen::VIEW_SIGN_BAND`] × ρ from the nearest sample.
+    pub view: Option<Box<super::unseen::ViewSolid>>,
 }
 
 impl CloudField {
@@ -381,6 +387,7 @@ impl CloudField {
             spacing,
             tree,
             part_trees,
+            view: None,
         }
     }
 
@@ -394,7 +401,15 @@ impl CloudField {
         let rho = self.spacing[i];
         let t2 = (d2 - a * a).max(0.0);
         let dist = (a * a + (t2 - rho * rho).max(0.0)).sqrt();
-        let s = if a < 0.0 { -1.0 } else { 1.0 };
+        let mut s = if a < 0.0 { -1.0 } else { 1.0 };
+        // away from the samples a completed view's solid decides: a gap between the
+        // observed points and their partners must not read as inside far from both
+        if let Some(v) = &self.view
+            && dist > super::unseen::VIEW_SIGN_BAND * rho
+            && let Some(inside) = v.inside(p)
+        {
+            s = if inside { -1.0 } else { 1.0 };
+        }
         super::mesh::Closest {
             distance: s * dist,
             point: q,

@@ -133,6 +133,24 @@ pub fn read_png_grey(path: &Path) -> Result<(u32, u32, Vec<u16>, u8)> {
     Ok((info.width, info.height, values, bits))
 }
 
+/// A camera pose JSON file (module docs) as `(R, t)`: camera → object frame, the camera at
+/// `t`. An error names the file for unknown keys, non-finite numbers or a matrix that is not a
+/// rotation.
+pub fn read_camera_pose(path: &Path) -> Result<(M3, V3)> {
+    let p: CameraPose = read_json(path, "camera pose")?;
+    let r = crate::math::from_rows(&p.rotation);
+    let t = V3::from(p.translation);
+    let ok = t.iter().all(|x| x.is_finite()) && crate::math::is_rotation(&r);
+    if !ok {
+        return Err(Error::malformed(
+            "camera pose",
+            path,
+            "rotation must be a rotation matrix and all numbers finite".to_string(),
+        ));
+    }
+    Ok((r, t))
+}
+
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &'static str) -> Result<T> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     serde_json::from_str(&text).map_err(|e| Error::malformed(what, path, e.to_string()))
@@ -201,20 +219,7 @@ pub fn depth_cloud(input: &DepthInput) -> Result<(RawCloud, V3)> {
     };
     let (r, t) = match &input.camera_pose {
         None => (M3::identity(), V3::zeros()),
-        Some(pp) => {
-            let p: CameraPose = read_json(pp, "camera pose")?;
-            let r = crate::math::from_rows(&p.rotation);
-            let t = V3::from(p.translation);
-            let ok = t.iter().all(|x| x.is_finite()) && crate::math::is_rotation(&r);
-            if !ok {
-                return Err(Error::malformed(
-                    "camera pose",
-                    pp,
-                    "rotation must be a rotation matrix and all numbers finite".to_string(),
-                ));
-            }
-            (r, t)
-        }
+        Some(pp) => read_camera_pose(pp)?,
     };
     let mut points = Vec::new();
     for v in 0..h as usize {

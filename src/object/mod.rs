@@ -10,7 +10,10 @@
 //!   is their union (signed distance = min over parts).
 //! - a point cloud: `.ply` without faces (x, y, z, optional nx, ny, nz, optional integer
 //!   `label`) or `.npy` (N×3, or N×4 with the label last); sidecar `<stem>.parts.json`
-//!   `{"labels": {"0": "body", "1": "handle"}}` names the labels.
+//!   `{"labels": {"0": "body", "1": "handle"}}` names the labels. A camera sidecar
+//!   `<stem>.camera.json` (the camera pose format of [`depth`]; `objects render --cloud`
+//!   writes one) says the cloud is one view from that camera: its normals are turned toward
+//!   the camera and its unseen side is modelled ([`unseen`]).
 pub mod cloud;
 pub mod depth;
 pub mod grid;
@@ -21,6 +24,7 @@ pub mod parts;
 pub mod pcd;
 pub mod procedural;
 pub mod sample;
+pub mod unseen;
 
 use crate::error::{Error, Result};
 use crate::math::V3;
@@ -78,6 +82,19 @@ pub struct Object {
     pub mass_center: V3,
     /// Enclosed volume in m³ (meshes that are watertight; `None` otherwise).
     pub volume: Option<f64>,
+    /// One-view clouds whose camera is known (a depth image, a camera sidecar): the unseen-side
+    /// model and what it added ([`unseen::mirror_completion`]). `None` for meshes and clouds
+    /// without a camera.
+    pub unseen: Option<unseen::Completion>,
+}
+
+/// The camera sidecar of a cloud file: `<stem>.camera.json` beside it.
+pub fn camera_sidecar(path: &Path) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}.camera.json"))
 }
 
 // a misspelt key (`regons`) must not silently leave the whole mesh one part
@@ -188,23 +205,30 @@ fn check_not_collinear(pts: &[V3], path: &Path) -> Result<()> {
 impl Object {
     /// A point-cloud object from a depth image ([`depth`]: OpenCV pinhole back-projection,
     /// normals facing the camera), coordinates multiplied by `scale`; named after the depth
-    /// file, one part `object`. Then the same checks and outlier removal as a cloud file.
-    pub fn from_depth(input: &depth::DepthInput, scale: f64) -> Result<Object> {
+    /// file, one part `object`. Then the same checks and outlier removal as a cloud file, and
+    /// the unseen side modelled as `unseen` says (the camera is always known here).
+    pub fn from_depth(input: &depth::DepthInput, scale: f64, unseen: unseen::Unseen) -> Result<Object> {
         if !(scale.is_finite() && scale > 0.0) {
             return Err(Error::Config(format!("scale must be a positive number, got {scale}")));
         }
-        let (raw, _camera) = depth::depth_cloud(input)?;
+        let (raw, camera) = depth::depth_cloud(input)?;
         let name = input
             .depth
             .file_stem()
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_else(|| "object".into());
-        Self::load_cloud(&input.depth, raw, scale, name)
+        Self::load_cloud(&input.depth, raw, scale, name, Some((camera * scale, unseen)))
     }
 
     /// Load an object from a mesh file, a part folder or a point cloud, multiplying all
-    /// coordinates by `scale`. See the module docs for formats.
+    /// coordinates by `scale`. See the module docs for formats. A cloud with a camera sidecar
+    /// is completed by the default unseen-side model ([`unseen::Unseen::Mirror`]).
     pub fn load(path: &Path, scale: f64) -> Result<Object> {
+        Self::load_with(path, scale, unseen::Unseen::default())
+    }
+
+    /// [`Object::load`] with the unseen-side model for one-view clouds named.
+    pub fn load_with(path: &Path, scale: f64, unseen: unseen::Unseen) -> Result<Object> {
         if !(scale.is_finite() && scale > 0.0) {
             return Err(Error::Config(format!("scale must be a positive number, got {scale}")));
         }
@@ -217,7 +241,14 @@ impl Object {
             return Self::load_part_folder(path, scale, name);
         }
         let raw = match io::read_object(path)? {
-            io::RawObject::Cloud(c) => return Self::load_cloud(path, c, scale, name),
+            io::RawObject::Cloud(c) => {
+                let side = camera_sidecar(path);
+                let view = match side.exists() {
+                    true => Some((depth::read_camera_pose(&side)?.1 * scale, unseen)),
+                    false => None,
+                };
+                return Self::load_cloud(path, c, scale, name, view);
+            }
             io::RawObject::Mesh(m) => m,
         };
         let verts: Vec<V3> = raw.vertices.iter().map(|v| v * scale).collect();
@@ -447,10 +478,19 @@ impl Object {
             center,
             mass_center,
             volume: watertight.then_some(volume),
+            unseen: None,
         })
     }
 
-    fn load_cloud(path: &Path, raw: io::RawCloud, scale: f64, name: String) -> Result<Object> {
+    /// A cloud object; `view`: the camera position (object frame, scaled) of a one-view cloud
+    /// and its unseen-side model.
+    fn load_cloud(
+        path: &Path,
+        raw: io::RawCloud,
+        scale: f64,
+        name: String,
+        view: Option<(V3, unseen::Unseen)>,
+    ) -> Result<Object> {
         if raw.points.is_empty() {
             return Err(Error::Geometry(format!("{}: point cloud is empty", path.display())));
         }
@@ -501,7 +541,7 @@ impl Object {
                 )));
             }
         }
-        let bbox = check_size(&pts)?;
+        check_size(&pts)?;
         let side = sidecar(path)?;
         let mut parts: Vec<String> = Vec::new();
         let labels: Vec<usize> = match &raw.labels {
@@ -523,7 +563,39 @@ impl Object {
                 l.iter().map(|x| uniq.binary_search(x).unwrap_or(0)).collect()
             }
         };
-        let field = CloudField::new(pts, raw.normals, labels, parts.len());
+        let (mut pts, mut labels, mut normals) = (pts, labels, raw.normals);
+        let mut completion = None;
+        let mut view_solid = None;
+        if let Some((camera, model)) = view {
+            // one view from a known camera: normals face it (ray parity has no closed surface)
+            let mut n = match normals.take() {
+                Some(n) => n,
+                None => depth::camera_facing_normals(&pts, &camera),
+            };
+            for (ni, p) in n.iter_mut().zip(&pts) {
+                if ni.dot(&(camera - p)) < 0.0 {
+                    *ni = -*ni;
+                }
+            }
+            if model == unseen::Unseen::Mirror {
+                let (q, qn, ql, rec, solid) = unseen::mirror_completion(&pts, &n, &labels, &camera);
+                view_solid = solid;
+                warnings.push(format!(
+                    "one view from a camera at ({:.3}, {:.3}, {:.3}) m: the unseen side mirrored about the silhouette's mid-plane ({} points added to {})",
+                    camera.x, camera.y, camera.z, rec.added, rec.observed
+                ));
+                pts.extend(q);
+                n.extend(qn);
+                labels.extend(ql);
+                completion = Some(rec);
+            } else {
+                completion = Some(unseen::Completion::open(camera, pts.len()));
+            }
+            normals = Some(n);
+        }
+        let bbox = check_size(&pts)?;
+        let mut field = CloudField::new(pts, normals, labels, parts.len());
+        field.view = view_solid.map(Box::new);
         let samples = (0..field.points.len())
             .map(|i| (field.points[i], field.normals[i], field.labels[i]))
             .collect::<Vec<_>>();
@@ -541,6 +613,7 @@ impl Object {
             center,
             mass_center: center,
             volume: None,
+            unseen: completion,
         })
     }
 

@@ -351,7 +351,8 @@ pub struct CaptureParams {
 /// pixels before dropout), `intrinsics.json` (OpenCV: the renderer's rays pass through pixel
 /// centres at u + 0.5, OpenCV puts pixel centres at integer coordinates, so its principal
 /// point is half a pixel less) and `camera_pose.json` (camera → object frame), each
-/// atomically. Returns the pixels with a depth.
+/// atomically; with `cloud`, also `view.ply` (+ `view.parts.json`) and the camera sidecar
+/// `view.camera.json` ([`crate::object::camera_sidecar`]). Returns the pixels with a depth.
 pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usize> {
     use crate::object::depth::{CameraPose, DepthInput, Intrinsics};
     let ok = p.distance.is_finite()
@@ -433,6 +434,8 @@ pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usiz
             raw.normals.as_deref(),
             &labels,
         )?;
+        // the camera beside the cloud: loading it models the unseen side (object::unseen)
+        crate::output::write_atomic(&out.join("view.camera.json"), pose_json.as_bytes())?;
     }
     Ok(depth.iter().filter(|&&d| d > 0).count())
 }
