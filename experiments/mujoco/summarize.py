@@ -44,7 +44,8 @@ def main():
             split[m["holds"]][0] += 1
             split[m["holds"]][1] += r["held"]
             held += r["held"]
-        per_object.append((g["object"]["name"], len(g["grasps"]), g["num_requested"], held))
+        # named as run_set.sh named the file (one-view clouds are all objects called `view`)
+        per_object.append((os.path.basename(f)[: -len(".json")], len(g["grasps"]), g["num_requested"], held))
         # against the ground truth (compare_rapier.sh's `eval` files: a cloud's grasps
         # evaluated on its gt= mesh, whose parts are the true ones)
         ev = f[: -len(".json")] + ".eval_rapier.json"

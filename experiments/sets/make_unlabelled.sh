@@ -3,7 +3,7 @@
 # figures; whole-object requests need no labels): the complete 8k-point clouds of
 # ycb_cloud_test.txt and, when make_partial.sh has run, the one-view partial clouds of
 # ycb_partial_test.txt, each written without its `label` column
-# to objects/unlabelled/<name>.ply, and the set files ycb_unlabelled_test.txt /
+# to objects/unlabelled/<name>.ply (a view's camera sidecar copied beside it), and the set files ycb_unlabelled_test.txt /
 # ycb_partial_unlabelled_test.txt beside this script (same requests, metrics against the
 # meshes: gt=). `grasp` then predicts the parts with the segmenter.
 #   experiments/sets/make_unlabelled.sh
@@ -51,6 +51,11 @@ for src_set, dst_set in [("ycb_cloud_test.txt", "ycb_unlabelled_test.txt"),
             name += "_view"
         dst = os.path.join(root, "objects", "unlabelled", name + ".ply")
         strip(src, dst)
+        # a one-view cloud keeps its camera: its unseen side is modelled as the labelled one's
+        cam = src[: -len(".ply")] + ".camera.json"
+        if os.path.exists(cam):
+            with open(cam) as f, open(dst[: -len(".ply")] + ".camera.json", "w") as g:
+                g.write(f.read())
         out.append(" ".join([f"../../objects/unlabelled/{name}.ply"] + t[1:]))
     if out:
         with open(os.path.join(here, dst_set), "w") as f:

@@ -71,8 +71,8 @@ pub struct GraspArgs {
     #[command(flatten)]
     pub depth: super::DepthArgs,
     /// The unseen side of a one-view cloud (a depth image, or a cloud with a camera sidecar
-    /// `<stem>.camera.json`): mirror (completed behind the visible surface about the
-    /// silhouette's mid-plane) or open (nothing modelled behind it).
+    /// `<stem>.camera.json`): mirror (each seen point reflected through the object's
+    /// estimated centre, where the view allows) or open (nothing modelled behind it).
     #[arg(long, default_value = "mirror")]
     pub unseen: dexgrasp::object::unseen::Unseen,
 }

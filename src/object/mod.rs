@@ -581,7 +581,7 @@ impl Object {
                 let (q, qn, ql, rec, solid) = unseen::mirror_completion(&pts, &n, &labels, &camera);
                 view_solid = solid;
                 warnings.push(format!(
-                    "one view from a camera at ({:.3}, {:.3}, {:.3}) m: the unseen side mirrored about the silhouette's mid-plane ({} points added to {})",
+                    "one view from a camera at ({:.3}, {:.3}, {:.3}) m: the unseen side reflected through the estimated centre ({} points added to {})",
                     camera.x, camera.y, camera.z, rec.added, rec.observed
                 ));
                 pts.extend(q);

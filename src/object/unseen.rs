@@ -63,12 +63,12 @@ pub const MIN_THICKNESS_FACTOR: f64 = 2.0;
 /// takes its sign from the [`ViewSolid`] rather than from the sample's normal.
 pub const VIEW_SIGN_BAND: f64 = 2.0;
 /// Largest silhouette grid side (cells); coarser cells beyond it.
-pub const MAX_GRID_SIDE: usize = 2048;
+pub const MAX_GRID_SIDE: usize = 1024;
 
 /// How `load` treats the unseen side of a cloud whose camera position is known.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Unseen {
-    /// Mirror completion (module docs).
+    /// Completion by reflection through the estimated centre, a point mirror (module docs).
     #[default]
     Mirror,
     /// No model: the cloud's distance field as it is (nothing behind the visible surface).
