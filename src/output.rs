@@ -89,6 +89,9 @@ pub struct UnseenRecord {
     pub added: usize,
     /// Silhouette points the mid-plane was fitted to.
     pub silhouette: usize,
+    /// The centre the view was reflected through (mirror only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre: Option<[f64; 3]>,
     /// The mid-plane `n · p = offset`, `n` toward the camera (mirror only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plane_normal: Option<[f64; 3]>,
@@ -105,6 +108,7 @@ impl UnseenRecord {
             observed: c.observed,
             added: c.added,
             silhouette: c.silhouette,
+            centre: c.centre.map(|x| arr(&x)),
             plane_normal: c.plane.map(|(n, _)| arr(&n)),
             plane_offset_m: c.plane.map(|(_, o)| o),
         }

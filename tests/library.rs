@@ -376,6 +376,19 @@ fn a_one_view_cloud_is_completed_behind_what_the_camera_saw() {
         .filter(|s| s.1.dot(&(s.0 - rf.camera)) > 0.0)
         .count();
     assert!(away * 100 >= rf.added * 95, "{away} of {} face away", rf.added);
+    // relabelled (as the segmenter does), the distance field is the same
+    let relabelled = full
+        .relabel_cloud(&vec![0; full.samples.len()], &["body".to_string()])
+        .unwrap();
+    let dexgrasp::object::Geometry::Cloud(field) = &relabelled.geometry else {
+        panic!("a cloud")
+    };
+    assert!(field.view.is_some(), "relabelling dropped the view's solid");
+    for s in full.samples.iter().step_by(97) {
+        let q = s.0 - s.1 * 0.012;
+        // (the normals are normalized again: the last bit may move)
+        assert!((relabelled.sdf(&q) - full.sdf(&q)).abs() < 1e-12);
+    }
     // a sidecar with an unknown key: an error naming it
     std::fs::write(
         d.join("view.camera.json"),

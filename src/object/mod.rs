@@ -619,7 +619,8 @@ impl Object {
 
     /// A point cloud with new part labels: `labels[i]` (an index into `names`) for its `i`-th
     /// point (in [`Object::samples`]' order); the parts become the names that label at least
-    /// one point, in `names`' order. Points, normals and everything else are kept.
+    /// one point, in `names`' order. Points, normals and everything else (a completed view's
+    /// solid included) are kept.
     pub fn relabel_cloud(&self, labels: &[usize], names: &[String]) -> Result<Object> {
         let Geometry::Cloud(field) = &self.geometry else {
             return Err(Error::Config(format!(
@@ -653,12 +654,14 @@ impl Object {
             .map(|(n, _)| n.clone())
             .collect();
         let new_labels: Vec<usize> = labels.iter().map(|&l| index[l]).collect();
-        let f = CloudField::new(
+        let mut f = CloudField::new(
             field.points.clone(),
             Some(field.normals.clone()),
             new_labels,
             parts.len(),
         );
+        // a completed view keeps its solid (the sign away from the samples)
+        f.view = field.view.clone();
         let samples = (0..f.points.len())
             .map(|i| (f.points[i], f.normals[i], f.labels[i]))
             .collect();
