@@ -56,8 +56,9 @@ pub const SILHOUETTE_CELL: f64 = 2.0;
 pub const PLANE_TRIM: f64 = 0.2;
 /// The quantile of the silhouette points' depth residuals the fitted plane is moved back to.
 pub const SILHOUETTE_DEPTH: f64 = 0.75;
-/// A partner closer than this multiple of its source's spacing (mean distance to the 6
-/// nearest points) to its source is not added.
+/// τ as a multiple of a point's spacing (mean distance to its 6 nearest points): a partner
+/// within τ of an observed point, or more than τ in front of its cell's nearest observed
+/// point, is dropped; every observed cell of the [`ViewSolid`] is at least τ deep.
 pub const MIN_THICKNESS_FACTOR: f64 = 2.0;
 /// Farther than this multiple of the nearest sample's spacing ρ, a completed cloud's distance
 /// takes its sign from the [`ViewSolid`] rather than from the sample's normal.
