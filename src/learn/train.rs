@@ -573,7 +573,7 @@ pub fn train(
             nb += 1;
         }
         let m = |k: usize| sums[k] / nb.max(1) as f64;
-        let e = EpochLog {
+        let mut e = EpochLog {
             epoch,
             total: m(0),
             keypoints_cm2: m(1),
@@ -584,7 +584,6 @@ pub fn train(
             wall_s: t0.elapsed().as_secs_f64(),
             sample: None,
         };
-        let mut e = e;
         let last = epoch + 1 == p.epochs;
         if last || (p.eval_every > 0 && (epoch + 1).is_multiple_of(p.eval_every)) {
             e.sample = Some(check.measure(&model, &geo));
