@@ -2,6 +2,8 @@
 //! distance grid) against a ground-truth mesh: enclosed volume, and the net's vertices'
 //! distance to the mesh (median, 90 %):
 //!   cargo run --release --example surface_check -- CLOUD MESH [open|mirror] [OUT.ply]
+//! OUT.ply: the reconstructed surface. `SAMPLES_OUT=FILE`: the cloud's samples as text lines
+//! `x y z nx ny nz partner` (partner 1 for points the completion added).
 use dexgrasp::config::Config;
 use dexgrasp::energy::EnergyModel;
 use dexgrasp::hand::HandModel;

@@ -48,15 +48,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         all_d.extend(d.iter().copied());
         let (co, cm) = (coverage(&gt, &open), coverage(&gt, &full));
-        if std::env::var("UNSEEN_DEBUG").is_ok() {
-            let (pn, po) = rec.plane.unwrap_or((dexgrasp::math::V3::z(), 0.0));
-            eprintln!(
-                "{}: plane − mesh centre {:.1} mm, silhouette {}",
-                e.name,
-                (pn.dot(&gt.mass_center) - po) * 1e3,
-                rec.silhouette
-            );
-        }
         cov_open += co;
         cov_mirror += cm;
         n += 1;

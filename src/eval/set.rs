@@ -105,13 +105,9 @@ impl SetEntry {
             files.extend(names);
         } else {
             files.push(self.path.clone());
-            let stem = self
-                .path
-                .file_stem()
-                .map(|s| s.to_string_lossy().to_string())
-                .unwrap_or_default();
-            files.push(self.path.with_file_name(format!("{stem}.parts.json")));
-            files.push(crate::object::camera_sidecar(&self.path));
+            for kind in [crate::object::PARTS_SIDECAR, crate::object::CAMERA_SIDECAR] {
+                files.push(crate::object::sidecar_path(&self.path, kind));
+            }
         }
         files.extend(self.gt.clone());
         files

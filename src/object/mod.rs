@@ -88,14 +88,20 @@ pub struct Object {
     pub unseen: Option<unseen::Completion>,
 }
 
-/// The camera sidecar of a cloud file: `<stem>.camera.json` beside it.
-pub fn camera_sidecar(path: &Path) -> PathBuf {
+/// A sidecar of an object file: `<stem>.<kind>.json` beside it ([`PARTS_SIDECAR`],
+/// [`CAMERA_SIDECAR`]).
+pub fn sidecar_path(path: &Path, kind: &str) -> PathBuf {
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_default();
-    path.with_file_name(format!("{stem}.camera.json"))
+    path.with_file_name(format!("{stem}.{kind}.json"))
 }
+
+/// The parts sidecar's kind: `<stem>.parts.json` names a mesh's regions or a cloud's labels.
+pub const PARTS_SIDECAR: &str = "parts";
+/// The camera sidecar's kind: `<stem>.camera.json` makes a cloud one view from that camera.
+pub const CAMERA_SIDECAR: &str = "camera";
 
 // a misspelt key (`regons`) must not silently leave the whole mesh one part
 #[derive(Deserialize)]
@@ -116,11 +122,7 @@ struct PartsSidecar {
 }
 
 fn sidecar(path: &Path) -> Result<Option<PartsSidecar>> {
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let side = path.with_file_name(format!("{stem}.parts.json"));
+    let side = sidecar_path(path, PARTS_SIDECAR);
     if !side.exists() {
         return Ok(None);
     }
@@ -242,7 +244,7 @@ impl Object {
         }
         let raw = match io::read_object(path)? {
             io::RawObject::Cloud(c) => {
-                let side = camera_sidecar(path);
+                let side = sidecar_path(path, CAMERA_SIDECAR);
                 let view = match side.exists() {
                     true => Some((depth::read_camera_pose(&side)?.1 * scale, unseen)),
                     false => None,
@@ -569,14 +571,14 @@ impl Object {
         if let Some((camera, model)) = view {
             // one view from a known camera: normals face it (ray parity has no closed surface)
             let mut n = match normals.take() {
-                Some(n) => n,
+                // supplied normals are turned toward the camera where they face away
+                Some(n) => n
+                    .into_iter()
+                    .zip(&pts)
+                    .map(|(ni, p)| if ni.dot(&(camera - p)) < 0.0 { -ni } else { ni })
+                    .collect(),
                 None => depth::camera_facing_normals(&pts, &camera),
             };
-            for (ni, p) in n.iter_mut().zip(&pts) {
-                if ni.dot(&(camera - p)) < 0.0 {
-                    *ni = -*ni;
-                }
-            }
             if model == unseen::Unseen::Mirror {
                 let (q, qn, ql, rec, solid) = unseen::mirror_completion(&pts, &n, &labels, &camera);
                 view_solid = solid;
@@ -868,10 +870,6 @@ pub fn write_labelled_cloud(
         Some(n) => io::write_cloud_ply(out, pts, n, labels)?,
         None => io::write_cloud_ply_no_normals(out, pts, labels)?,
     }
-    let stem = out
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default();
     let names: std::collections::BTreeMap<String, String> = parts
         .iter()
         .enumerate()
@@ -879,7 +877,7 @@ pub fn write_labelled_cloud(
         .collect();
     let side = serde_json::json!({ "labels": names });
     crate::output::write_atomic(
-        &out.with_file_name(format!("{stem}.parts.json")),
+        &sidecar_path(out, PARTS_SIDECAR),
         serde_json::to_string_pretty(&side).unwrap_or_default().as_bytes(),
     )
 }

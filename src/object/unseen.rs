@@ -189,21 +189,30 @@ pub fn mirror_completion(
     labels: &[usize],
     camera: &V3,
 ) -> (Vec<V3>, Vec<V3>, Vec<usize>, Completion, Option<ViewSolid>) {
-    let n = points.len();
     let mut rec = Completion {
         model: Unseen::Mirror,
-        ..Completion::open(*camera, n)
+        ..Completion::open(*camera, points.len())
     };
-    let empty = (Vec::new(), Vec::new(), Vec::new());
+    match reflect(points, normals, labels, camera, &mut rec) {
+        Some((p, n, l, solid)) => {
+            rec.added = p.len();
+            (p, n, l, rec, Some(solid))
+        }
+        None => (Vec::new(), Vec::new(), Vec::new(), rec, None),
+    }
+}
+
+/// Partners of the seen points: points, normals, labels, and the view's solid; `None` for a
+/// view that cannot be completed (too few points, a point beside or behind the camera, no
+/// silhouette grid or centre). Records the silhouette, the plane and the centre in `rec`.
+type Partners = (Vec<V3>, Vec<V3>, Vec<usize>, ViewSolid);
+fn reflect(points: &[V3], normals: &[V3], labels: &[usize], camera: &V3, rec: &mut Completion) -> Option<Partners> {
+    let n = points.len();
     if n < 8 {
-        let (a, b, c) = empty;
-        return (a, b, c, rec, None);
+        return None;
     }
     let mean = points.iter().sum::<V3>() / n as f64;
-    let Some(w) = (mean - camera).try_normalize(1e-12) else {
-        let (a, b, c) = empty;
-        return (a, b, c, rec, None);
-    };
+    let w = (mean - camera).try_normalize(1e-12)?;
     let helper = if w.x.abs() < 0.9 { V3::x() } else { V3::y() };
     let ex = w.cross(&helper).normalize();
     let ey = w.cross(&ex);
@@ -217,23 +226,23 @@ pub fn mirror_completion(
         .collect();
     if cam.iter().any(|q| q.z.is_nan() || q.z <= 1e-9) {
         // a point beside or behind the camera: not one view from that camera
-        let (a, b, c) = empty;
-        return (a, b, c, rec, None);
+        return None;
     }
     let tree = KdTree::new(points);
     use rayon::prelude::*;
     let k = 7.min(n);
-    let spacing: Vec<f64> = points
+    // per point: mean distance to its k − 1 nearest others, and its angular spacing (the
+    // nearest other's distance over the depth)
+    let (spacing, mut ang): (Vec<f64>, Vec<f64>) = points
         .par_iter()
-        .map(|p| {
+        .zip(&cam)
+        .map(|(p, q)| {
             let nb = tree.knn(p, k);
             let s: f64 = nb.iter().skip(1).map(|(_, d2)| d2.sqrt()).sum();
-            s / (nb.len().saturating_sub(1)).max(1) as f64
+            let nearest = nb.get(1).map(|x| x.1.sqrt()).unwrap_or(0.0);
+            (s / (nb.len().saturating_sub(1)).max(1) as f64, nearest / q.z)
         })
-        .collect();
-    let mut ang: Vec<f64> = (0..n)
-        .map(|i| tree.knn(&points[i], 2).get(1).map(|x| x.1.sqrt()).unwrap_or(0.0) / cam[i].z)
-        .collect();
+        .unzip();
     ang.sort_by(f64::total_cmp);
     let img: Vec<(f64, f64)> = cam.iter().map(|q| (q.x / q.z, q.y / q.z)).collect();
     let (mut lo, mut hi) = ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY));
@@ -243,9 +252,8 @@ pub fn mirror_completion(
     }
     let ext = (hi.0 - lo.0).max(hi.1 - lo.1);
     let mut cell = SILHOUETTE_CELL * ang[n / 2];
-    if cell.is_nan() || cell <= 0.0 || !cell.is_finite() || !ext.is_finite() {
-        let (a, b, c) = empty;
-        return (a, b, c, rec, None);
+    if !cell.is_finite() || cell <= 0.0 || !ext.is_finite() {
+        return None;
     }
     cell = cell.max(ext / (MAX_GRID_SIDE - 2) as f64);
     // one empty cell of margin on every side: the outside is connected
@@ -368,18 +376,15 @@ pub fn mirror_completion(
     let centre = {
         let (mut sa, mut sb, mut k) = (0.0, 0.0, 0usize);
         for (c, _) in outside.iter().enumerate().filter(|(_, o)| !**o) {
-            {
-                sa += lo.0 + ((c % nx) as f64 - 0.5) * cell;
-                sb += lo.1 + ((c / nx) as f64 - 0.5) * cell;
-                k += 1;
-            }
+            sa += lo.0 + ((c % nx) as f64 - 0.5) * cell;
+            sb += lo.1 + ((c / nx) as f64 - 0.5) * cell;
+            k += 1;
         }
         let d = V3::new(sa / k.max(1) as f64, sb / k.max(1) as f64, 1.0).normalize();
         let den = d.z - beta * d.x - gamma * d.y;
         let s = alpha / den;
-        if s.is_nan() || s <= 0.0 || !s.is_finite() {
-            let (a, b, c) = empty;
-            return (a, b, c, rec, None);
+        if !s.is_finite() || s <= 0.0 {
+            return None;
         }
         d * s
     };
@@ -413,7 +418,6 @@ pub fn mirror_completion(
             *b = b.max(q2.norm());
         }
     }
-    rec.added = pp.len();
     // every observed cell at least a thin slab deep
     for (c, rg) in ranges.iter_mut().enumerate() {
         if let Some((f, b)) = rg.as_mut()
@@ -431,7 +435,7 @@ pub fn mirror_completion(
         ny,
         ranges,
     };
-    (pp, pn, pl, rec, Some(solid))
+    Some((pp, pn, pl, solid))
 }
 
 #[cfg(test)]

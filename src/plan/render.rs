@@ -352,7 +352,7 @@ pub struct CaptureParams {
 /// centres at u + 0.5, OpenCV puts pixel centres at integer coordinates, so its principal
 /// point is half a pixel less) and `camera_pose.json` (camera → object frame), each
 /// atomically; with `cloud`, also `view.ply` (+ `view.parts.json`) and the camera sidecar
-/// `view.camera.json` ([`crate::object::camera_sidecar`]). Returns the pixels with a depth.
+/// `view.camera.json` ([`crate::object::sidecar_path`]). Returns the pixels with a depth.
 pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usize> {
     use crate::object::depth::{CameraPose, DepthInput, Intrinsics};
     let ok = p.distance.is_finite()
@@ -427,15 +427,11 @@ pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usiz
         };
         let (raw, _) = crate::object::depth::depth_cloud(&input)?;
         let labels: Vec<i64> = raw.points.iter().map(|q| obj.closest(q).part as i64).collect();
-        crate::object::write_labelled_cloud(
-            &obj.parts,
-            &out.join("view.ply"),
-            &raw.points,
-            raw.normals.as_deref(),
-            &labels,
-        )?;
+        let view = out.join("view.ply");
+        crate::object::write_labelled_cloud(&obj.parts, &view, &raw.points, raw.normals.as_deref(), &labels)?;
         // the camera beside the cloud: loading it models the unseen side (object::unseen)
-        crate::output::write_atomic(&out.join("view.camera.json"), pose_json.as_bytes())?;
+        let side = crate::object::sidecar_path(&view, crate::object::CAMERA_SIDECAR);
+        crate::output::write_atomic(&side, pose_json.as_bytes())?;
     }
     Ok(depth.iter().filter(|&&d| d > 0).count())
 }
