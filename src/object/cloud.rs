@@ -1,22 +1,43 @@
 //! Point-cloud distance: nearest sample with an estimated, consistently oriented normal.
 //!
-//! Normals: PCA of the 12 nearest neighbours (smallest-eigenvalue direction). Orientation:
-//! a sample is *confident* when ray parity decides: marching from it along +n and −n
-//! (sphere tracing on the kd-tree, sheets of half-thickness ρ = the mean neighbour distance),
+//! Normals: the sheet normal ([`sheet_normal`]): PCA of the 24 nearest neighbours, refitted
+//! twice to those within 0.3 ρ of the sample's tangent plane, so that the other face of a wall
+//! thinner than the sample spacing does not tilt it. Orientation:
+//! a sample is *confident* when ray parity decides: marching from it along +n and −n,
 //! a closed surface is crossed an even number of times going outward and an odd number going
-//! inward; the even side is outward. The orientation then spreads
+//! inward; the even side is outward. Two marches count the crossings: a coarse one (sphere
+//! tracing on the kd-tree, sheets of half-thickness 0.9 ρ, ρ = the mean neighbour distance,
+//! starting 1.2 ρ out) that is robust to noise but merges a thin wall's two faces into one
+//! sheet — which turns every normal on a cup's inner face into the wall — and a fine one
+//! (a sheet is within [`FINE_BAND`] · ρ of a nearby sample's tangent plane, inside its patch)
+//! that resolves them (run where a sample is beside a thin wall or the coarse march is
+//! silent); a sample is confident when both decide alike or one decides alone (beside a
+//! thin wall, the fine one).
+//! The orientation then spreads
 //! from all confident samples along a minimum spanning forest of the 12-NN graph (after
 //! Hoppe et al. 1992) whose edge cost favours neighbours with parallel normals lying in each
 //! other's tangent plane, and drops edges that run across a thin wall (offset mostly along
-//! both normals); across a sharp crease (normals within 73° of perpendicular) it takes the
+//! both normals, or parallel sheets each off the other's tangent plane on the same side by
+//! more than [`WALL_OFFSET`] · ρ); across a sharp crease (normals within 73° of perpendicular) it takes the
 //! orientation that makes the crease convex; two rounds of a neighbour majority vote remove isolated flips.
-//! Parts thinner than the sample spacing (a knife blade) and thin rims (a can's lid) can
+//! On the development cups' 8k-point clouds (065-g, 065-j: walls about 1.9 mm, spacing
+//! 2.4 mm; `examples/normals_check`) the normals on the mesh's outward side rise from 62 / 59 %
+//! to 92 / 89 % (median |cos| 0.90 → 0.998), the distance's sign 2 mm off the surface agrees
+//! with the mesh's at 85 / 81 % (was 58 / 55 %); the spatula 90 → 97 %, the fork 95 → 98 %,
+//! the other development clouds within 0.2 points (`experiments/README.md`).
+//! Parts much thinner than the sample spacing (a wall under 0.2 ρ) and thin rims can
 //! still get flipped normals. Supplied normals are kept.
 //!
 //! Signed distance to the nearest sample `q` with normal `n` and local spacing `ρ` (mean
 //! distance to its 12 neighbours): with `a = (p − q)·n` and `t² = |p − q|² − a²`,
 //! `d(p) = sign(a) · √(a² + max(0, t² − ρ²))` — point-to-plane over the sample's own
-//! patch, Euclidean farther away. Quality: within a few tenths of a millimetre on flat and
+//! patch, Euclidean farther away. A cloud taken as complete (no camera) takes the sign
+//! farther than [`FILL_BLOCK`] · ρ from the nearest sample from a flood fill of the space
+//! its samples enclose ([`OutsideFill`]): on the development clouds the probes more than
+//! 5 mm off the mesh that read inside though outside fell from up to 11 % (cups 6.5 / 11.2 %,
+//! spatula 7.5 %, potted meat can 6.4 %, fork 5.1 %) to ≤ 0.5 %, none read outside though inside
+//! (`examples/normals_check`); a block radius of 1.2 ρ let the fill leak into the can, the
+//! bottle and the box, 1.5 ρ did not. Quality: within a few tenths of a millimetre on flat and
 //! gently curved regions of a 10k-point cloud of a mug; at sharp edges and across parts thinner
 //! than the sample spacing (a knife blade) the sign can be wrong. A partial (one-view) cloud has no
 //! back surface: points behind it read as "inside" only within the local normal's half
@@ -39,6 +60,9 @@
 //!   and the march stops after `⌈2 · diagonal / ρ_min⌉ + 1 ≤ 10⁴ + 1` steps. (Before this
 //!   bound, a stray point whose neighbour edges were all dropped had ρ = 0 and its own march
 //!   never advanced: the hang of `tests/data/normals_hang.ply`.)
+//! - The fine march: steps of at least [`FINE_STEP`] · ρ_min, at most
+//!   `⌈diagonal / (FINE_STEP · ρ_min)⌉ + 1` of them.
+//! - The fill: at most [`FILL_MAX_CELLS`] cells, each queued once.
 //! - Orientation spreading: every heap pop marks one sample done and pushes at most k edges,
 //!   so it runs at most n·k pops; the vote runs twice.
 //! - k-NN: the kd-tree visits each node at most once per query.
@@ -57,6 +81,15 @@ pub const OUTLIER_DENSITY_RATIO: f64 = 2.5;
 /// A sample farther than this multiple of its mean neighbour distance from the plane of its 12
 /// nearest others hovers off the surface (noise there is far smaller than the spacing).
 pub const OUTLIER_PLANE_FACTOR: f64 = 0.7;
+/// The fine parity march ([`estimate_normals`]): a point is on a sample's sheet within this
+/// multiple of the sample's spacing ρ of its tangent plane.
+pub const FINE_BAND: f64 = 0.1;
+/// An edge of the orientation graph crosses a thin wall when both samples lie off the other's
+/// tangent plane, on the same side, by more than this multiple of their spacing
+/// ([`estimate_normals`]).
+pub const WALL_OFFSET: f64 = 0.2;
+/// The fine parity march's step near the samples, as a multiple of the nearest sample's ρ.
+pub const FINE_STEP: f64 = 0.05;
 /// Iteration cap of the 3×3 eigen-decomposition (nalgebra QR sweeps); 3×3 covariances of
 /// finite points converge in well under 20.
 pub const EIGEN_MAX_SWEEPS: usize = 100;
@@ -145,21 +178,64 @@ pub fn pca_normal(pts: &[V3], nb: &[(usize, f64)]) -> V3 {
     plane_normal(&scatter(nb.iter().map(|e| pts[e.0])))
 }
 
+/// Neighbours the sheet normal ([`sheet_normal`]) starts from: twice [`NORMAL_NEIGHBOURS`], so
+/// that a patch is wide against a wall's thickness.
+pub const SHEET_NEIGHBOURS: usize = 24;
+/// A neighbour belongs to a sample's own sheet when it lies within this multiple of the
+/// sample's spacing ρ of the sample's tangent plane ([`sheet_normal`]).
+pub const SHEET_BAND: f64 = 0.3;
+/// Refits of [`sheet_normal`] after the first PCA.
+pub const SHEET_REFITS: usize = 2;
+
+/// Unoriented normal of the sheet a sample lies on, robust to a second sheet close behind it
+/// (the two faces of a wall thinner than the sample spacing, which a plain PCA of the nearest
+/// points mixes into one thick, badly conditioned patch). `nb`: the sample's
+/// [`SHEET_NEIGHBOURS`] nearest points (index, squared distance; the sample first), `rho`: its
+/// spacing (mean distance to its [`NORMAL_NEIGHBOURS`] − 1 nearest others). PCA of all of
+/// them, then [`SHEET_REFITS`] times: PCA of those within [`SHEET_BAND`] · ρ of the plane
+/// through the sample with the last normal (the sample always kept; the last normal kept
+/// when fewer than 4 remain). On the development cups (065-g, 065-j; walls about 1.9 mm,
+/// spacing 2.4 mm, 8000 points; `examples/normals_check`) the median |cos| to the mesh normal
+/// rises from 0.90–0.93 to 0.998–0.999 (5th percentile 0.26–0.30 → 0.51–0.57); on solid
+/// parts it changes little.
+pub fn sheet_normal(pts: &[V3], nb: &[(usize, f64)], rho: f64) -> V3 {
+    let Some(&(i, _)) = nb.first() else {
+        return V3::z();
+    };
+    let mut n = pca_normal(pts, nb);
+    for _ in 0..SHEET_REFITS {
+        let kept: Vec<V3> = nb
+            .iter()
+            .map(|e| pts[e.0])
+            .filter(|q| (q - pts[i]).dot(&n).abs() < SHEET_BAND * rho || *q == pts[i])
+            .collect();
+        if kept.len() < 4 {
+            break;
+        }
+        n = plane_normal(&scatter(kept.into_iter()));
+    }
+    n
+}
+
 /// Estimate oriented normals (see module docs).
 pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     let n = pts.len();
     let k = NORMAL_NEIGHBOURS.min(n);
+    let ks = SHEET_NEIGHBOURS.min(n);
     let centroid = pts.iter().sum::<V3>() / n.max(1) as f64;
     use rayon::prelude::*;
-    let est: Vec<(V3, Vec<usize>)> = pts
+    let est: Vec<(V3, (Vec<usize>, f64))> = pts
         .par_iter()
         .map(|p| {
-            let nb = tree.knn(p, k);
-            let nv = pca_normal(pts, &nb);
-            (nv, nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect::<Vec<_>>())
+            let wide = tree.knn(p, ks);
+            let nb = &wide[..k.min(wide.len())];
+            let others: Vec<usize> = nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect();
+            let rho = others.iter().map(|&j| (pts[j] - p).norm()).sum::<f64>() / others.len().max(1) as f64;
+            (sheet_normal(pts, &wide, rho), (others, rho))
         })
         .collect();
-    let (mut normals, raw_nbrs): (Vec<V3>, Vec<Vec<usize>>) = est.into_iter().unzip();
+    let (mut normals, nb_spacing): (Vec<V3>, Vec<(Vec<usize>, f64)>) = est.into_iter().unzip();
+    let (raw_nbrs, spacing): (Vec<Vec<usize>>, Vec<f64>) = nb_spacing.into_iter().unzip();
     if n == 0 {
         return normals;
     }
@@ -167,21 +243,24 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     // 1 − |nᵢ·nⱼ| + |(pⱼ − pᵢ)·nᵢ| / |pⱼ − pᵢ|, so the orientation travels along the surface
     // (similar normals, neighbours in the tangent plane) before it crosses a thin wall.
     let raw = normals.clone();
-    // the orientation graph keeps only edges that run along the surface at one end at least:
-    // an edge whose offset is mostly along both normals crosses a thin wall (inner to outer
-    // wall of a cup) and would carry the orientation through it
+    // the orientation graph keeps only edges that run along the surface: an edge crosses a
+    // thin wall (inner to outer face of a cup) and would carry the orientation through it
+    // when its offset is mostly along both normals, or when the two sheets are parallel and
+    // each sample lies off the other's tangent plane on the same side by more than
+    // WALL_OFFSET · ρ (on one curved sheet the two offsets have opposite signs)
+    let crosses_wall = |i: usize, j: usize| -> bool {
+        let d = pts[j] - pts[i];
+        let l = d.norm().max(1e-12);
+        let (a, b) = (d.dot(&raw[i]), d.dot(&raw[j]));
+        if (a / l).abs() > 0.7 && (b / l).abs() > 0.7 {
+            return true;
+        }
+        let c = raw[i].dot(&raw[j]);
+        let b = if c < 0.0 { -b } else { b };
+        c.abs() > 0.7 && a * b > 0.0 && a.abs() > WALL_OFFSET * spacing[i] && b.abs() > WALL_OFFSET * spacing[j]
+    };
     let nbrs: Vec<Vec<usize>> = (0..n)
-        .map(|i| {
-            raw_nbrs[i]
-                .iter()
-                .copied()
-                .filter(|&j| {
-                    let d = pts[j] - pts[i];
-                    let l = d.norm().max(1e-12);
-                    !((d.dot(&raw[i]) / l).abs() > 0.7 && (d.dot(&raw[j]) / l).abs() > 0.7)
-                })
-                .collect()
-        })
+        .map(|i| raw_nbrs[i].iter().copied().filter(|&j| !crosses_wall(i, j)).collect())
         .collect();
     let cost = |i: usize, j: usize| -> f64 {
         let d = pts[j] - pts[i];
@@ -244,15 +323,70 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
         }
         count
     };
-    let parity: Vec<(usize, usize)> = (0..n)
+    // The fine march resolves sheets closer than ρ (a thin wall's two faces): a step from
+    // the sample is on a sheet when it lies within FINE_BAND · ρ_j of the tangent plane of
+    // one of its 4 nearest samples j, inside that sample's patch (lateral distance < ρ_j);
+    // steps of FINE_STEP · ρ near the samples, sphere tracing farther away. It starts on
+    // the sample's own sheet, so only the sheets the ray crosses count.
+    let fine_min_step = FINE_STEP * rho_min;
+    let fine_max_steps = if rho_min > 0.0 {
+        (diag / fine_min_step).ceil() as usize + 1
+    } else {
+        0
+    };
+    let fine_crossings = |i: usize, dir: V3| -> usize {
+        let mut t = 0.0;
+        let mut in_sheet = true;
+        let mut count = 0;
+        let mut steps = 0;
+        while t < diag && steps < fine_max_steps {
+            steps += 1;
+            let x = pts[i] + dir * t;
+            let nb = tree.knn(&x, 4);
+            let hit = nb.iter().any(|&(j, d2)| {
+                let a = (x - pts[j]).dot(&raw[j]);
+                a.abs() < FINE_BAND * rho[j] && d2 - a * a < rho[j] * rho[j]
+            });
+            if hit && !in_sheet {
+                count += 1;
+            }
+            in_sheet = hit;
+            let (j0, d0) = (nb[0].0, nb[0].1.sqrt());
+            t += if d0 < 1.5 * rho[j0] {
+                (FINE_STEP * rho[j0]).max(fine_min_step)
+            } else {
+                (d0 - rho[j0]).max(0.5 * rho_min)
+            };
+        }
+        count
+    };
+    // A sample is confident when both marches decide (its two parities differ) alike, or
+    // one decides and the other does not — but beside a thin wall (an edge of the sample
+    // crosses one) the coarse march's word alone is not enough. The fine march runs where
+    // the coarse one may be wrong or silent: beside a thin wall or undecided.
+    let decide = |f: usize, b: usize| (f != b).then_some(f == 0);
+    let parity: Vec<Option<bool>> = (0..n)
         .into_par_iter()
-        .map(|i| (crossings(i, raw[i]) % 2, crossings(i, -raw[i]) % 2))
+        .map(|i| {
+            let coarse = decide(crossings(i, raw[i]) % 2, crossings(i, -raw[i]) % 2);
+            let near_wall = nbrs[i].len() < raw_nbrs[i].len();
+            let fine = (coarse.is_none() || near_wall)
+                .then(|| decide(fine_crossings(i, raw[i]) % 2, fine_crossings(i, -raw[i]) % 2))
+                .flatten();
+            match (coarse, fine) {
+                (Some(c), Some(f)) => (c == f).then_some(c),
+                // beside a thin wall the coarse march alone is right 72–76 % of the time
+                // on the development cups (the fine march alone 94–95 %): undecided
+                (Some(_), None) if near_wall => None,
+                (c, f) => c.or(f),
+            }
+        })
         .collect();
     let mut confident = vec![false; n];
-    for (i, &(f, b)) in parity.iter().enumerate() {
-        if f != b {
+    for (i, p) in parity.iter().enumerate() {
+        if let Some(outward) = *p {
             confident[i] = true;
-            if f == 1 {
+            if !outward {
                 normals[i] = -normals[i];
             }
         }
@@ -353,6 +487,145 @@ pub struct CloudField {
     /// A completed one-view cloud: the solid its view implies, which decides the sign
     /// farther than [`super::unseen::VIEW_SIGN_BAND`] × ρ from the nearest sample.
     pub view: Option<Box<super::unseen::ViewSolid>>,
+    /// A cloud taken as complete (no camera): the space its samples enclose ([`OutsideFill`]),
+    /// which decides the sign farther than [`FILL_BLOCK`] × ρ from the nearest sample.
+    pub fill: Option<OutsideFill>,
+}
+
+/// Samples block the cells within this multiple of their spacing ρ ([`OutsideFill`]).
+/// 2: on the development clouds (8k points) no interior was reached through the gaps of
+/// random sampling, and an opening (a cup's mouth, a handle's loop) is many ρ wide.
+pub const FILL_BLOCK: f64 = 2.0;
+/// The fill's cell edge as a multiple of the cloud's median spacing.
+pub const FILL_CELL: f64 = 0.5;
+/// Most cells of the fill's grid (the cell grows to stay under it).
+pub const FILL_MAX_CELLS: usize = 1 << 22;
+
+/// The space a complete cloud encloses, by a flood fill: on a grid over the cloud's box
+/// grown by two cells plus [`FILL_BLOCK`] · ρ_max, a cell is *blocked* when its centre lies
+/// within [`FILL_BLOCK`] · ρ_i of a sample i, and every unblocked cell that the fill reaches
+/// from the grid's border (6-connected) is outside; the unblocked cells it does not reach are
+/// inside. Far from the samples this decides the sign instead of the nearest sample's
+/// normal, so that one flipped normal (a cup's rim, a fork's tine) does not make the whole
+/// region of space nearest to it read as inside, and a cup's open cavity reads as outside
+/// whatever its inner face's normals. Cost: one pass over each sample's cube of cells and one
+/// breadth-first fill, at most [`FILL_MAX_CELLS`] cells.
+#[derive(Debug, Clone)]
+pub struct OutsideFill {
+    lo: V3,
+    cell: f64,
+    dims: [usize; 3],
+    /// 0 blocked, 1 reached from the border (outside), 2 enclosed (inside)
+    state: Vec<u8>,
+}
+
+impl OutsideFill {
+    /// The fill of `points` with spacings `spacing` (m); `None` for an empty cloud or a
+    /// degenerate spacing.
+    pub fn new(points: &[V3], spacing: &[f64]) -> Option<OutsideFill> {
+        let mut sp: Vec<f64> = spacing.iter().copied().filter(|r| r.is_finite() && *r > 0.0).collect();
+        if points.is_empty() || sp.is_empty() {
+            return None;
+        }
+        sp.sort_by(f64::total_cmp);
+        let rho_max = sp[sp.len() - 1];
+        let (lo, hi) = points.iter().fold(
+            (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+        );
+        if !(lo.iter().chain(hi.iter()).all(|v| v.is_finite())) {
+            return None;
+        }
+        let mut cell = FILL_CELL * sp[sp.len() / 2];
+        let (lo, hi) = loop {
+            let margin = FILL_BLOCK * rho_max + 2.0 * cell;
+            let (l, h) = (lo - V3::repeat(margin), hi + V3::repeat(margin));
+            let cells: f64 = (h - l).iter().map(|e| (e / cell).ceil().max(1.0)).product();
+            if cells <= FILL_MAX_CELLS as f64 {
+                break (l, h);
+            }
+            cell *= (cells / FILL_MAX_CELLS as f64).cbrt() * 1.01;
+        };
+        let dims = [0, 1, 2].map(|a| ((hi[a] - lo[a]) / cell).ceil().max(1.0) as usize);
+        let at = |x: usize, y: usize, z: usize| (z * dims[1] + y) * dims[0] + x;
+        let mut state = vec![2u8; dims[0] * dims[1] * dims[2]];
+        for (p, &r) in points.iter().zip(spacing) {
+            let r = FILL_BLOCK
+                * if r.is_finite() && r > 0.0 {
+                    r.min(rho_max)
+                } else {
+                    sp[0]
+                };
+            let range = |a: usize| {
+                let a0 = (((p[a] - r - lo[a]) / cell).floor().max(0.0) as usize).min(dims[a] - 1);
+                let a1 = (((p[a] + r - lo[a]) / cell).floor().max(0.0) as usize).min(dims[a] - 1);
+                a0..=a1
+            };
+            for z in range(2) {
+                for y in range(1) {
+                    for x in range(0) {
+                        let c = lo + V3::new(x as f64 + 0.5, y as f64 + 0.5, z as f64 + 0.5) * cell;
+                        if (c - p).norm_squared() <= r * r {
+                            state[at(x, y, z)] = 0;
+                        }
+                    }
+                }
+            }
+        }
+        // breadth-first fill from every unblocked border cell
+        let mut queue = std::collections::VecDeque::new();
+        for z in 0..dims[2] {
+            for y in 0..dims[1] {
+                for x in 0..dims[0] {
+                    let border = x == 0 || y == 0 || z == 0 || x + 1 == dims[0] || y + 1 == dims[1] || z + 1 == dims[2];
+                    if border && state[at(x, y, z)] == 2 {
+                        state[at(x, y, z)] = 1;
+                        queue.push_back([x, y, z]);
+                    }
+                }
+            }
+        }
+        while let Some(c) = queue.pop_front() {
+            for (a, d) in [(0, -1i64), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)] {
+                let v = c[a] as i64 + d;
+                if v < 0 || v >= dims[a] as i64 {
+                    continue;
+                }
+                let mut nb = c;
+                nb[a] = v as usize;
+                let k = at(nb[0], nb[1], nb[2]);
+                if state[k] == 2 {
+                    state[k] = 1;
+                    queue.push_back(nb);
+                }
+            }
+        }
+        Some(OutsideFill { lo, cell, dims, state })
+    }
+
+    /// Whether `p` is enclosed by the cloud: `Some(true)` inside, `Some(false)` outside
+    /// (reached from the border, or beyond the grid), `None` in a blocked cell (near the samples).
+    pub fn inside(&self, p: &V3) -> Option<bool> {
+        let mut idx = [0usize; 3];
+        for a in 0..3 {
+            let f = (p[a] - self.lo[a]) / self.cell;
+            if !(f >= 0.0 && f < self.dims[a] as f64) {
+                return Some(false);
+            }
+            idx[a] = f as usize;
+        }
+        match self.state[(idx[2] * self.dims[1] + idx[1]) * self.dims[0] + idx[0]] {
+            0 => None,
+            1 => Some(false),
+            _ => Some(true),
+        }
+    }
+
+    /// The share of the grid's unblocked cells that are enclosed (0 for an open cloud).
+    pub fn enclosed_share(&self) -> f64 {
+        let free = self.state.iter().filter(|&&s| s != 0).count();
+        self.state.iter().filter(|&&s| s == 2).count() as f64 / free.max(1) as f64
+    }
 }
 
 impl CloudField {
@@ -366,7 +639,7 @@ impl CloudField {
                 .collect(),
             None => estimate_normals(&points, &tree),
         };
-        let spacing = points
+        let spacing: Vec<f64> = points
             .iter()
             .map(|p| {
                 let nb = tree.knn(p, 13);
@@ -380,6 +653,7 @@ impl CloudField {
                 (KdTree::new(&pts), ids)
             })
             .collect();
+        let fill = OutsideFill::new(&points, &spacing);
         CloudField {
             points,
             normals,
@@ -388,6 +662,7 @@ impl CloudField {
             tree,
             part_trees,
             view: None,
+            fill,
         }
     }
 
@@ -407,6 +682,12 @@ impl CloudField {
         if let Some(v) = &self.view
             && dist > super::unseen::VIEW_SIGN_BAND * rho
             && let Some(inside) = v.inside(p)
+        {
+            s = if inside { -1.0 } else { 1.0 };
+        } else if self.view.is_none()
+            && let Some(f) = &self.fill
+            && d2 > (FILL_BLOCK * rho).powi(2)
+            && let Some(inside) = f.inside(p)
         {
             s = if inside { -1.0 } else { 1.0 };
         }
@@ -448,6 +729,105 @@ mod tests {
                 V3::new(s * phi.cos(), s * phi.sin(), z) * r
             })
             .collect()
+    }
+
+    /// A cup: open cylinder walls 1.5 mm thick (outer radius 30 mm, 60 mm tall) on a
+    /// 1.5 mm floor, sampled at about 2.5 mm (thinner than the spacing); each sample with the
+    /// outward normal of the solid wall it lies on.
+    fn thin_cup() -> (Vec<V3>, Vec<V3>) {
+        use rand::{RngExt, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(7);
+        let (ro, t, h) = (0.03, 0.0015, 0.06);
+        let ri = ro - t;
+        let sheets = [
+            (2.0 * std::f64::consts::PI * ro * h, 0),
+            (2.0 * std::f64::consts::PI * ri * (h - t), 1),
+            (std::f64::consts::PI * ro * ro, 2),
+            (std::f64::consts::PI * ri * ri, 3),
+            (std::f64::consts::PI * (ro * ro - ri * ri), 4),
+        ];
+        let (mut pts, mut nrm) = (Vec::new(), Vec::new());
+        for (area, kind) in sheets {
+            for _ in 0..(area / (0.0025f64 * 0.0025)).round() as usize {
+                let phi = rng.random::<f64>() * std::f64::consts::TAU;
+                let (c, s) = (phi.cos(), phi.sin());
+                let u: f64 = rng.random();
+                let (p, n) = match kind {
+                    0 => (V3::new(ro * c, ro * s, u * h), V3::new(c, s, 0.0)),
+                    1 => (V3::new(ri * c, ri * s, t + u * (h - t)), V3::new(-c, -s, 0.0)),
+                    2 => (V3::new(c, s, 0.0) * (ro * u.sqrt()), -V3::z()),
+                    3 => (V3::new(c, s, 0.0) * (ri * u.sqrt()) + V3::z() * t, V3::z()),
+                    _ => (
+                        V3::new(c, s, 0.0) * (ri * ri + u * (ro * ro - ri * ri)).sqrt() + V3::z() * h,
+                        V3::z(),
+                    ),
+                };
+                pts.push(p);
+                nrm.push(n);
+            }
+        }
+        (pts, nrm)
+    }
+
+    #[test]
+    fn a_wall_thinner_than_the_spacing_keeps_both_faces_outward() {
+        let (pts, truth) = thin_cup();
+        let tree = KdTree::new(&pts);
+        let nr = estimate_normals(&pts, &tree);
+        let outward = nr.iter().zip(&truth).filter(|(n, t)| n.dot(t) > 0.0).count();
+        let aligned = nr.iter().zip(&truth).filter(|(n, t)| n.dot(t).abs() > 0.9).count();
+        let share = |k: usize| k as f64 / pts.len() as f64;
+        assert!(
+            share(aligned) > 0.9,
+            "{} of {} normals within 26° of the wall's",
+            aligned,
+            pts.len()
+        );
+        assert!(share(outward) > 0.95, "{} of {} normals outward", outward, pts.len());
+        // the cloud's distance: inside the cup's opening is outside the solid
+        let field = CloudField::new(pts, None, vec![0; truth.len()], 1);
+        for z in [0.01, 0.03, 0.05] {
+            for r in [0.0, 0.015, 0.026] {
+                let d = field.closest(&V3::new(r, 0.0, z)).distance;
+                assert!(d > 0.0, "({r}, 0, {z}) inside the cup reads {d}");
+            }
+        }
+    }
+
+    #[test]
+    fn open_space_reads_outside_whatever_the_nearest_normal() {
+        // the cup with every normal of its inner wall and floor flipped into the wall: the
+        // cavity's middle, farther than FILL_BLOCK · ρ from any sample, still reads outside
+        let (pts, truth) = thin_cup();
+        let flipped: Vec<V3> = pts
+            .iter()
+            .zip(&truth)
+            .map(|(p, n)| {
+                let inner = (p.xy().norm() < 0.029 && n.z.abs() < 0.5) || (n.z > 0.5 && p.z < 0.01);
+                if inner { -n } else { *n }
+            })
+            .collect();
+        let field = CloudField::new(pts.clone(), Some(flipped), vec![0; pts.len()], 1);
+        let fill = field.fill.as_ref().expect("a cloud has a fill");
+        assert_eq!(fill.inside(&V3::new(0.0, 0.0, 0.03)), Some(false));
+        assert_eq!(fill.inside(&V3::new(0.0, 0.0, 0.0)), None, "the floor is blocked");
+        for z in [0.015, 0.03, 0.05] {
+            let d = field.closest(&V3::new(0.0, 0.0, z)).distance;
+            assert!(d > 0.0, "(0, 0, {z}) in the cavity reads {d}");
+        }
+        // without the fill the flipped normals make the cavity inside: the test can fail
+        let mut bare = field.clone();
+        bare.fill = None;
+        assert!(bare.closest(&V3::new(0.0, 0.0, 0.03)).distance < 0.0);
+        // a closed sphere encloses its centre: inside though its nearest normals point in
+        let sphere = fibonacci_sphere(3000, 0.04);
+        let inward: Vec<V3> = sphere.iter().map(|p| -p.normalize()).collect();
+        let ball = CloudField::new(sphere.clone(), Some(inward), vec![0; sphere.len()], 1);
+        let f = ball.fill.as_ref().unwrap();
+        assert_eq!(f.inside(&V3::zeros()), Some(true));
+        assert_eq!(f.inside(&V3::new(0.0, 0.0, 0.08)), Some(false));
+        assert!(ball.closest(&V3::zeros()).distance < 0.0);
+        assert!(f.enclosed_share() > 0.05, "{}", f.enclosed_share());
     }
 
     #[test]

@@ -568,6 +568,7 @@ impl Object {
         let (mut pts, mut labels, mut normals) = (pts, labels, raw.normals);
         let mut completion = None;
         let mut view_solid = None;
+        let one_view = view.is_some();
         if let Some((camera, model)) = view {
             // one view from a known camera: normals face it (ray parity has no closed surface)
             let mut n = match normals.take() {
@@ -598,6 +599,10 @@ impl Object {
         let bbox = check_size(&pts)?;
         let mut field = CloudField::new(pts, normals, labels, parts.len());
         field.view = view_solid.map(Box::new);
+        if one_view {
+            // a one-view cloud encloses nothing: its unseen side is the camera model's
+            field.fill = None;
+        }
         let samples = (0..field.points.len())
             .map(|i| (field.points[i], field.normals[i], field.labels[i]))
             .collect::<Vec<_>>();
@@ -664,6 +669,7 @@ impl Object {
         );
         // a completed view keeps its solid (the sign away from the samples)
         f.view = field.view.clone();
+        f.fill = field.fill.clone();
         let samples = (0..f.points.len())
             .map(|i| (f.points[i], f.normals[i], f.labels[i]))
             .collect();
