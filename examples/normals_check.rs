@@ -15,7 +15,7 @@ use std::path::Path;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    if a.len() < 2 || a.len() % 2 != 0 {
+    if a.len() < 2 || !a.len().is_multiple_of(2) {
         return Err("usage: normals_check CLOUD MESH [CLOUD MESH …]".into());
     }
     for pair in a.chunks(2) {

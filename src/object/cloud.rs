@@ -489,7 +489,7 @@ pub struct CloudField {
     pub view: Option<Box<super::unseen::ViewSolid>>,
     /// A cloud taken as complete (no camera): the space its samples enclose ([`OutsideFill`]),
     /// which decides the sign farther than [`FILL_BLOCK`] × ρ from the nearest sample.
-    pub fill: Option<OutsideFill>,
+    pub fill: Option<Box<OutsideFill>>,
 }
 
 /// Samples block the cells within this multiple of their spacing ρ ([`OutsideFill`]).
@@ -653,7 +653,7 @@ impl CloudField {
                 (KdTree::new(&pts), ids)
             })
             .collect();
-        let fill = OutsideFill::new(&points, &spacing);
+        let fill = OutsideFill::new(&points, &spacing).map(Box::new);
         CloudField {
             points,
             normals,
