@@ -487,7 +487,7 @@ pub struct CloudField {
     /// A completed one-view cloud: the solid its view implies, which decides the sign
     /// farther than [`super::unseen::VIEW_SIGN_BAND`] × ρ from the nearest sample.
     pub view: Option<Box<super::unseen::ViewSolid>>,
-    /// A cloud taken as complete (no camera): the space its samples enclose ([`OutsideFill`]),
+    /// A cloud taken as complete (no camera; [`CloudField::enclose`]): the space its samples enclose ([`OutsideFill`]),
     /// which decides the sign farther than [`FILL_BLOCK`] × ρ from the nearest sample.
     pub fill: Option<Box<OutsideFill>>,
 }
@@ -653,7 +653,6 @@ impl CloudField {
                 (KdTree::new(&pts), ids)
             })
             .collect();
-        let fill = OutsideFill::new(&points, &spacing).map(Box::new);
         CloudField {
             points,
             normals,
@@ -662,8 +661,14 @@ impl CloudField {
             tree,
             part_trees,
             view: None,
-            fill,
+            fill: None,
         }
+    }
+
+    /// Take the cloud as complete: compute its [`OutsideFill`] (the far-field sign). Cloud
+    /// loading does this for every cloud without a camera.
+    pub fn enclose(&mut self) {
+        self.fill = OutsideFill::new(&self.points, &self.spacing).map(Box::new);
     }
 
     /// Signed distance to the nearest sample (module docs).
@@ -785,7 +790,8 @@ mod tests {
         );
         assert!(share(outward) > 0.95, "{} of {} normals outward", outward, pts.len());
         // the cloud's distance: inside the cup's opening is outside the solid
-        let field = CloudField::new(pts, None, vec![0; truth.len()], 1);
+        let mut field = CloudField::new(pts, None, vec![0; truth.len()], 1);
+        field.enclose();
         for z in [0.01, 0.03, 0.05] {
             for r in [0.0, 0.015, 0.026] {
                 let d = field.closest(&V3::new(r, 0.0, z)).distance;
@@ -807,7 +813,8 @@ mod tests {
                 if inner { -n } else { *n }
             })
             .collect();
-        let field = CloudField::new(pts.clone(), Some(flipped), vec![0; pts.len()], 1);
+        let mut field = CloudField::new(pts.clone(), Some(flipped), vec![0; pts.len()], 1);
+        field.enclose();
         let fill = field.fill.as_ref().expect("a cloud has a fill");
         assert_eq!(fill.inside(&V3::new(0.0, 0.0, 0.03)), Some(false));
         assert_eq!(fill.inside(&V3::new(0.0, 0.0, 0.0)), None, "the floor is blocked");
@@ -822,7 +829,8 @@ mod tests {
         // a closed sphere encloses its centre: inside though its nearest normals point in
         let sphere = fibonacci_sphere(3000, 0.04);
         let inward: Vec<V3> = sphere.iter().map(|p| -p.normalize()).collect();
-        let ball = CloudField::new(sphere.clone(), Some(inward), vec![0; sphere.len()], 1);
+        let mut ball = CloudField::new(sphere.clone(), Some(inward), vec![0; sphere.len()], 1);
+        ball.enclose();
         let f = ball.fill.as_ref().unwrap();
         assert_eq!(f.inside(&V3::zeros()), Some(true));
         assert_eq!(f.inside(&V3::new(0.0, 0.0, 0.08)), Some(false));

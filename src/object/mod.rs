@@ -599,9 +599,10 @@ impl Object {
         let bbox = check_size(&pts)?;
         let mut field = CloudField::new(pts, normals, labels, parts.len());
         field.view = view_solid.map(Box::new);
-        if one_view {
-            // a one-view cloud encloses nothing: its unseen side is the camera model's
-            field.fill = None;
+        if !one_view {
+            // a cloud without a camera is taken as complete (a one-view cloud encloses
+            // nothing: its unseen side is the camera model's)
+            field.enclose();
         }
         let samples = (0..field.points.len())
             .map(|i| (field.points[i], field.normals[i], field.labels[i]))
