@@ -258,26 +258,34 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     let ks = SHEET_NEIGHBOURS.min(n);
     let centroid = pts.iter().sum::<V3>() / n.max(1) as f64;
     use rayon::prelude::*;
-    let est: Vec<(V3, (Vec<usize>, f64, Option<bool>))> = pts
+    // per sample: its sheet normal, its neighbours (itself excluded), its spacing ρ and its face vote
+    struct Local {
+        normal: V3,
+        others: Vec<usize>,
+        rho: f64,
+        vote: Option<bool>,
+    }
+    let est: Vec<Local> = pts
         .par_iter()
         .map(|p| {
             let wide = tree.knn(p, ks);
             let nb = &wide[..k.min(wide.len())];
             let others: Vec<usize> = nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect();
             let rho = others.iter().map(|&j| (pts[j] - p).norm()).sum::<f64>() / others.len().max(1) as f64;
-            let nr = sheet_normal(pts, &wide, rho);
-            (nr, (others, rho, face_vote(pts, p, &nr, &wide, rho)))
+            let normal = sheet_normal(pts, &wide, rho);
+            let vote = face_vote(pts, p, &normal, &wide, rho);
+            Local {
+                normal,
+                others,
+                rho,
+                vote,
+            }
         })
         .collect();
-    let (mut normals, nb_spacing): (Vec<V3>, Vec<(Vec<usize>, f64, Option<bool>)>) = est.into_iter().unzip();
-    let mut raw_nbrs = Vec::with_capacity(n);
-    let mut spacing = Vec::with_capacity(n);
-    let mut votes = Vec::with_capacity(n);
-    for (a, b, c) in nb_spacing {
-        raw_nbrs.push(a);
-        spacing.push(b);
-        votes.push(c);
-    }
+    let mut normals: Vec<V3> = est.iter().map(|l| l.normal).collect();
+    let spacing: Vec<f64> = est.iter().map(|l| l.rho).collect();
+    let votes: Vec<Option<bool>> = est.iter().map(|l| l.vote).collect();
+    let raw_nbrs: Vec<Vec<usize>> = est.into_iter().map(|l| l.others).collect();
     if n == 0 {
         return normals;
     }
