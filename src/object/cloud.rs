@@ -90,16 +90,6 @@ pub const FINE_BAND: f64 = 0.1;
 pub const WALL_OFFSET: f64 = 0.2;
 /// The fine parity march's step near the samples, as a multiple of the nearest sample's ρ.
 pub const FINE_STEP: f64 = 0.05;
-/// A neighbour this far off a sample's tangent plane (× ρ), within ρ laterally, is taken to be
-/// on the other face of a thin wall ([`face_vote`]).
-pub const FACE_OFFSET: f64 = 0.15;
-/// Rounds of the face vote at the end of [`estimate_normals`]: on the development plate
-/// (a 0.9 mm wall, spacing about 3.5 mm) 1 round turned 78.9 % outward normals into 88.4 %,
-/// 3 rounds into 92.1 % (the thick development clouds within 0.4 points either way).
-pub const FACE_ROUNDS: usize = 3;
-/// Two neighbours face opposite ways (the face vote's rounds in [`estimate_normals`]) when
-/// their normals' cosine is below this (more than 120° apart).
-pub const WALL_COS: f64 = -0.5;
 /// Iteration cap of the 3×3 eigen-decomposition (nalgebra QR sweeps); 3×3 covariances of
 /// finite points converge in well under 20.
 pub const EIGEN_MAX_SWEEPS: usize = 100;
@@ -227,30 +217,6 @@ pub fn sheet_normal(pts: &[V3], nb: &[(usize, f64)], rho: f64) -> V3 {
     n
 }
 
-/// The face vote of a sample on one face of a wall thinner than the spacing: its neighbours
-/// (of `wide`) within one spacing `rho` laterally but more than [`FACE_OFFSET`] · ρ off its
-/// tangent plane (normal `n`) lie on the wall's other face; when there are at least two and all
-/// lie on one side, the outward normal points away from them: `Some(true)` when that is `n`,
-/// `Some(false)` when it is −n, `None` when the neighbourhood shows no such face.
-fn face_vote(pts: &[V3], p: &V3, n: &V3, wide: &[(usize, f64)], rho: f64) -> Option<bool> {
-    let (mut below, mut above) = (0usize, 0usize);
-    for &(j, d2) in wide {
-        let o = (pts[j] - p).dot(n);
-        if o.abs() > FACE_OFFSET * rho && d2 - o * o < rho * rho {
-            if o < 0.0 {
-                below += 1;
-            } else {
-                above += 1;
-            }
-        }
-    }
-    match (below, above) {
-        (b, 0) if b >= 2 => Some(true),
-        (0, a) if a >= 2 => Some(false),
-        _ => None,
-    }
-}
-
 /// Estimate oriented normals (see module docs).
 pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     let n = pts.len();
@@ -258,34 +224,18 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     let ks = SHEET_NEIGHBOURS.min(n);
     let centroid = pts.iter().sum::<V3>() / n.max(1) as f64;
     use rayon::prelude::*;
-    // per sample: its sheet normal, its neighbours (itself excluded), its spacing ρ and its face vote
-    struct Local {
-        normal: V3,
-        others: Vec<usize>,
-        rho: f64,
-        vote: Option<bool>,
-    }
-    let est: Vec<Local> = pts
+    let est: Vec<(V3, (Vec<usize>, f64))> = pts
         .par_iter()
         .map(|p| {
             let wide = tree.knn(p, ks);
             let nb = &wide[..k.min(wide.len())];
             let others: Vec<usize> = nb.iter().map(|e| e.0).filter(|&j| pts[j] != *p).collect();
             let rho = others.iter().map(|&j| (pts[j] - p).norm()).sum::<f64>() / others.len().max(1) as f64;
-            let normal = sheet_normal(pts, &wide, rho);
-            let vote = face_vote(pts, p, &normal, &wide, rho);
-            Local {
-                normal,
-                others,
-                rho,
-                vote,
-            }
+            (sheet_normal(pts, &wide, rho), (others, rho))
         })
         .collect();
-    let mut normals: Vec<V3> = est.iter().map(|l| l.normal).collect();
-    let spacing: Vec<f64> = est.iter().map(|l| l.rho).collect();
-    let votes: Vec<Option<bool>> = est.iter().map(|l| l.vote).collect();
-    let raw_nbrs: Vec<Vec<usize>> = est.into_iter().map(|l| l.others).collect();
+    let (mut normals, nb_spacing): (Vec<V3>, Vec<(Vec<usize>, f64)>) = est.into_iter().unzip();
+    let (raw_nbrs, spacing): (Vec<Vec<usize>>, Vec<f64>) = nb_spacing.into_iter().unzip();
     if n == 0 {
         return normals;
     }
@@ -492,28 +442,12 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     // two passes of a weighted majority vote among neighbours (Jacobi style, so the result
     // does not depend on the visiting order) remove isolated flips
     for _ in 0..2 {
-        let majority: Vec<f64> = (0..n)
+        let votes: Vec<f64> = (0..n)
             .map(|i| nbrs[i].iter().map(|&j| normals[i].dot(&normals[j])).sum::<f64>())
             .collect();
-        for (i, v) in majority.iter().enumerate() {
+        for (i, v) in votes.iter().enumerate() {
             if *v < 0.0 {
                 normals[i] = -normals[i];
-            }
-        }
-    }
-    // a wall thinner than the spacing: where a sample still has an opposite-facing
-    // neighbour, the face vote (the wall's other face lies behind the outward normal)
-    // decides; FACE_ROUNDS rounds, as a flipped sample's neighbours then see it
-    for _ in 0..FACE_ROUNDS {
-        let opposite: Vec<bool> = (0..n)
-            .map(|i| raw_nbrs[i].iter().any(|&j| normals[i].dot(&normals[j]) < WALL_COS))
-            .collect();
-        for i in (0..n).filter(|&i| opposite[i]) {
-            if let Some(out) = votes[i] {
-                let want = if out { raw[i] } else { -raw[i] };
-                if normals[i].dot(&want) < 0.0 {
-                    normals[i] = -normals[i];
-                }
             }
         }
     }
@@ -864,27 +798,6 @@ mod tests {
                 assert!(d > 0.0, "({r}, 0, {z}) inside the cup reads {d}");
             }
         }
-    }
-
-    /// A plate 0.9 mm thick (the bowl's wall), 60 mm square, each face sampled at random
-    /// with about 2.6 mm spacing: the estimated normals point away from the other face.
-    #[test]
-    fn a_plate_thinner_than_the_spacing_gets_normals_off_both_faces() {
-        use rand::{RngExt, SeedableRng, rngs::StdRng};
-        let mut rng = StdRng::seed_from_u64(3);
-        let (half, t) = (0.03, 0.0009);
-        let mut pts = Vec::new();
-        for side in [1.0, -1.0] {
-            for _ in 0..450 {
-                let (x, y) = (rng.random_range(-half..half), rng.random_range(-half..half));
-                pts.push(V3::new(x, y, side * t / 2.0));
-            }
-        }
-        let tree = KdTree::new(&pts);
-        let nr = estimate_normals(&pts, &tree);
-        let outward = pts.iter().zip(&nr).filter(|(p, n)| p.z * n.z > 0.0).count();
-        // 874 of 900 without the face vote
-        assert!(outward >= 890, "plate: {outward} of {} normals outward", pts.len());
     }
 
     #[test]
