@@ -217,6 +217,14 @@ pub fn sheet_normal(pts: &[V3], nb: &[(usize, f64)], rho: f64) -> V3 {
     n
 }
 
+/// Axis-aligned bounds (min corner, max corner) of `pts`; (+∞, −∞) for none.
+fn bounds(pts: &[V3]) -> (V3, V3) {
+    pts.iter().fold(
+        (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    )
+}
+
 /// Estimate oriented normals (see module docs).
 pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     let n = pts.len();
@@ -277,15 +285,11 @@ pub fn estimate_normals(pts: &[V3], tree: &KdTree) -> Vec<V3> {
     };
     let rho_raw: Vec<f64> = (0..n)
         .map(|i| {
-            mean_dist(i, &mut nbrs[i].iter().copied())
-                .or_else(|| mean_dist(i, &mut raw_nbrs[i].iter().copied()))
-                .unwrap_or(0.0)
+            // with no kept edge: the mean distance to the raw k nearest, `spacing`
+            mean_dist(i, &mut nbrs[i].iter().copied()).unwrap_or(spacing[i])
         })
         .collect();
-    let (blo, bhi) = pts.iter().fold(
-        (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY)),
-        |(a, b), p| (a.inf(p), b.sup(p)),
-    );
+    let (blo, bhi) = bounds(pts);
     let diag = (bhi - blo).norm();
     // ρ is floored (module docs), so every step of the march advances by at least
     // h_min = ρ_min / 2 and the march takes at most diag / h_min steps
@@ -519,6 +523,11 @@ pub struct OutsideFill {
     state: Vec<u8>,
 }
 
+/// Index of cell `c` (x fastest) in a grid of `dims` cells.
+fn cell_index(dims: &[usize; 3], c: [usize; 3]) -> usize {
+    (c[2] * dims[1] + c[1]) * dims[0] + c[0]
+}
+
 impl OutsideFill {
     /// The fill of `points` with spacings `spacing` (m); `None` for an empty cloud or a
     /// degenerate spacing.
@@ -529,10 +538,7 @@ impl OutsideFill {
         }
         sp.sort_by(f64::total_cmp);
         let rho_max = sp[sp.len() - 1];
-        let (lo, hi) = points.iter().fold(
-            (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY)),
-            |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-        );
+        let (lo, hi) = bounds(points);
         if !(lo.iter().chain(hi.iter()).all(|v| v.is_finite())) {
             return None;
         }
@@ -547,7 +553,7 @@ impl OutsideFill {
             cell *= (cells / FILL_MAX_CELLS as f64).cbrt() * 1.01;
         };
         let dims = [0, 1, 2].map(|a| ((hi[a] - lo[a]) / cell).ceil().max(1.0) as usize);
-        let at = |x: usize, y: usize, z: usize| (z * dims[1] + y) * dims[0] + x;
+        let at = |x: usize, y: usize, z: usize| cell_index(&dims, [x, y, z]);
         let mut state = vec![2u8; dims[0] * dims[1] * dims[2]];
         for (p, &r) in points.iter().zip(spacing) {
             let r = FILL_BLOCK
@@ -593,7 +599,7 @@ impl OutsideFill {
                 }
                 let mut nb = c;
                 nb[a] = v as usize;
-                let k = at(nb[0], nb[1], nb[2]);
+                let k = cell_index(&dims, nb);
                 if state[k] == 2 {
                     state[k] = 1;
                     queue.push_back(nb);
@@ -614,7 +620,7 @@ impl OutsideFill {
             }
             idx[a] = f as usize;
         }
-        match self.state[(idx[2] * self.dims[1] + idx[1]) * self.dims[0] + idx[0]] {
+        match self.state[cell_index(&self.dims, idx)] {
             0 => None,
             1 => Some(false),
             _ => Some(true),
