@@ -1079,9 +1079,22 @@ fn segmenter_labels_an_unlabelled_cloud_for_grasp() {
         "{right} of {} right",
         rows.len()
     );
-    // grasp: the request names a part of an unlabelled cloud
+    // grasp: the request names a part of an unlabelled cloud. The budget is 64 candidates per
+    // grasp (default 16): the procedural mug's thin handle gives 1–3 valid of 32 candidates by
+    // seed, and this test is about the predicted labels, not that yield
     let g = d.join("g.json");
-    let o = grasp_handle(&cloud, 2, &g, std::time::Duration::from_secs(600));
+    let budget = d.join("budget.json");
+    std::fs::write(&budget, r#"{"validity":{"max_candidates_factor_hold_check":64}}"#).unwrap();
+    let o = run_within(
+        bin()
+            .arg("grasp")
+            .arg(&cloud)
+            .args(["--part", "handle", "--num", "2", "--seed", "1", "--config"])
+            .arg(&budget)
+            .arg("--out")
+            .arg(&g),
+        std::time::Duration::from_secs(600),
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("part predicted by the segmenter: handle"), "{err}");

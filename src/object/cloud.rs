@@ -31,7 +31,18 @@
 //! Signed distance to the nearest sample `q` with normal `n` and local spacing `ρ` (mean
 //! distance to its 12 neighbours): with `a = (p − q)·n` and `t² = |p − q|² − a²`,
 //! `d(p) = sign(a) · √(a² + max(0, t² − ρ²))` — point-to-plane over the sample's own
-//! patch, Euclidean farther away. A cloud taken as complete (no camera) takes the sign
+//! patch, Euclidean farther away. Thin parts ([`slab_partners`], [`thin_samples`]): a point
+//! off one face of a wall thinner than the spacing is often nearer a sample of the other
+//! face, whose normal points away from it. Where the nearest sample has a *slab partner* on
+//! the other face (opposite normal, each behind the other), `p` is inside only when it is
+//! behind both (`a_i < 0` and `a_j < 0`), and its distance is to the face it is in front of;
+//! where it has none but lies on a *thin sheet* (a complete cloud's fill reads outside on
+//! both sides of it), `p` is outside. On the development plate (0.9 mm wall, spacing 3–5 mm)
+//! the probes 2 mm off the mesh whose sign agrees with the mesh's rose 61.6 → 97.5 % (5 mm:
+//! 69.5 → 99.2 %), on the cups 86.2 / 81.9 → 90.0 / 88.5 %, the fork, the can and the
+//! potted meat can within +0.7 points; the spatula lost 1.2 / 0.8 points at 1 / 2 mm, the
+//! other development clouds moved by 0.1 or less (`examples/normals_check`; the twenty-sixth
+//! session's table in `experiments/README.md`). A cloud taken as complete (no camera) takes the sign
 //! farther than [`FILL_BLOCK`] · ρ from the nearest sample from a flood fill of the space
 //! its samples enclose ([`OutsideFill`]): on the development clouds the probes more than
 //! 5 mm off the mesh that read inside though outside fell from up to 11 % (cups 6.5 / 11.2 %,
@@ -494,9 +505,85 @@ pub struct CloudField {
     /// A cloud taken as complete (no camera; [`CloudField::enclose`]): the space its samples enclose ([`OutsideFill`]),
     /// which decides the sign farther than [`FILL_BLOCK`] × ρ from the nearest sample.
     pub fill: Option<Box<OutsideFill>>,
+    /// Per sample, its partner on the other face of a thin wall ([`slab_partners`]), or
+    /// `u32::MAX`: the sign near it is the slab's (inside only behind both faces).
+    pub slab: Vec<u32>,
+    /// Per sample, whether it lies on a thin sheet: the fill ([`CloudField::enclose`]) reads
+    /// outside on both sides of it ([`thin_samples`]); empty without a fill. Behind such a
+    /// sample is outside unless its slab partner's face is also behind.
+    pub thin: Vec<bool>,
 }
 
-/// Samples block the cells within this multiple of their spacing ρ ([`OutsideFill`]).
+/// Whether each sample lies on a thin sheet: stepping from it along `+n` and along `−n` by
+/// 2, 2.5, … [`SLAB_DEPTH`] ρ, the first cell of `fill` that is not blocked reads outside on both sides.
+/// A point behind such a sample is as likely on the sheet's far side as in its material, so
+/// its sign comes from the slab partner alone ([`CloudField::closest`]).
+pub fn thin_samples(points: &[V3], normals: &[V3], spacing: &[f64], fill: &OutsideFill) -> Vec<bool> {
+    let side = |q: &V3, n: V3, r: f64| {
+        (4..=(2.0 * SLAB_DEPTH) as usize)
+            .map(|k| fill.inside(&(q + n * (0.5 * k as f64 * r))))
+            .find(|v| v.is_some())
+            .flatten()
+    };
+    points
+        .iter()
+        .zip(normals)
+        .zip(spacing)
+        .map(|((q, n), &r)| side(q, *n, r) == Some(false) && side(q, -n, r) == Some(false))
+        .collect()
+}
+
+/// A sample's slab partner lies within this multiple of its spacing ρ of it, or of its
+/// normal line up to [`SLAB_DEPTH`] · ρ behind it ([`slab_partners`]).
+pub const SLAB_REACH: f64 = 2.0;
+/// How far behind a sample ([`SLAB_REACH`]) its slab partner is looked for: the depth of the
+/// thin-sheet test ([`thin_samples`]).
+pub const SLAB_DEPTH: f64 = 5.0;
+/// A thin part ([`CloudField::closest`]) is modelled as a slab about its mid-surface at
+/// least this multiple of the sample spacing ρ thick, so that the distance grid (its cell
+/// about ρ) still sees a wall thinner than its cell.
+pub const SLAB_MIN_THICKNESS: f64 = 1.0;
+/// A slab partner's normal is within this cosine of the opposite of the sample's.
+pub const SLAB_COS: f64 = -0.5;
+
+/// Each sample's partner on the other face of a thin part, or `u32::MAX`: among its 16
+/// nearest others within [`SLAB_REACH`] · ρ, else among the samples nearest to points on
+/// its normal line behind it (every ½ ρ down to [`SLAB_DEPTH`] · ρ), those facing away from
+/// it (`n_i · n_j < SLAB_COS`) that it and they both lie behind (`(q_j − q_i)·n_i < 0` and
+/// `(q_i − q_j)·n_j < 0`: the two faces of a slab, not the two sides of a gap, whose normals
+/// face each other); of the 16 neighbours, the one nearest its normal line.
+pub fn slab_partners(points: &[V3], normals: &[V3], spacing: &[f64], tree: &KdTree) -> Vec<u32> {
+    let facing_away = |i: usize, j: usize| {
+        let (d, n, m) = (points[j] - points[i], normals[i], normals[j]);
+        j != i && n.dot(&m) < SLAB_COS && d.dot(&n) < 0.0 && d.dot(&m) > 0.0
+    };
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            let (n, rho) = (normals[i], spacing[i]);
+            let r = SLAB_REACH * rho;
+            let mut best = (f64::INFINITY, u32::MAX);
+            for (j, d2) in tree.knn(q, 17) {
+                if d2 <= r * r && facing_away(i, j) {
+                    let a = (points[j] - q).dot(&n);
+                    if d2 - a * a < best.0 {
+                        best = (d2 - a * a, j as u32);
+                    }
+                }
+            }
+            if best.1 == u32::MAX {
+                let steps = (2.0 * SLAB_DEPTH) as usize;
+                best.1 = (1..=steps)
+                    .map(|k| tree.nearest(&(q - n * (0.5 * k as f64 * rho))).0)
+                    .find(|&j| facing_away(i, j))
+                    .map_or(u32::MAX, |j| j as u32);
+            }
+            best.1
+        })
+        .collect()
+}
+
 /// 2: on the development clouds (8k points) no interior was reached through the gaps of
 /// random sampling, and an opening (a cup's mouth, a handle's loop) is many ρ wide.
 pub const FILL_BLOCK: f64 = 2.0;
@@ -659,6 +746,7 @@ impl CloudField {
                 (KdTree::new(&pts), ids)
             })
             .collect();
+        let slab = slab_partners(&points, &normals, &spacing, &tree);
         CloudField {
             points,
             normals,
@@ -668,6 +756,8 @@ impl CloudField {
             part_trees,
             view: None,
             fill: None,
+            slab,
+            thin: Vec::new(),
         }
     }
 
@@ -675,19 +765,37 @@ impl CloudField {
     /// loading does this for every cloud without a camera.
     pub fn enclose(&mut self) {
         self.fill = OutsideFill::new(&self.points, &self.spacing).map(Box::new);
+        self.thin = match &self.fill {
+            Some(f) => thin_samples(&self.points, &self.normals, &self.spacing, f),
+            None => Vec::new(),
+        };
     }
 
     /// Signed distance to the nearest sample (module docs).
     pub fn closest(&self, p: &V3) -> super::mesh::Closest {
         let (i, d2) = self.tree.nearest(p);
-        let q = self.points[i];
-        let n = self.normals[i];
+        let (q, n, rho) = (self.points[i], self.normals[i], self.spacing[i]);
         let d = p - q;
         let a = d.dot(&n);
-        let rho = self.spacing[i];
         let t2 = (d2 - a * a).max(0.0);
-        let dist = (a * a + (t2 - rho * rho).max(0.0)).sqrt();
-        let mut s = if a < 0.0 { -1.0 } else { 1.0 };
+        let partner = self.slab.get(i).map(|&j| j as usize).filter(|&j| j < self.points.len());
+        // (inside, distance, the outward normal of a thin part's nearer face)
+        let (inside, dist, face) = if partner.is_some() || self.thin.get(i).copied().unwrap_or(false) {
+            // a thin part: a slab about the mid-surface between the sample and its partner,
+            // w thick (0 without a partner) but at least SLAB_MIN_THICKNESS · ρ
+            let w = partner.map_or(0.0, |j| -(self.points[j] - q).dot(&n)).max(0.0);
+            let h = w.max(SLAB_MIN_THICKNESS * rho);
+            let off = a + 0.5 * w;
+            let dn = off.abs() - 0.5 * h;
+            (
+                dn < 0.0,
+                (dn * dn + (t2 - rho * rho).max(0.0)).sqrt(),
+                Some(if off < 0.0 { -n } else { n }),
+            )
+        } else {
+            (a < 0.0, (a * a + (t2 - rho * rho).max(0.0)).sqrt(), None)
+        };
+        let mut s = if inside { -1.0 } else { 1.0 };
         // away from the samples a completed view's solid decides: a gap between the
         // observed points and their partners must not read as inside far from both
         if let Some(v) = &self.view
@@ -705,7 +813,18 @@ impl CloudField {
         super::mesh::Closest {
             distance: s * dist,
             point: q,
-            normal: if dist > 1e-9 { d * (s / dist) } else { n },
+            normal: match face {
+                // the far field's sign may disagree with the slab's: the other face's normal
+                Some(f) => {
+                    if (s < 0.0) == inside {
+                        f
+                    } else {
+                        -f
+                    }
+                }
+                None if dist > 1e-9 => d * (s / dist),
+                None => n,
+            },
             part: self.labels[i],
         }
     }
@@ -828,9 +947,12 @@ mod tests {
             let d = field.closest(&V3::new(0.0, 0.0, z)).distance;
             assert!(d > 0.0, "(0, 0, {z}) in the cavity reads {d}");
         }
-        // without the fill the flipped normals make the cavity inside: the test can fail
+        // with the nearest normal alone (no fill, no thin walls) the flipped normals make the
+        // cavity inside: the test can fail
         let mut bare = field.clone();
         bare.fill = None;
+        bare.thin.clear();
+        bare.slab = vec![u32::MAX; pts.len()];
         assert!(bare.closest(&V3::new(0.0, 0.0, 0.03)).distance < 0.0);
         // a closed sphere encloses its centre: inside though its nearest normals point in
         let sphere = fibonacci_sphere(3000, 0.04);
@@ -842,6 +964,63 @@ mod tests {
         assert_eq!(f.inside(&V3::new(0.0, 0.0, 0.08)), Some(false));
         assert!(ball.closest(&V3::zeros()).distance < 0.0);
         assert!(f.enclosed_share() > 0.05, "{}", f.enclosed_share());
+    }
+
+    #[test]
+    fn both_faces_of_a_wall_thinner_than_the_spacing_read_outside() {
+        // a 0.9 mm plate (10 × 10 cm) sampled at about 2.5 mm on each face, one normal in
+        // five flipped: a point off one face is often nearer a sample of the other face, or
+        // one whose normal points away from it
+        use rand::{RngExt, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(3);
+        let t = 0.0009;
+        let (mut pts, mut nrm) = (Vec::new(), Vec::new());
+        for face in [1.0, -1.0] {
+            for _ in 0..1600 {
+                let (x, y) = (rng.random::<f64>() * 0.1, rng.random::<f64>() * 0.1);
+                pts.push(V3::new(x, y, if face > 0.0 { t } else { 0.0 }));
+                let flip = if rng.random::<f64>() < 0.2 { -1.0 } else { 1.0 };
+                nrm.push(V3::z() * face * flip);
+            }
+        }
+        let mut field = CloudField::new(pts.clone(), Some(nrm), vec![0; pts.len()], 1);
+        field.enclose();
+        let partnered = field.slab.iter().filter(|&&j| j != u32::MAX).count();
+        let thin = field.thin.iter().filter(|&&b| b).count();
+        assert!(
+            partnered > pts.len() / 2,
+            "{partnered} of {} with a slab partner",
+            pts.len()
+        );
+        assert!(thin > pts.len() * 9 / 10, "{thin} of {} on a thin sheet", pts.len());
+        let mut bare = field.clone();
+        bare.slab = vec![u32::MAX; pts.len()];
+        bare.thin.clear();
+        let (mut wrong, mut wrong_bare, mut total) = (0, 0, 0);
+        for _ in 0..2000 {
+            let (x, y) = (0.02 + rng.random::<f64>() * 0.06, 0.02 + rng.random::<f64>() * 0.06);
+            for (z, outside) in [(t + 0.002, true), (-0.002, true), (t / 2.0, false)] {
+                let p = V3::new(x, y, z);
+                total += 1;
+                wrong += usize::from((field.closest(&p).distance > 0.0) != outside);
+                wrong_bare += usize::from((bare.closest(&p).distance > 0.0) != outside);
+            }
+        }
+        assert!(wrong * 200 < total, "{wrong} of {total} probes with the wrong sign");
+        // without the partners and the sheet flags the nearest normal decides: the test can fail
+        assert!(wrong_bare * 10 > total, "{wrong_bare} of {total} without partners");
+        // 2 mm off a face: the distance to a slab at least ρ thick about the mid-surface
+        let p = V3::new(0.05, 0.05, t + 0.002);
+        let (i, _) = field.tree.nearest(&p);
+        let h = field.spacing[i].max(t);
+        let c = field.closest(&p);
+        assert!(
+            (c.distance - (0.002 + t / 2.0 - h / 2.0)).abs() < 2e-4,
+            "{} (ρ {})",
+            c.distance,
+            field.spacing[i]
+        );
+        assert!(c.normal.z > 0.99, "{:?}", c.normal);
     }
 
     #[test]
