@@ -33,16 +33,24 @@
 //! `d(p) = sign(a) · √(a² + max(0, t² − ρ²))` — point-to-plane over the sample's own
 //! patch, Euclidean farther away. Thin parts ([`slab_partners`], [`thin_samples`]): a point
 //! off one face of a wall thinner than the spacing is often nearer a sample of the other
-//! face, whose normal points away from it. Where the nearest sample has a *slab partner* on
-//! the other face (opposite normal, each behind the other), `p` is inside only when it is
-//! behind both (`a_i < 0` and `a_j < 0`), and its distance is to the face it is in front of;
-//! where it has none but lies on a *thin sheet* (a complete cloud's fill reads outside on
-//! both sides of it), `p` is outside. On the development plate (0.9 mm wall, spacing 3–5 mm)
-//! the probes 2 mm off the mesh whose sign agrees with the mesh's rose 61.6 → 97.5 % (5 mm:
-//! 69.5 → 99.2 %), on the cups 86.2 / 81.9 → 90.0 / 88.5 %, the fork, the can and the
-//! potted meat can within +0.7 points; the spatula lost 1.2 / 0.8 points at 1 / 2 mm, the
-//! other development clouds moved by 0.1 or less (`examples/normals_check`; the twenty-sixth
-//! session's table in `experiments/README.md`). A cloud taken as complete (no camera) takes the sign
+//! face, whose normal points away from it, and a flipped normal there makes the space behind
+//! it read as inside. Where the nearest sample has a *slab partner* on the part's other face
+//! (opposite normal, each behind the other; `w` the partner's depth behind it) or lies on a
+//! *thin sheet* (a complete cloud's fill reads outside on both sides of it; `w = 0`), the part
+//! is taken as a slab about the mid-surface, `h = max(w, ρ)` thick
+//! ([`SLAB_MIN_THICKNESS`]): with `o = a + w/2`, `d(p) = sign(|o| − h/2) · √((|o| − h/2)² +
+//! max(0, t² − ρ²))`, outward normal `sign(o) · n` — whatever the sample's own orientation.
+//! The minimum thickness is what the distance grid (cell ≈ ρ) and the surface the hold check
+//! simulates need to see the wall: with the exact slab (`h = w`) the development probes
+//! agreed far better with the mesh (the plate 2 mm off: 61.6 → 97.5 %), but the grids
+//! missed walls thinner than a cell, the fingers crossed them, and fewer grasps held on the
+//! meshes (MuJoCo, `ycb_cloud_dev_hard.txt`: 84 against 96 held of 128 with `h ≥ ρ`;
+//! twenty-fourth session's code 78 of 105 delivered). The cost: within (ρ − w)/2 of a thin
+//! wall's faces the distance reads inside (1 mm off the plate's faces 74 % of the probes, off
+//! the cups' 6–9 %). Probes 5 mm off the mesh that agree in sign, before → now: plate
+//! 69.5 → 97.9 %, cups 93.3 / 89.4 → 94.5 / 92.7 %, the other development clouds within
+//! 0.3 points (`examples/normals_check`; the twenty-sixth session's table in
+//! `experiments/README.md`). A cloud taken as complete (no camera) takes the sign
 //! farther than [`FILL_BLOCK`] · ρ from the nearest sample from a flood fill of the space
 //! its samples enclose ([`OutsideFill`]): on the development clouds the probes more than
 //! 5 mm off the mesh that read inside though outside fell from up to 11 % (cups 6.5 / 11.2 %,
@@ -505,19 +513,20 @@ pub struct CloudField {
     /// A cloud taken as complete (no camera; [`CloudField::enclose`]): the space its samples enclose ([`OutsideFill`]),
     /// which decides the sign farther than [`FILL_BLOCK`] × ρ from the nearest sample.
     pub fill: Option<Box<OutsideFill>>,
-    /// Per sample, its partner on the other face of a thin wall ([`slab_partners`]), or
-    /// `u32::MAX`: the sign near it is the slab's (inside only behind both faces).
+    /// Per sample, its partner on the other face of a thin part ([`slab_partners`]), or
+    /// `u32::MAX`: near it the part is a slab about their mid-surface (module docs).
     pub slab: Vec<u32>,
     /// Per sample, whether it lies on a thin sheet: the fill ([`CloudField::enclose`]) reads
-    /// outside on both sides of it ([`thin_samples`]); empty without a fill. Behind such a
-    /// sample is outside unless its slab partner's face is also behind.
+    /// outside on both sides of it ([`thin_samples`]); empty without a fill. Near such a
+    /// sample the part is a slab about it (module docs).
     pub thin: Vec<bool>,
 }
 
 /// Whether each sample lies on a thin sheet: stepping from it along `+n` and along `−n` by
 /// 2, 2.5, … [`SLAB_DEPTH`] ρ, the first cell of `fill` that is not blocked reads outside on both sides.
 /// A point behind such a sample is as likely on the sheet's far side as in its material, so
-/// its sign comes from the slab partner alone ([`CloudField::closest`]).
+/// [`CloudField::closest`] takes the sheet as a slab about the sample, whatever its normal's
+/// orientation.
 pub fn thin_samples(points: &[V3], normals: &[V3], spacing: &[f64], fill: &OutsideFill) -> Vec<bool> {
     let side = |q: &V3, n: V3, r: f64| {
         (4..=(2.0 * SLAB_DEPTH) as usize)
