@@ -593,6 +593,7 @@ pub fn slab_partners(points: &[V3], normals: &[V3], spacing: &[f64], tree: &KdTr
         .collect()
 }
 
+/// Samples block the cells within this multiple of their spacing ρ ([`OutsideFill`]).
 /// 2: on the development clouds (8k points) no interior was reached through the gaps of
 /// random sampling, and an opening (a cup's mouth, a handle's loop) is many ρ wide.
 pub const FILL_BLOCK: f64 = 2.0;
