@@ -661,11 +661,24 @@ fn run_within(cmd: &mut Command, limit: std::time::Duration) -> std::process::Ou
 
 /// `grasp CLOUD --part handle --num N --seed 1 --out OUT`, within `limit`.
 fn grasp_handle(cloud: &Path, num: usize, out: &Path, limit: std::time::Duration) -> std::process::Output {
+    grasp_handle_with(cloud, num, out, limit, &[])
+}
+
+/// `grasp_handle` with more arguments after the request.
+fn grasp_handle_with(
+    cloud: &Path,
+    num: usize,
+    out: &Path,
+    limit: std::time::Duration,
+    extra: &[&std::ffi::OsStr],
+) -> std::process::Output {
     run_within(
         bin()
             .arg("grasp")
             .arg(cloud)
-            .args(["--part", "handle", "--num", &num.to_string(), "--seed", "1", "--out"])
+            .args(["--part", "handle", "--num", &num.to_string(), "--seed", "1"])
+            .args(extra)
+            .arg("--out")
             .arg(out),
         limit,
     )
@@ -1080,21 +1093,13 @@ fn segmenter_labels_an_unlabelled_cloud_for_grasp() {
         rows.len()
     );
     // grasp: the request names a part of an unlabelled cloud. The budget is 64 candidates per
-    // grasp (default 16): the procedural mug's thin handle gives 1–3 valid of 32 candidates by
+    // grasp (default 16): the procedural mug's thin handle gives 1–4 valid of 32 candidates by
     // seed, and this test is about the predicted labels, not that yield
     let g = d.join("g.json");
     let budget = d.join("budget.json");
     std::fs::write(&budget, r#"{"validity":{"max_candidates_factor_hold_check":64}}"#).unwrap();
-    let o = run_within(
-        bin()
-            .arg("grasp")
-            .arg(&cloud)
-            .args(["--part", "handle", "--num", "2", "--seed", "1", "--config"])
-            .arg(&budget)
-            .arg("--out")
-            .arg(&g),
-        std::time::Duration::from_secs(600),
-    );
+    let extra = ["--config".as_ref(), budget.as_os_str()];
+    let o = grasp_handle_with(&cloud, 2, &g, std::time::Duration::from_secs(600), &extra);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("part predicted by the segmenter: handle"), "{err}");

@@ -593,6 +593,17 @@ pub fn slab_partners(points: &[V3], normals: &[V3], spacing: &[f64], tree: &KdTr
         .collect()
 }
 
+/// One kd-tree per part over that part's points, with the points' indices.
+fn part_trees(points: &[V3], labels: &[usize], nparts: usize) -> Vec<(KdTree, Vec<usize>)> {
+    (0..nparts)
+        .map(|p| {
+            let ids: Vec<usize> = (0..points.len()).filter(|&i| labels[i] == p).collect();
+            let pts: Vec<V3> = ids.iter().map(|&i| points[i]).collect();
+            (KdTree::new(&pts), ids)
+        })
+        .collect()
+}
+
 /// Samples block the cells within this multiple of their spacing ρ ([`OutsideFill`]).
 /// 2: on the development clouds (8k points) no interior was reached through the gaps of
 /// random sampling, and an opening (a cup's mouth, a handle's loop) is many ρ wide.
@@ -749,13 +760,7 @@ impl CloudField {
                 nb.iter().skip(1).map(|e| e.1.sqrt()).sum::<f64>() / (nb.len().max(2) - 1) as f64
             })
             .collect();
-        let part_trees = (0..nparts)
-            .map(|p| {
-                let ids: Vec<usize> = (0..points.len()).filter(|&i| labels[i] == p).collect();
-                let pts: Vec<V3> = ids.iter().map(|&i| points[i]).collect();
-                (KdTree::new(&pts), ids)
-            })
-            .collect();
+        let part_trees = part_trees(&points, &labels, nparts);
         let slab = slab_partners(&points, &normals, &spacing, &tree);
         CloudField {
             points,
@@ -768,6 +773,17 @@ impl CloudField {
             fill: None,
             slab,
             thin: Vec::new(),
+        }
+    }
+
+    /// The same cloud with new part labels (`labels[i] < nparts` for sample `i`): the
+    /// geometry (tree, normals, spacing, slab partners, thin sheets, fill, view solid) is kept,
+    /// only the part trees are rebuilt.
+    pub fn with_labels(&self, labels: Vec<usize>, nparts: usize) -> CloudField {
+        CloudField {
+            part_trees: part_trees(&self.points, &labels, nparts),
+            labels,
+            ..self.clone()
         }
     }
 
@@ -787,7 +803,8 @@ impl CloudField {
         let (q, n, rho) = (self.points[i], self.normals[i], self.spacing[i]);
         let d = p - q;
         let a = d.dot(&n);
-        let t2 = (d2 - a * a).max(0.0);
+        // the Euclidean part beyond the sample's own patch (module docs)
+        let lateral = ((d2 - a * a).max(0.0) - rho * rho).max(0.0);
         let partner = self.slab.get(i).map(|&j| j as usize).filter(|&j| j < self.points.len());
         // (inside, distance, the outward normal of a thin part's nearer face)
         let (inside, dist, face) = if partner.is_some() || self.thin.get(i).copied().unwrap_or(false) {
@@ -799,11 +816,11 @@ impl CloudField {
             let dn = off.abs() - 0.5 * h;
             (
                 dn < 0.0,
-                (dn * dn + (t2 - rho * rho).max(0.0)).sqrt(),
+                (dn * dn + lateral).sqrt(),
                 Some(if off < 0.0 { -n } else { n }),
             )
         } else {
-            (a < 0.0, (a * a + (t2 - rho * rho).max(0.0)).sqrt(), None)
+            (a < 0.0, (a * a + lateral).sqrt(), None)
         };
         let mut s = if inside { -1.0 } else { 1.0 };
         // away from the samples a completed view's solid decides: a gap between the
@@ -1003,6 +1020,11 @@ mod tests {
             pts.len()
         );
         assert!(thin > pts.len() * 9 / 10, "{thin} of {} on a thin sheet", pts.len());
+        // new labels keep the geometry (the segmenter relabels clouds)
+        let relabelled = field.with_labels((0..pts.len()).map(|i| i % 2).collect(), 2);
+        assert_eq!((&relabelled.slab, &relabelled.thin), (&field.slab, &field.thin));
+        assert!(relabelled.fill.is_some());
+        assert_eq!(relabelled.part_trees[1].1.len(), pts.len() / 2);
         let mut bare = field.clone();
         bare.slab = vec![u32::MAX; pts.len()];
         bare.thin.clear();

@@ -662,15 +662,8 @@ impl Object {
             .map(|(n, _)| n.clone())
             .collect();
         let new_labels: Vec<usize> = labels.iter().map(|&l| index[l]).collect();
-        let mut f = CloudField::new(
-            field.points.clone(),
-            Some(field.normals.clone()),
-            new_labels,
-            parts.len(),
-        );
-        // a completed view keeps its solid (the sign away from the samples)
-        f.view = field.view.clone();
-        f.fill = field.fill.clone();
+        // the geometry stays (a completed view's solid, a complete cloud's fill and thin sheets)
+        let f = field.with_labels(new_labels, parts.len());
         let samples = (0..f.points.len())
             .map(|i| (f.points[i], f.normals[i], f.labels[i]))
             .collect();
