@@ -371,6 +371,10 @@ pub struct ReseedParams {
     /// candidates (0: no cap), so that a parent found late still gets children before the
     /// candidate budget is spent.
     pub round_factor: usize,
+    /// A child is refined with the part term's weight (`weights.part`) multiplied by this
+    /// (its energy is then reported with the usual weights): the neighbourhood of a holding
+    /// grasp is searched for grasps that keep off the other parts. 1: the usual weights.
+    pub part_weight_factor: f64,
     /// Annealing iterations of a child: the last this many of `anneal`'s schedule
     /// ([`AnnealParams::tail`]; the whole schedule where it is shorter), then the polish and
     /// touch as usual.
@@ -387,6 +391,7 @@ impl Default for ReseedParams {
             max_yield: 0.05,
             min_parent_share: 0.8,
             round_factor: 2,
+            part_weight_factor: 1.0,
             refine_iterations: 80,
         }
     }
@@ -570,12 +575,14 @@ impl Config {
         if !((0.0..=1.0).contains(&r.share)
             && (0.0..=1.0).contains(&r.max_yield)
             && (0.0..=1.0).contains(&r.min_parent_share)
+            && r.part_weight_factor.is_finite()
+            && r.part_weight_factor >= 0.0
             && [r.translation_m, r.rotation_deg, r.joint_rad]
                 .iter()
                 .all(|x| x.is_finite() && *x >= 0.0))
         {
             return Err(Error::Config(
-                "reseed.share, max_yield and min_parent_share must be in [0, 1], reseed.translation_m, rotation_deg and joint_rad finite and ≥ 0".into(),
+                "reseed.share, max_yield and min_parent_share must be in [0, 1], reseed.translation_m, rotation_deg, joint_rad and part_weight_factor finite and ≥ 0".into(),
             ));
         }
         let v = &self.validity;
@@ -606,10 +613,11 @@ mod tests {
         // a schedule shorter than the children's: they run the whole of it
         c.anneal.iterations = 10;
         c.validate().unwrap();
-        let bad: [fn(&mut Config); 18] = [
+        let bad: [fn(&mut Config); 19] = [
             |c| c.reseed.share = 1.5,
             |c| c.reseed.rotation_deg = f64::NAN,
             |c| c.reseed.min_parent_share = -0.1,
+            |c| c.reseed.part_weight_factor = f64::NAN,
             |c| c.init.axis_align = 1.5,
             |c| c.init.axis_min_ratio = 0.5,
             |c| c.weights.cone = -1.0,

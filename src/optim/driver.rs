@@ -435,6 +435,12 @@ pub fn synthesize_with(
         .config
         .anneal
         .tail(rs.refine_iterations.min(m.config.anneal.iterations));
+    // children refine with the part term scaled (`reseed.part_weight_factor`)
+    let child_model = (rs.part_weight_factor != 1.0).then(|| {
+        let mut c = m.clone();
+        c.config.weights.part *= rs.part_weight_factor;
+        c
+    });
     let holding = |g: &GraspResult| match accept {
         Some(_) => g.accepted == Some(true),
         None => g.metrics.holds,
@@ -507,7 +513,14 @@ pub fn synthesize_with(
                     Some(h) => (Start::Hull(h), &schedule),
                     None => (Start::Pose(&proposals[k - children]), &schedule),
                 };
-                let mut r = run_candidate_from(m, obj, req, from, &slots, &mctx, seed, i, i < trace_first, sched);
+                let cm = match (&from, &child_model) {
+                    (Start::Child(_), Some(c)) => c,
+                    _ => m,
+                };
+                let mut r = run_candidate_from(cm, obj, req, from, &slots, &mctx, seed, i, i < trace_first, sched);
+                if !std::ptr::eq(cm, m) {
+                    r.energy = r.terms.total(&m.config.weights);
+                }
                 if o.screen.is_some() {
                     r.metrics.holds = r.metrics.valid && r.metrics.load_residual <= max_lr;
                 }
