@@ -1,9 +1,11 @@
-//! The surface the settle check and the hold test use for a point cloud (surface nets of its
-//! distance grid) against a ground-truth mesh: enclosed volume, and the net's vertices'
-//! distance to the mesh (median, 90 %):
+//! The surface the settle check and the hold test use for a point cloud
+//! (`eval::validate::cloud_surface`: surface nets of its signed distance) against a
+//! ground-truth mesh: enclosed volume, and the net's vertices' distance to the mesh (median,
+//! 90 %):
 //!   cargo run --release --example surface_check -- CLOUD MESH [open|mirror] [OUT.ply]
-//! OUT.ply: the reconstructed surface. `SAMPLES_OUT=FILE`: the cloud's samples as text lines
-//! `x y z nx ny nz partner` (partner 1 for points the completion added).
+//! OUT.ply: the reconstructed surface. `REFINE=K`: `validity.cloud_surface_refine` (default
+//! 2). `SAMPLES_OUT=FILE`: the cloud's samples as text lines `x y z nx ny nz partner` (partner
+//! 1 for points the completion added).
 use dexgrasp::config::Config;
 use dexgrasp::energy::EnergyModel;
 use dexgrasp::hand::HandModel;
@@ -22,9 +24,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         HandModel::default_hand(),
         &obj,
         &resolve(&obj, &[], &[], None)?,
-        Config::default(),
+        {
+            let mut c = Config::default();
+            if let Some(k) = std::env::var("REFINE").ok().and_then(|v| v.parse().ok()) {
+                c.validity.cloud_surface_refine = k;
+            }
+            c
+        },
     )?;
-    let (v, f) = m.sdf.surface_nets();
+    let (v, f) = dexgrasp::eval::validate::cloud_surface(&m, &obj);
     let mut vol = 0.0;
     for t in &f {
         let (p, q, r) = (v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]);

@@ -279,6 +279,13 @@ pub struct ValidityParams {
     /// candidates that pass the load check; a point cloud is simulated as the surface
     /// reconstructed from its distance grid); `metrics.holds` then needs both.
     pub settle_check: bool,
+    /// A point cloud's body in the settle check and the hold test is the zero level set of its
+    /// signed distance sampled on a grid this many times finer than the energy's distance grid
+    /// (same box; 1: that grid itself), closed by surface nets. 2 from the development clouds
+    /// (`sets/ycb_cloud_dev_hard.txt` and the plate, MuJoCo; `experiments/README.md`, "The
+    /// cloud's simulated surface"): a grid cell of 2–3 mm rounds off walls and handles thinner
+    /// than it. Costs 8× the nodes of that grid once per cloud (a few seconds).
+    pub cloud_surface_refine: usize,
     /// Largest displacement of the object at the end of the squeeze (mm) for a grasp to be
     /// predicted to hold, where the settle check runs ([`crate::optim::Screen`]). 5 mm / 10°
     /// from the YCB development objects (rapier: settled grasps held 103 of 103 at 5 mm; in
@@ -325,6 +332,7 @@ impl Default for ValidityParams {
             max_load_residual_settled: 0.15,
             max_candidates_factor: 8,
             settle_check: true,
+            cloud_surface_refine: 2,
             max_settle_mm: 5.0,
             max_settle_deg: 10.0,
             hold_check: true,
@@ -560,6 +568,11 @@ impl Config {
                 "validity.max_candidates_factor and max_candidates_factor_hold_check must be ≥ 1".into(),
             ));
         }
+        if !(1..=4).contains(&self.validity.cloud_surface_refine) {
+            return Err(Error::Config(
+                "validity.cloud_surface_refine must be 1 to 4 (times finer than the distance grid)".into(),
+            ));
+        }
         let i = &self.init;
         if !((0.0..=1.0).contains(&i.axis_align)
             && i.axis_jitter.is_finite()
@@ -613,11 +626,12 @@ mod tests {
         // a schedule shorter than the children's: they run the whole of it
         c.anneal.iterations = 10;
         c.validate().unwrap();
-        let bad: [fn(&mut Config); 19] = [
+        let bad: [fn(&mut Config); 20] = [
             |c| c.reseed.share = 1.5,
             |c| c.reseed.rotation_deg = f64::NAN,
             |c| c.reseed.min_parent_share = -0.1,
             |c| c.reseed.part_weight_factor = f64::NAN,
+            |c| c.validity.cloud_surface_refine = 0,
             |c| c.init.axis_align = 1.5,
             |c| c.init.axis_min_ratio = 0.5,
             |c| c.weights.cone = -1.0,

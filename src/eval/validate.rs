@@ -6,9 +6,10 @@
 //!   `metrics.holds` only if the object moved at most `validity.max_settle_mm` and turned at
 //!   most `validity.max_settle_deg`, and then (`validity.hold_check`, on by default) only if
 //!   the whole hold test holds ([`crate::sim::hold::hold_test`], `metrics.hold_test`). A
-//!   point cloud is simulated as the surface reconstructed from its distance grid (the zero
-//!   level set of the energy's signed-distance grid, closed by surface nets:
-//!   [`crate::object::grid::Grid::surface_nets`], [`HoldObject::from_surface`]); its hold
+//!   point cloud is simulated as the surface reconstructed from its signed distance (the zero
+//!   level set on a grid `validity.cloud_surface_refine` times finer than the energy's, closed
+//!   by surface nets: [`cloud_surface`], [`crate::object::grid::Grid::surface_nets`],
+//!   [`HoldObject::from_surface`]); its hold
 //!   test's verdict is only as good as that surface (eighteenth session, YCB development
 //!   clouds, MuJoCo on the meshes: 61 of 125 held with the load check alone, 104 of 128 with
 //!   the reconstructed surface in the loop).
@@ -69,12 +70,33 @@ pub fn settle_object(m: &EnergyModel, obj: &Object, hold: &HoldParams) -> Option
     }
     match &obj.geometry {
         crate::object::Geometry::Mesh { .. } => HoldObject::new(obj, hold).ok(),
-        // a cloud: the zero level set of its distance grid, closed by surface nets
+        // a cloud: the zero level set of its signed distance on a grid
+        // `validity.cloud_surface_refine` times finer than the energy's, closed by surface nets
         crate::object::Geometry::Cloud(_) => {
-            let (v, f) = m.sdf.surface_nets();
+            let (v, f) = cloud_surface(m, obj);
             HoldObject::from_surface(&v, f, &obj.bbox, hold).ok()
         }
     }
+}
+
+/// The surface a point cloud is simulated as: surface nets of `obj`'s signed distance sampled
+/// on the box of `m`'s distance grid at its spacing / `validity.cloud_surface_refine` (the grid
+/// itself at 1). Vertices in the object frame (m), outward triangles.
+pub fn cloud_surface(m: &EnergyModel, obj: &Object) -> (Vec<crate::math::V3>, Vec<[u32; 3]>) {
+    let k = m.config.validity.cloud_surface_refine.max(1);
+    if k == 1 {
+        return m.sdf.surface_nets();
+    }
+    let g = &m.sdf;
+    let cells = crate::math::V3::new(
+        g.dims[0].saturating_sub(1) as f64,
+        g.dims[1].saturating_sub(1) as f64,
+        g.dims[2].saturating_sub(1) as f64,
+    );
+    crate::object::grid::Grid::build(g.origin, g.origin + cells * g.spacing, g.spacing / k as f64, |p| {
+        obj.sdf(p)
+    })
+    .surface_nets()
 }
 
 /// The driver with the settle check (module docs) as its screen where it applies (`o.screen`
@@ -152,4 +174,78 @@ pub fn synthesize_validated(
     let synthesis = synthesize_with(m, obj, req, &opts, progress)?;
     let results = held.into_inner().unwrap_or_else(|e| e.into_inner());
     Ok(Validated { synthesis, results })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::hand::HandModel;
+    use crate::math::V3;
+
+    /// A cloud of a rod 8 mm thick (a handle) under a 3 mm distance grid: the simulated
+    /// surface from a grid twice as fine is closed and lies nearer the rod than the distance
+    /// grid's own zero level set, which rounds the rod off.
+    #[test]
+    fn a_finer_surface_grid_follows_a_thin_rod() {
+        let (r, half) = (0.004, 0.04);
+        let mut pts = Vec::new();
+        let mut nrm = Vec::new();
+        // a capsule along x sampled about every millimetre: cylinder rings, then the two caps
+        for i in 0..=80 {
+            let x = -half + 2.0 * half * i as f64 / 80.0;
+            for k in 0..25 {
+                let a = std::f64::consts::TAU * (k as f64 + 0.5 * (i % 2) as f64) / 25.0;
+                let n = V3::new(0.0, a.cos(), a.sin());
+                pts.push(V3::new(x, 0.0, 0.0) + n * r);
+                nrm.push(n);
+            }
+        }
+        for (s, c) in [(-1.0, -half), (1.0, half)] {
+            for j in 1..6 {
+                let t = std::f64::consts::FRAC_PI_2 * j as f64 / 6.0;
+                for k in 0..25 {
+                    let a = std::f64::consts::TAU * k as f64 / 25.0;
+                    let n = V3::new(s * t.sin(), t.cos() * a.cos(), t.cos() * a.sin());
+                    pts.push(V3::new(c, 0.0, 0.0) + n * r);
+                    nrm.push(n);
+                }
+            }
+            pts.push(V3::new(c + s * r, 0.0, 0.0));
+            nrm.push(V3::new(s, 0.0, 0.0));
+        }
+        let dir = std::env::temp_dir().join(format!("dexgrasp-rod-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("rod.ply");
+        crate::object::write_labelled_cloud(&["rod".into()], &f, &pts, Some(&nrm), &vec![0; pts.len()]).unwrap();
+        let obj = Object::load(&f, 1.0).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        let rod = |p: &V3| (p - V3::new(p.x.clamp(-half, half), 0.0, 0.0)).norm() - r;
+        let mut cfg = Config::default();
+        cfg.energy.grid_min_spacing = 0.003;
+        cfg.energy.grid_max_spacing = 0.003;
+        let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
+        let mut median = Vec::new();
+        for k in [1, 2] {
+            cfg.validity.cloud_surface_refine = k;
+            let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, cfg.clone()).unwrap();
+            let (v, t) = cloud_surface(&m, &obj);
+            let mut edges = std::collections::HashMap::new();
+            for f in &t {
+                for e in 0..3 {
+                    *edges.entry((f[e], f[(e + 1) % 3])).or_insert(0) += 1;
+                }
+            }
+            assert!(
+                edges
+                    .iter()
+                    .all(|(&(a, b), &n)| n == 1 && edges.get(&(b, a)) == Some(&1)),
+                "refine {k}: the net is not closed"
+            );
+            let mut d: Vec<f64> = v.iter().map(|p| rod(p).abs()).collect();
+            d.sort_by(f64::total_cmp);
+            median.push(d[d.len() / 2]);
+        }
+        assert!(median[1] < 0.7 * median[0], "median |distance| to the rod: {median:?}");
+    }
 }
