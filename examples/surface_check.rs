@@ -20,18 +20,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let unseen = a.get(3).map(|s| s.parse()).transpose()?.unwrap_or_default();
     let obj = Object::load_with(std::path::Path::new(&a[1]), 1.0, unseen)?;
     let gt = Object::load(std::path::Path::new(&a[2]), 1.0)?;
-    let m = EnergyModel::new(
-        HandModel::default_hand(),
-        &obj,
-        &resolve(&obj, &[], &[], None)?,
-        {
-            let mut c = Config::default();
-            if let Some(k) = std::env::var("REFINE").ok().and_then(|v| v.parse().ok()) {
-                c.validity.cloud_surface_refine = k;
-            }
-            c
-        },
-    )?;
+    let mut cfg = Config::default();
+    if let Some(k) = std::env::var("REFINE").ok().and_then(|v| v.parse().ok()) {
+        cfg.validity.cloud_surface_refine = k;
+    }
+    let m = EnergyModel::new(HandModel::default_hand(), &obj, &resolve(&obj, &[], &[], None)?, cfg)?;
     let (v, f) = dexgrasp::eval::validate::cloud_surface(&m, &obj);
     let mut vol = 0.0;
     for t in &f {
