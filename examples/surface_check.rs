@@ -4,7 +4,7 @@
 //! 90 %):
 //!   cargo run --release --example surface_check -- CLOUD MESH [open|mirror] [OUT.ply]
 //! OUT.ply: the reconstructed surface. `REFINE=K`: `validity.cloud_surface_refine` (default
-//! 2). `SAMPLES_OUT=FILE`: the cloud's samples as text lines `x y z nx ny nz partner` (partner
+//! 1). `SAMPLES_OUT=FILE`: the cloud's samples as text lines `x y z nx ny nz partner` (partner
 //! 1 for points the completion added).
 use dexgrasp::config::Config;
 use dexgrasp::energy::EnergyModel;
