@@ -514,29 +514,42 @@ mod tests {
         assert!((rc.determinant() - 1.0).abs() < 1e-9);
     }
 
-    /// A cloud larger than the segmenter's input is labelled subset by subset in the frame of
-    /// the whole cloud: a knife's blade and handle weigh about the same, so each subset's own
-    /// principal axes would point either way and flip some subsets' labels.
-    #[test]
-    fn subsets_of_a_large_cloud_share_the_whole_clouds_frame() {
-        let mut objs = Vec::new();
-        for (cat, seed) in [("knife", 21), ("hammer", 12)] {
-            let mut rng = StdRng::seed_from_u64(seed);
-            let (parts, _) = crate::object::procedural::generate(cat, &mut rng).unwrap();
-            let o =
-                Object::from_part_meshes(cat, Path::new("<test>"), parts.iter().map(|(k, m)| (k.as_str(), m))).unwrap();
-            let c = part_classes(&o).unwrap();
-            objs.push((o, c));
-        }
-        let p = SegmentParams {
+    /// One procedural object per `(category, seed)`, with its parts' classes.
+    fn procedural_objects(spec: &[(&str, u64)]) -> Vec<(Object, Vec<i64>)> {
+        spec.iter()
+            .map(|&(cat, seed)| {
+                let mut rng = StdRng::seed_from_u64(seed);
+                let (parts, _) = crate::object::procedural::generate(cat, &mut rng).unwrap();
+                let o = Object::from_part_meshes(cat, Path::new("<test>"), parts.iter().map(|(k, m)| (k.as_str(), m)))
+                    .unwrap();
+                let c = part_classes(&o).unwrap();
+                (o, c)
+            })
+            .collect()
+    }
+
+    /// A segmenter small enough to train in a test: 60 steps of 8 clouds of 256 points.
+    fn small_params() -> SegmentParams {
+        SegmentParams {
             points: 256,
             steps: 60,
             batch: 8,
             feature: 64,
             hidden: 64,
             torch_threads: 1,
-            partial_share: 0.0,
             ..SegmentParams::default()
+        }
+    }
+
+    /// A cloud larger than the segmenter's input is labelled subset by subset in the frame of
+    /// the whole cloud: a knife's blade and handle weigh about the same, so each subset's own
+    /// principal axes would point either way and flip some subsets' labels.
+    #[test]
+    fn subsets_of_a_large_cloud_share_the_whole_clouds_frame() {
+        let objs = procedural_objects(&[("knife", 21), ("hammer", 12)]);
+        let p = SegmentParams {
+            partial_share: 0.0,
+            ..small_params()
         };
         let (seg, _) = train_segmenter(&objs, &p, &|_| {}).unwrap();
         let big = SegmentParams {
@@ -573,24 +586,8 @@ mod tests {
     /// deterministic for a seed.
     #[test]
     fn a_short_training_separates_parts_and_round_trips() {
-        let mut objs = Vec::new();
-        for (cat, seed) in [("mug", 11), ("hammer", 12)] {
-            let mut rng = StdRng::seed_from_u64(seed);
-            let (parts, _) = crate::object::procedural::generate(cat, &mut rng).unwrap();
-            let o =
-                Object::from_part_meshes(cat, Path::new("<test>"), parts.iter().map(|(k, m)| (k.as_str(), m))).unwrap();
-            let c = part_classes(&o).unwrap();
-            objs.push((o, c));
-        }
-        let p = SegmentParams {
-            points: 256,
-            steps: 60,
-            batch: 8,
-            feature: 64,
-            hidden: 64,
-            torch_threads: 1,
-            ..SegmentParams::default()
-        };
+        let objs = procedural_objects(&[("mug", 11), ("hammer", 12)]);
+        let p = small_params();
         let (seg, log) = train_segmenter(&objs, &p, &|_| {}).unwrap();
         let last = log.log.last().unwrap();
         assert!(last.accuracy > 0.75, "{:?}", log.log);
