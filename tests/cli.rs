@@ -828,6 +828,9 @@ fn dataset_train_and_propose() {
     let held = m["units"][0]["grasps"].as_u64().unwrap();
     assert!(held >= 1, "no holding grasp: {m}");
     assert!(m["units"][0]["tested"].as_u64().unwrap() >= held);
+    // beside the complete cloud, the object as one depth camera sees it
+    assert_eq!(m["total_views"], 1, "{m}");
+    assert!(m["units"][0]["view"]["observed"].as_u64().unwrap() > 100, "{m}");
     // resumed: the unit is read back, not generated again
     let err = generate(&[]);
     assert!(err.contains("0 generated now, 1 from an earlier run"), "{err}");
@@ -848,7 +851,7 @@ fn dataset_train_and_propose() {
     let py = "import json,struct,sys\nb=open(sys.argv[1],'rb').read()\nn=struct.unpack('<Q',b[:8])[0]\n\
               h=json.loads(b[8:8+n])\nt=h['grasp_joints']\ns,e=t['data_offsets']\n\
               v=struct.unpack('<%dd'%((e-s)//8),b[8+n+s:8+n+e])\n\
-              print(h['__metadata__']['format'],t['shape'][0],len(v),h['points']['shape'])";
+              print(h['__metadata__']['format'],t['shape'][0],len(v),h['points']['shape'],h['view_points']['shape'])";
     let o = Command::new("python3")
         .arg("-c")
         .arg(py)
@@ -861,7 +864,7 @@ fn dataset_train_and_propose() {
         out.starts_with(&format!("dexgrasp.dataset.unit/1 {held} {}", held * 21)),
         "{out}"
     );
-    assert!(out.contains("[256, 3]"), "{out}");
+    assert!(out.contains("[256, 3] [256, 3]"), "{out}");
     // a held-out object in the set: refused, nothing written
     let bad = sets.join("bad.txt");
     std::fs::write(&bad, format!("{}\n", repo("objects/ycb/025_mug.stl").display())).unwrap();

@@ -36,6 +36,7 @@ fn tiny_data(hand: &HandModel) -> TrainData {
         .collect();
     TrainData {
         clouds: vec![cloud],
+        views: vec![None],
         grasps,
         dofs: hand.dofs.iter().map(|d| d.name.clone()).collect(),
         objects: vec!["mug_00".into()],
@@ -102,6 +103,46 @@ fn training_is_deterministic_and_proposals_are_per_candidate() {
         // a truncated checkpoint is an error, not a panic
         assert!(LearnedProposer::from_bytes(&a[..a.len() / 2], std::path::Path::new("half")).is_err());
     }
+}
+
+/// One-view clouds in training: with `view_share` 0 a dataset whose units have views trains
+/// the very model it trains without them; with a share above 0 the samples see the views and
+/// the model differs.
+#[test]
+fn view_share_decides_whether_samples_see_the_view() {
+    let _torch = TORCH.lock().unwrap_or_else(|e| e.into_inner());
+    let hand = HandModel::default_hand();
+    let plain = tiny_data(&hand);
+    // a "view": the complete cloud's half on one side of its centre
+    let c = &plain.clouds[0];
+    let mid = c.points.iter().map(|p| p.x).sum::<f64>() / c.points.len() as f64;
+    let keep: Vec<usize> = (0..c.points.len()).filter(|&i| c.points[i].x > mid).collect();
+    let view = Cloud {
+        points: keep.iter().map(|&i| c.points[i]).collect(),
+        normals: keep.iter().map(|&i| c.normals[i]).collect(),
+        labels: keep.iter().map(|&i| c.labels[i]).collect(),
+        channel: keep.iter().map(|&i| c.channel[i]).collect(),
+    };
+    let with_views = TrainData {
+        views: vec![Some(view)],
+        ..plain.clone()
+    };
+    let losses = |data: &TrainData, share: f64| -> Vec<f64> {
+        let p = TrainParams {
+            view_share: share,
+            ..small(ModelKind::Cvae, 1)
+        };
+        let (_, log) = train(data, &hand, &p, &|_| {}).unwrap();
+        log.epochs.iter().map(|e| e.total).collect()
+    };
+    let base = losses(&plain, 0.5);
+    assert_eq!(losses(&with_views, 0.0), base);
+    assert_ne!(losses(&with_views, 1.0), base);
+    let bad = TrainParams {
+        view_share: 1.5,
+        ..TrainParams::default()
+    };
+    assert!(bad.validate().is_err());
 }
 
 #[test]

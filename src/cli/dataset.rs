@@ -40,6 +40,9 @@ pub struct GenerateArgs {
     /// the set file is always included).
     #[arg(long)]
     pub held_out: Vec<PathBuf>,
+    /// Complete clouds only: no one-view cloud per unit (`dataset::ViewParams`).
+    #[arg(long)]
+    pub no_views: bool,
     /// JSON overriding any synthesis setting (`config::Config`, as `grasp --config`).
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -61,6 +64,10 @@ pub fn run(cmd: DatasetCmd) -> Result<()> {
                 candidates_factor: a.candidates_factor,
                 ..GenerateParams::default()
             };
+            let p = match a.no_views {
+                true => GenerateParams { views: None, ..p },
+                false => p,
+            };
             let dir = match a.set.parent() {
                 Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
                 _ => PathBuf::from("."),
@@ -77,11 +84,12 @@ pub fn run(cmd: DatasetCmd) -> Result<()> {
             }
             let earlier = m.units.len() - g.generated_now;
             eprintln!(
-                "{} units ({} generated now, {} from an earlier run, {} failed), {} holding grasps in {:.1} s -> {}",
+                "{} units ({} generated now, {} from an earlier run, {} failed; {} with a one-view cloud), {} holding grasps in {:.1} s -> {}",
                 m.units.len(),
                 g.generated_now,
                 earlier,
                 m.failed.len(),
+                m.total_views,
                 m.total_grasps,
                 g.wall_s,
                 a.out.display()

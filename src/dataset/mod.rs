@@ -10,7 +10,10 @@
 //! runs with the articulated hold test as acceptance test
 //! ([`crate::eval::validate::synthesize_validated`]) until `ceil(per_object / variants)`
 //! grasps hold (or the candidate budget is spent), and the holding grasps and the cloud
-//! are written rotated by `R` ([`crate::learn::data`] documents the file).
+//! are written rotated by `R` ([`crate::learn::data`] documents the file). Beside the
+//! complete cloud a unit holds, by default, the object as one depth camera sees it
+//! ([`ViewParams`], [`unit_view`]): the same holding grasps (found on the whole object) with
+//! the input a user's one-view cloud gives the models.
 //!
 //! ## Shards, resuming, manifest
 //! `--shard K/N` takes the units with `u % N == K − 1`. Each unit is written atomically as
@@ -33,7 +36,7 @@ use crate::energy::EnergyModel;
 use crate::error::{Error, Result};
 use crate::eval::set::{FNV_OFFSET, SetEntry, check_shard, fnv1a, in_shard, read_set};
 use crate::hand::HandModel;
-use crate::learn::data::{StagedGrasp, Unit, object_cloud, rotate_cloud, rotate_pose};
+use crate::learn::data::{Cloud, StagedGrasp, Unit, object_cloud, rotate_cloud, rotate_pose};
 use crate::math::candidate_seed;
 use crate::math::uniform_rotation;
 use crate::object::Object;
@@ -69,6 +72,75 @@ pub struct GenerateParams {
     pub candidates_factor: usize,
     /// The hold test the grasps must pass.
     pub hold: HoldParams,
+    /// One-view clouds beside the complete one ([`ViewParams`]); `None` (and in manifests
+    /// written before views existed): complete clouds only.
+    #[serde(default)]
+    pub views: Option<ViewParams>,
+}
+
+/// How a unit's one-view cloud is made: the object (at the unit's scale, in its file's frame,
+/// +z up) is rendered by the planner's ray caster ([`crate::plan::render::capture`]) from a
+/// camera `distance` m from its bounding-box centre at a uniform azimuth and an elevation
+/// uniform in `elevation_deg`, looking at the centre, with a depth camera's faults
+/// ([`crate::plan::render::degrade`]); the view is then loaded as `grasp` loads a cloud with
+/// a camera ([`Object::from_view`]: outliers removed, normals facing the camera, the unseen
+/// side modelled), each point labelled with the part of the nearest mesh surface, and
+/// sampled and rotated as the complete cloud is. A view in which a requested or avoided part
+/// labels fewer than `min_part_points` observed points is drawn again, up to `tries` times;
+/// after that the unit has no view. Defaults: the held-out one-view benchmark's camera and
+/// faults (`experiments/sets/make_partial.sh`: 0.45 m, 320 × 240 px, f = 300 px, σ 1 mm,
+/// 2 % flying pixels, 1 % dropped returns), elevations 15–60°.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewParams {
+    /// Camera distance from the bounding-box centre (m).
+    pub distance: f64,
+    /// Elevation range above the xy plane (degrees).
+    pub elevation_deg: [f64; 2],
+    pub width: u32,
+    pub height: u32,
+    /// Focal length (pixels).
+    pub focal: f64,
+    /// Depth noise σ (mm), flying-pixel and dropped-return shares.
+    pub noise_mm: f64,
+    pub outliers: f64,
+    pub dropout: f64,
+    /// Camera draws per unit before it goes without a view.
+    pub tries: usize,
+    /// Observed points each requested and avoided part needs in a view.
+    pub min_part_points: usize,
+}
+
+impl Default for ViewParams {
+    fn default() -> Self {
+        ViewParams {
+            distance: 0.45,
+            elevation_deg: [15.0, 60.0],
+            width: 320,
+            height: 240,
+            focal: 300.0,
+            noise_mm: 1.0,
+            outliers: 0.02,
+            dropout: 0.01,
+            tries: 8,
+            min_part_points: 20,
+        }
+    }
+}
+
+/// The camera of a unit's view (unit metadata `view`, JSON; object frame before the unit's
+/// rotation).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewRecord {
+    pub azimuth_deg: f64,
+    pub elevation_deg: f64,
+    pub distance: f64,
+    /// The draw that was kept (0-based).
+    pub draw: usize,
+    /// Points observed (after outlier removal) and added by the unseen-side model.
+    pub observed: usize,
+    pub added: usize,
 }
 
 impl Default for GenerateParams {
@@ -82,6 +154,7 @@ impl Default for GenerateParams {
             shard: (1, 1),
             candidates_factor: 12,
             hold: HoldParams::default(),
+            views: Some(ViewParams::default()),
         }
     }
 }
@@ -97,6 +170,22 @@ impl GenerateParams {
         let [lo, hi] = self.scale;
         if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
             return Err(Error::Config(format!("scale range [{lo}, {hi}] is not 0 < lo ≤ hi")));
+        }
+        if let Some(v) = &self.views {
+            let [lo, hi] = v.elevation_deg;
+            let ok = v.distance.is_finite()
+                && v.distance > 0.0
+                && lo.is_finite()
+                && hi.is_finite()
+                && (-90.0..=90.0).contains(&lo)
+                && (-90.0..=90.0).contains(&hi)
+                && lo <= hi
+                && v.tries >= 1;
+            if !ok {
+                return Err(Error::Config(format!(
+                    "views: distance must be positive, the elevation range [{lo}, {hi}]° within [−90, 90] with lo ≤ hi, tries ≥ 1"
+                )));
+            }
         }
         self.hold.validate()
     }
@@ -235,6 +324,9 @@ pub struct UnitRecord {
     pub valid: usize,
     /// Candidates put through the hold test.
     pub tested: usize,
+    /// The unit's one-view camera (absent: no view).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub view: Option<ViewRecord>,
 }
 
 /// A shard's manifest.
@@ -252,6 +344,9 @@ pub struct Manifest {
     /// Units that failed (object could not be loaded, no hull…), with the reason.
     pub failed: Vec<(usize, String)>,
     pub total_grasps: usize,
+    /// Units with a one-view cloud.
+    #[serde(default)]
+    pub total_views: usize,
 }
 
 /// What [`generate`] did: the manifest it wrote, and this run's share of it.
@@ -267,6 +362,8 @@ pub struct Generated {
 
 /// Metadata key of a unit's resume key.
 pub const UNIT_KEY: &str = "key";
+/// Metadata key of a unit's view camera ([`ViewRecord`], JSON).
+pub const VIEW_KEY: &str = "view";
 
 /// The resume key of the units of a run: FNV-1a of the program version, the settings with
 /// the shard left out (every shard of a run shares it), the synthesis config and the hand
@@ -288,6 +385,86 @@ pub fn unit_key(object: u64, index: usize) -> String {
     format!("{:016x}", fnv1a(object, &(index as u64).to_le_bytes()))
 }
 
+/// Unit `spec.index`'s one-view cloud of `obj` ([`ViewParams`]; object frame, `points`
+/// farthest-point samples as [`object_cloud`] takes them, labels indexing `obj.parts`) and
+/// its camera; `None` when no draw shows every requested and avoided part. Seeded by `seed`
+/// and the unit index alone.
+pub fn unit_view(
+    obj: &Object,
+    spec: &UnitSpec,
+    v: &ViewParams,
+    seed: u64,
+    points: usize,
+) -> Result<Option<(Cloud, ViewRecord)>> {
+    use crate::plan::render::{CaptureParams, capture};
+    let mut rng = StdRng::seed_from_u64(candidate_seed(seed ^ 0x0716_3E5E, spec.index));
+    let needed = spec
+        .target
+        .iter()
+        .chain(&spec.avoid)
+        .map(|n| obj.part_index(n))
+        .collect::<Result<Vec<usize>>>()?;
+    for draw in 0..v.tries {
+        let azimuth_deg = rng.random_range(0.0..360.0);
+        let elevation_deg = rng.random_range(v.elevation_deg[0]..=v.elevation_deg[1]);
+        let cp = CaptureParams {
+            distance: v.distance,
+            azimuth_deg,
+            elevation_deg,
+            width: v.width,
+            height: v.height,
+            focal: v.focal,
+            noise_mm: v.noise_mm,
+            outliers: v.outliers,
+            dropout: v.dropout,
+            seed: rng.random(),
+            cloud: false,
+        };
+        // out of view: the next draw
+        let Ok(cap) = capture(obj, &cp) else { continue };
+        let (pts, camera) = cap.points();
+        let labels: Vec<usize> = pts.iter().map(|q| obj.closest(q).part).collect();
+        let shown = |k: usize| labels.iter().filter(|&&l| l == k).count() >= v.min_part_points;
+        if !needed.iter().all(|&k| shown(k)) {
+            continue;
+        }
+        // too few points or a degenerate view: the next draw
+        let Ok(view) = Object::from_view(
+            &obj.source,
+            &obj.name,
+            pts,
+            &labels,
+            &obj.parts,
+            camera,
+            crate::object::unseen::Unseen::Mirror,
+        ) else {
+            continue;
+        };
+        let Ok(vreq) = resolve(&view, &spec.target, &spec.avoid, None) else {
+            continue;
+        };
+        let mut cloud = object_cloud(&view, &vreq, points);
+        // the view's parts are the object's that it shows: back to the object's indices
+        let map: Vec<usize> = view
+            .parts
+            .iter()
+            .map(|n| obj.parts.iter().position(|m| m == n).unwrap_or(0))
+            .collect();
+        cloud.labels.iter_mut().for_each(|l| *l = map[*l]);
+        let (observed, added) = view.unseen.as_ref().map_or((0, 0), |c| (c.observed, c.added));
+        let rec = ViewRecord {
+            azimuth_deg,
+            elevation_deg,
+            distance: v.distance,
+            draw,
+            observed,
+            added,
+        };
+        return Ok(Some((cloud, rec)));
+    }
+    Ok(None)
+}
+
 /// Synthesize one unit (returns the unit and its counts `(tried, valid, tested)`).
 pub fn generate_unit(
     entry: &SetEntry,
@@ -306,6 +483,10 @@ pub fn generate_unit(
     let v = crate::eval::validate::synthesize_validated(&model, &obj, &req, &obj, &sim, &p.hold, &o, &|_, _| {})?;
     let r = crate::math::from_rows(&spec.rotation);
     let cloud = rotate_cloud(&object_cloud(&obj, &req, p.points), &r);
+    let view = match &p.views {
+        Some(vp) => unit_view(&obj, spec, vp, p.seed, p.points)?,
+        None => None,
+    };
     let grasps = v
         .synthesis
         .grasps
@@ -333,8 +514,12 @@ pub fn generate_unit(
     metadata.insert("tried".into(), v.synthesis.tried.to_string());
     metadata.insert("valid".into(), v.synthesis.valid.to_string());
     metadata.insert("held".into(), grasps.len().to_string());
+    if let Some((_, rec)) = &view {
+        metadata.insert(VIEW_KEY.into(), js(rec));
+    }
     let unit = Unit {
         cloud,
+        view: view.map(|(c, _)| rotate_cloud(&c, &r)),
         grasps,
         dofs: hand.dofs.iter().map(|d| d.name.clone()).collect(),
         metadata,
@@ -385,7 +570,12 @@ pub fn generate(
     // before any work (a unit that does not read back is generated again)
     // (only the key and the counts are kept, so memory does not grow with the units done)
     let count = |m: &BTreeMap<String, String>, k: &str| m.get(k).and_then(|v| v.parse().ok()).unwrap_or(0);
-    let earlier: Vec<(usize, Option<String>, [usize; 4])> = mine
+    let view_of = |m: &BTreeMap<String, String>| -> Option<ViewRecord> {
+        m.get(VIEW_KEY).and_then(|v| serde_json::from_str(v).ok())
+    };
+    // (unit, its key, its counts: grasps, tried, valid, tested, its view)
+    type Earlier = (usize, Option<String>, [usize; 4], Option<ViewRecord>);
+    let earlier: Vec<Earlier> = mine
         .par_iter()
         .filter_map(|&u| {
             let prev = Unit::read(&units_dir.join(unit_file(u))).ok()?;
@@ -396,11 +586,11 @@ pub fn generate(
                 count(m, "valid"),
                 count(m, "tested"),
             ];
-            Some((u, m.get(UNIT_KEY).cloned(), counts))
+            Some((u, m.get(UNIT_KEY).cloned(), counts, view_of(m)))
         })
         .collect();
-    let mut reuse: BTreeMap<usize, [usize; 4]> = BTreeMap::new();
-    for (u, have, counts) in earlier {
+    let mut reuse: BTreeMap<usize, ([usize; 4], Option<ViewRecord>)> = BTreeMap::new();
+    for (u, have, counts, view) in earlier {
         let want = key_of(u);
         if have.as_deref() != Some(want.as_str()) {
             return Err(Error::Config(format!(
@@ -409,7 +599,7 @@ pub fn generate(
                 have.as_deref().unwrap_or("none"),
             )));
         }
-        reuse.insert(u, counts);
+        reuse.insert(u, (counts, view));
     }
     std::fs::create_dir_all(&units_dir).map_err(|e| Error::io(&units_dir, e))?;
     // the part list decides each unit's request: read once per object (unscaled)
@@ -427,14 +617,15 @@ pub fn generate(
             let mut now = false;
             let r = (|| -> std::result::Result<UnitRecord, String> {
                 let spec = unit_spec(entry, parts[u / p.variants].as_ref()?, u, p);
-                if let Some(&[grasps, tried, valid, tested]) = reuse.get(&u) {
+                if let Some(([grasps, tried, valid, tested], view)) = reuse.get(&u) {
                     return Ok(UnitRecord {
                         file: format!("units/{file}"),
                         spec,
-                        grasps,
-                        tried,
-                        valid,
-                        tested,
+                        grasps: *grasps,
+                        tried: *tried,
+                        valid: *valid,
+                        tested: *tested,
+                        view: view.clone(),
                     });
                 }
                 now = true;
@@ -450,6 +641,7 @@ pub fn generate(
                     tried,
                     valid,
                     tested,
+                    view: view_of(&unit.metadata),
                 })
             })();
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -476,6 +668,7 @@ pub fn generate(
         dofs: hand.dofs.iter().map(|d| d.name.clone()).collect(),
         held_out_sets: held_out.files.iter().map(|f| f.display().to_string()).collect(),
         total_grasps: units.iter().map(|u| u.grasps).sum(),
+        total_views: units.iter().filter(|u| u.view.is_some()).count(),
         units,
         failed,
     };
@@ -506,6 +699,94 @@ mod tests {
         assert_eq!(r[1], (vec!["handle".to_string()], vec![]));
         assert_eq!(r[2], (vec![], vec!["body".to_string()]));
         assert_eq!(requests(&["object".into()]), vec![(vec![], vec![])]);
+    }
+
+    fn mug_spec(target: &[&str], avoid: &[&str], index: usize) -> UnitSpec {
+        UnitSpec {
+            index,
+            object: "demo_mug".into(),
+            variant: 0,
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            scale: 1.0,
+            target: target.iter().map(|s| s.to_string()).collect(),
+            avoid: avoid.iter().map(|s| s.to_string()).collect(),
+        }
+    }
+
+    /// A unit's one-view cloud: seen from one side (its observed points on the mesh, on the
+    /// camera's side), completed behind, the requested handle in view and in the channel,
+    /// labels in the object's part list; the same bytes for the same seed and unit, another
+    /// camera for another unit.
+    #[test]
+    fn a_units_view_shows_the_requested_part_from_one_side() {
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let v = ViewParams::default();
+        let spec = mug_spec(&["handle"], &[], 3);
+        let (cloud, rec) = unit_view(&obj, &spec, &v, 1, 512).unwrap().expect("a view");
+        assert_eq!(cloud.points.len(), 512);
+        assert!(rec.observed > 500 && rec.added > 0, "{rec:?}");
+        assert!((v.elevation_deg[0]..=v.elevation_deg[1]).contains(&rec.elevation_deg));
+        let handle = obj.part_index("handle").unwrap();
+        let on_handle = cloud.labels.iter().filter(|&&l| l == handle).count();
+        assert!(on_handle > 0, "no handle point in the view");
+        for (l, c) in cloud.labels.iter().zip(&cloud.channel) {
+            assert!(*l < obj.parts.len());
+            assert_eq!(*c, if *l == handle { 1.0 } else { 0.0 });
+        }
+        // the camera's side: most of the cloud's points facing it lie on the mesh (σ 1 mm,
+        // flying pixels); the completion lies behind, so not every point does
+        let c = (obj.bbox.0 + obj.bbox.1) / 2.0;
+        let (az, el) = (rec.azimuth_deg.to_radians(), rec.elevation_deg.to_radians());
+        let dir = crate::math::V3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+        let front: Vec<f64> = cloud
+            .points
+            .iter()
+            .filter(|p| (*p - c).dot(&dir) > 0.01)
+            .map(|p| obj.sdf(p).abs())
+            .collect();
+        assert!(front.len() > 50);
+        let near = front.iter().filter(|&&d| d < 3e-3).count() as f64 / front.len() as f64;
+        assert!(
+            near > 0.9,
+            "only {near:.2} of the camera side's points within 3 mm of the mesh"
+        );
+        // a complete cloud has points on every side; the view's differ from it
+        let full = object_cloud(&obj, &resolve(&obj, &spec.target, &[], None).unwrap(), 512);
+        assert_ne!(full.points, cloud.points);
+        // deterministic per seed and unit
+        let again = unit_view(&obj, &spec, &v, 1, 512).unwrap().unwrap();
+        assert_eq!(again.0, cloud);
+        assert_eq!(again.1, rec);
+        let other = unit_view(&obj, &mug_spec(&["handle"], &[], 4), &v, 1, 512)
+            .unwrap()
+            .unwrap();
+        assert_ne!(other.1.azimuth_deg, rec.azimuth_deg);
+    }
+
+    /// No view when no draw can show the request's parts (here: at least more points than
+    /// the image has pixels), and an unknown part is an error.
+    #[test]
+    fn a_view_that_cannot_show_the_part_is_left_out() {
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let v = ViewParams {
+            min_part_points: 320 * 240 + 1,
+            tries: 3,
+            ..ViewParams::default()
+        };
+        assert!(
+            unit_view(&obj, &mug_spec(&[], &["handle"], 0), &v, 1, 256)
+                .unwrap()
+                .is_none()
+        );
+        assert!(unit_view(&obj, &mug_spec(&["spout"], &[], 0), &v, 1, 256).is_err());
+        let bad = GenerateParams {
+            views: Some(ViewParams {
+                elevation_deg: [70.0, 20.0],
+                ..ViewParams::default()
+            }),
+            ..GenerateParams::default()
+        };
+        assert!(bad.validate().is_err());
     }
 
     #[test]

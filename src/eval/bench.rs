@@ -48,6 +48,10 @@ pub struct ObjectResult {
     /// Returned grasp poses (object frame), for viewing.
     #[serde(default)]
     pub poses: Vec<crate::hand::HandPose>,
+    /// The object's centre (mean of its surface samples, object frame, m): the origin the
+    /// pooled diversity puts each object's grasps at (absent in results of older versions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<[f64; 3]>,
     /// Why physics was not run, if it was not.
     pub sim_note: Option<String>,
     pub error: Option<String>,
@@ -155,6 +159,7 @@ fn run_one(
             eval: (!poses.is_empty()).then_some(summary.clone()),
             grasp_evals,
             poses,
+            center: Some([obj.center.x, obj.center.y, obj.center.z]),
             sim_note: ev.sim_note.clone(),
             error: None,
         })
@@ -176,6 +181,7 @@ fn run_one(
         eval: None,
         grasp_evals: vec![],
         poses: vec![],
+        center: None,
         sim_note: None,
         error: Some(err.to_string()),
     })
@@ -251,6 +257,25 @@ pub fn bench_objects(
     Ok(results)
 }
 
+/// HALO diversity ([`super::metrics::diversity`], `k` clusters, seed 0) of every returned
+/// grasp of a set at once: each object's grasps are moved so that its centre
+/// ([`ObjectResult::center`]) is the origin — as the field's objects are centred before
+/// their grasps are pooled — and all are clustered together. Results without a centre (older
+/// versions) are left out; `None` when none has one or no grasp was returned.
+pub fn pooled_diversity(hand: &HandModel, results: &[ObjectResult], k: usize) -> Option<super::metrics::Diversity> {
+    let poses: Vec<crate::hand::HandPose> = results
+        .iter()
+        .filter_map(|r| r.center.map(|c| (r, crate::math::V3::from(c))))
+        .flat_map(|(r, c)| {
+            r.poses.iter().map(move |p| crate::hand::HandPose {
+                translation: p.translation - c,
+                ..p.clone()
+            })
+        })
+        .collect();
+    (!poses.is_empty()).then(|| super::metrics::diversity(hand, &poses, k, 0))
+}
+
 /// Run (or resume) a bench; returns the summary. `progress(done, total, name)`.
 #[allow(clippy::too_many_arguments)]
 pub fn bench(
@@ -266,6 +291,7 @@ pub fn bench(
 ) -> Result<Summary> {
     let results = bench_objects(set, out, (1, 1), num, seed, cfg, eval, hand, init, progress)?;
     let mut summary = summarize_results(set, &results, num, seed, cfg, eval);
+    summary.diversity_entropy_pooled = pooled_diversity(hand, &results, eval.clusters).map(|d| d.entropy);
     summary.proposer = Some(init.name());
     summary.anneal_iterations = Some(init.refine_steps.unwrap_or(cfg.anneal.iterations));
     write_atomic(
@@ -315,6 +341,11 @@ pub struct Summary {
     pub q1_mean: f64,
     /// HALO entropy (20 clusters), mean over objects.
     pub diversity_entropy: f64,
+    /// HALO entropy of all returned grasps of the set pooled, each object's grasps with the
+    /// object's centre at the origin ([`pooled_diversity`]); `None` in summaries of older
+    /// versions or when no result records its centre.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diversity_entropy_pooled: Option<f64>,
     pub diversity_mean_cluster_size: f64,
     pub joint_std_rad: f64,
     pub grasps_per_second: f64,
@@ -394,6 +425,7 @@ fn summarize_results(
         part_accuracy: (!part_evals.is_empty()).then(|| part_evals.iter().sum::<f64>() / part_evals.len() as f64),
         q1_mean: ge.iter().map(|g| g.q1).sum::<f64>() / gn,
         diversity_entropy: evals.iter().map(|e| e.diversity.entropy).sum::<f64>() / en,
+        diversity_entropy_pooled: None,
         diversity_mean_cluster_size: evals.iter().map(|e| e.diversity.mean_cluster_size).sum::<f64>() / en,
         joint_std_rad: evals.iter().map(|e| e.diversity.joint_std_rad).sum::<f64>() / en,
         grasps_per_second: n as f64 / time.max(1e-9),
@@ -458,7 +490,8 @@ fn report_md(s: &Summary) -> String {
          | rigid legacy hold test (static hand, μ = {}) | {} |\n| simulation displacement (cm, legacy) | {} |\n\
          | penetration depth (mm, mean) | {:.2} |\n| intersection volume (cm³, mean) | {:.3} |\n\
          | contact ratio | {:.1}% |\n| part accuracy | {} |\n| Q1 (μ = {}) | {:.3} |\n\
-         | diversity entropy (20 clusters, max 3.0) | {:.2} |\n| mean cluster size | {:.2} |\n\
+         | diversity entropy (20 clusters, max 3.0), mean over objects | {:.2} |\n\
+         | diversity entropy, the set's grasps pooled | {} |\n| mean cluster size | {:.2} |\n\
          | joint-angle std (rad) | {:.3} |\n",
         s.set,
         s.objects,
@@ -492,7 +525,66 @@ fn report_md(s: &Summary) -> String {
         s.eval_params.q1_friction,
         s.q1_mean,
         s.diversity_entropy,
+        num(s.diversity_entropy_pooled),
         s.diversity_mean_cluster_size,
         s.joint_std_rad,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::HandPose;
+    use crate::math::{M3, V3};
+
+    fn result(poses: Vec<HandPose>, center: Option<V3>) -> ObjectResult {
+        ObjectResult {
+            key: String::new(),
+            index: 0,
+            name: "o".into(),
+            part: None,
+            kind: "mesh".into(),
+            grasps: poses.len(),
+            tried: poses.len(),
+            valid: poses.len(),
+            time_s: 1.0,
+            max_penetration_mm: vec![],
+            fingers: vec![],
+            target_share: vec![],
+            joints_in_limits: true,
+            eval: None,
+            grasp_evals: vec![],
+            poses,
+            center: center.map(|c| [c.x, c.y, c.z]),
+            sim_note: None,
+            error: None,
+        }
+    }
+
+    /// Pooled diversity puts each object's grasps at its centre: two objects with the same
+    /// three grasps about their centres, 1 m apart, pool into three clusters of two (entropy
+    /// ln 3); taken where they lie, they split by object instead. A result without a centre is
+    /// left out.
+    #[test]
+    fn pooled_diversity_centres_each_object() {
+        let hand = HandModel::default_hand();
+        let mid: Vec<f64> = hand.dofs.iter().map(|d| 0.5 * (d.lo + d.hi)).collect();
+        let pose = |x: f64, z: f64| HandPose {
+            translation: V3::new(x, 0.0, z),
+            rotation: M3::identity(),
+            joints: mid.clone(),
+        };
+        let grasps = |dx: f64| vec![pose(dx, 0.0), pose(dx + 0.1, 0.0), pose(dx, 0.1)];
+        let at = |c: f64| Some(V3::new(c, 0.0, 0.0));
+        let centred = [result(grasps(0.0), at(0.0)), result(grasps(1.0), at(1.0))];
+        let d = pooled_diversity(&hand, &centred, 3).unwrap();
+        assert!((d.entropy - 3f64.ln()).abs() < 1e-9, "{}", d.entropy);
+        assert!((d.mean_cluster_size - 2.0).abs() < 1e-12);
+        let apart = [result(grasps(0.0), at(0.0)), result(grasps(1.0), at(0.0))];
+        let e = pooled_diversity(&hand, &apart, 3).unwrap().entropy;
+        assert!(e < 3f64.ln() - 0.05, "{e}");
+        let one = [result(grasps(0.0), at(0.0)), result(grasps(1.0), None)];
+        assert!((pooled_diversity(&hand, &one, 3).unwrap().entropy - 3f64.ln()).abs() < 1e-9);
+        assert!(pooled_diversity(&hand, &[result(grasps(0.0), None)], 3).is_none());
+    }
 }

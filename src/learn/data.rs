@@ -23,10 +23,13 @@
 //! | `{stage}_rotation` | F64 | [G, 3, 3] | row-major, canonical hand frame → unit frame |
 //! | `{stage}_joints` | F64 | [G, D] | joint angles (rad), in `dofs` order |
 //!
+//! | `view_points`, `view_normals`, `view_labels`, `view_channel` | as above | [V, 3], \[V\] | optional: the same grasps' object seen from one camera, as the `grasp` pipeline loads such a view (the observed points and the unseen side it models, [`crate::object::unseen`]), same frame and meaning |
+//!
 //! `stage` ∈ `grasp`, `pregrasp`, `squeeze` ([`STAGES`]). Metadata (`__metadata__`, all
 //! strings, JSON-encoded where structured): `format` ([`UNIT_FORMAT`]), `object`, `source`,
 //! `parts`, `target`, `avoid`, `scale`, `rotation` (R, row-major), `dofs`, `hand`, `seed`,
-//! `tried`, `valid`, `held`.
+//! `tried`, `valid`, `held`, and with a view `view` (its camera, JSON:
+//! [`crate::dataset::ViewRecord`]).
 use crate::error::{Error, Result};
 use crate::hand::HandPose;
 use crate::math::{M3, V3};
@@ -37,6 +40,10 @@ use std::path::Path;
 pub const UNIT_FORMAT: &str = "dexgrasp.dataset.unit/1";
 /// The three stages stored per grasp, in this order.
 pub const STAGES: [&str; 3] = ["grasp", "pregrasp", "squeeze"];
+/// A cloud's tensors (a view's with the prefix `view_`).
+pub const CLOUD_TENSORS: [&str; 4] = ["points", "normals", "labels", "channel"];
+/// A stage's tensors, `{stage}_{name}`.
+pub const POSE_TENSORS: [&str; 3] = ["translation", "rotation", "joints"];
 
 /// A tensor's values (row-major) and shape.
 #[derive(Debug, Clone, PartialEq)]
@@ -256,6 +263,8 @@ pub struct StagedGrasp {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unit {
     pub cloud: Cloud,
+    /// The object seen from one camera (the `view_*` tensors), when the unit has one.
+    pub view: Option<Cloud>,
     pub grasps: Vec<StagedGrasp>,
     /// DoF names, the order of every `joints` row.
     pub dofs: Vec<String>,
@@ -267,32 +276,37 @@ fn v3_rows(v: &[V3]) -> Vec<f32> {
     v.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect()
 }
 
+/// A cloud's four tensors, named `{prefix}points` … `{prefix}channel`.
+fn insert_cloud(t: &mut BTreeMap<String, Array>, prefix: &str, c: &Cloud) {
+    let p = c.points.len();
+    t.insert(
+        format!("{prefix}{}", CLOUD_TENSORS[0]),
+        Array::new(vec![p, 3], Values::F32(v3_rows(&c.points))),
+    );
+    t.insert(
+        format!("{prefix}{}", CLOUD_TENSORS[1]),
+        Array::new(vec![p, 3], Values::F32(v3_rows(&c.normals))),
+    );
+    t.insert(
+        format!("{prefix}{}", CLOUD_TENSORS[2]),
+        Array::new(vec![p], Values::I32(c.labels.iter().map(|&l| l as i32).collect())),
+    );
+    t.insert(
+        format!("{prefix}{}", CLOUD_TENSORS[3]),
+        Array::new(vec![p], Values::F32(c.channel.clone())),
+    );
+}
+
 impl Unit {
     /// The unit as tensors + metadata (the file's content).
     pub fn to_tensors(&self) -> SafeTensors {
-        let p = self.cloud.points.len();
         let g = self.grasps.len();
         let d = self.dofs.len();
         let mut t = BTreeMap::new();
-        t.insert(
-            "points".into(),
-            Array::new(vec![p, 3], Values::F32(v3_rows(&self.cloud.points))),
-        );
-        t.insert(
-            "normals".into(),
-            Array::new(vec![p, 3], Values::F32(v3_rows(&self.cloud.normals))),
-        );
-        t.insert(
-            "labels".into(),
-            Array::new(
-                vec![p],
-                Values::I32(self.cloud.labels.iter().map(|&l| l as i32).collect()),
-            ),
-        );
-        t.insert(
-            "channel".into(),
-            Array::new(vec![p], Values::F32(self.cloud.channel.clone())),
-        );
+        insert_cloud(&mut t, "", &self.cloud);
+        if let Some(v) = &self.view {
+            insert_cloud(&mut t, "view_", v);
+        }
         for (si, stage) in STAGES.iter().enumerate() {
             let pose = |gr: &StagedGrasp| -> HandPose {
                 match si {
@@ -303,7 +317,7 @@ impl Unit {
             };
             let poses: Vec<HandPose> = self.grasps.iter().map(pose).collect();
             t.insert(
-                format!("{stage}_translation"),
+                format!("{stage}_{}", POSE_TENSORS[0]),
                 Array::new(
                     vec![g, 3],
                     Values::F64(
@@ -315,7 +329,7 @@ impl Unit {
                 ),
             );
             t.insert(
-                format!("{stage}_rotation"),
+                format!("{stage}_{}", POSE_TENSORS[1]),
                 Array::new(
                     vec![g, 3, 3],
                     Values::F64(
@@ -327,7 +341,7 @@ impl Unit {
                 ),
             );
             t.insert(
-                format!("{stage}_joints"),
+                format!("{stage}_{}", POSE_TENSORS[2]),
                 Array::new(
                     vec![g, d],
                     Values::F64(poses.iter().flat_map(|q| q.joints.clone()).collect()),
@@ -369,29 +383,37 @@ impl Unit {
             }
             Ok(a)
         };
-        let pts = get("points", &[None, Some(3)])?;
-        let p = pts.shape[0];
         let to_v3 = |a: &Array| -> Vec<V3> { a.to_f64().chunks_exact(3).map(|c| V3::new(c[0], c[1], c[2])).collect() };
-        let normals = get("normals", &[Some(p), Some(3)])?;
-        let labels = get("labels", &[Some(p)])?;
-        let channel = get("channel", &[Some(p)])?;
-        let labels: Vec<usize> = match &labels.values {
-            Values::I32(v) if v.iter().all(|&l| l >= 0) => v.iter().map(|&l| l as usize).collect(),
-            _ => return Err(bad("labels must be non-negative I32".into())),
+        let cloud_of = |prefix: &str| -> Result<Cloud> {
+            let name = |i: usize| format!("{prefix}{}", CLOUD_TENSORS[i]);
+            let pts = get(&name(0), &[None, Some(3)])?;
+            let p = pts.shape[0];
+            let normals = get(&name(1), &[Some(p), Some(3)])?;
+            let labels = get(&name(2), &[Some(p)])?;
+            let channel = get(&name(3), &[Some(p)])?;
+            let labels: Vec<usize> = match &labels.values {
+                Values::I32(v) if v.iter().all(|&l| l >= 0) => v.iter().map(|&l| l as usize).collect(),
+                _ => return Err(bad(format!("{prefix}labels must be non-negative I32"))),
+            };
+            Ok(Cloud {
+                points: to_v3(pts),
+                normals: to_v3(normals),
+                labels,
+                channel: channel.to_f32(),
+            })
         };
-        let cloud = Cloud {
-            points: to_v3(pts),
-            normals: to_v3(normals),
-            labels,
-            channel: channel.to_f32(),
+        let cloud = cloud_of("")?;
+        let view = match t.contains_key(&format!("view_{}", CLOUD_TENSORS[0])) {
+            true => Some(cloud_of("view_")?),
+            false => None,
         };
         let g = get("grasp_translation", &[None, Some(3)])?.shape[0];
         let d = dofs.len();
         let mut stages: Vec<Vec<HandPose>> = Vec::new();
         for stage in STAGES {
-            let tr = get(&format!("{stage}_translation"), &[Some(g), Some(3)])?.to_f64();
-            let ro = get(&format!("{stage}_rotation"), &[Some(g), Some(3), Some(3)])?.to_f64();
-            let jo = get(&format!("{stage}_joints"), &[Some(g), Some(d)])?.to_f64();
+            let tr = get(&format!("{stage}_{}", POSE_TENSORS[0]), &[Some(g), Some(3)])?.to_f64();
+            let ro = get(&format!("{stage}_{}", POSE_TENSORS[1]), &[Some(g), Some(3), Some(3)])?.to_f64();
+            let jo = get(&format!("{stage}_{}", POSE_TENSORS[2]), &[Some(g), Some(d)])?.to_f64();
             stages.push(
                 (0..g)
                     .map(|i| HandPose {
@@ -412,8 +434,22 @@ impl Unit {
         let mut metadata = meta;
         metadata.remove("format");
         metadata.remove("dofs");
+        // every tensor is one of ours (an unknown name is a file of another format)
+        let known: Vec<String> = ["", "view_"]
+            .iter()
+            .flat_map(|pre| CLOUD_TENSORS.iter().map(move |n| format!("{pre}{n}")))
+            .chain(
+                STAGES
+                    .iter()
+                    .flat_map(|st| POSE_TENSORS.iter().map(move |n| format!("{st}_{n}"))),
+            )
+            .collect();
+        if let Some(n) = t.keys().find(|n| !known.contains(n)) {
+            return Err(bad(format!("unknown tensor '{n}'")));
+        }
         Ok(Unit {
             cloud,
+            view,
             grasps,
             dofs,
             metadata,
@@ -505,6 +541,56 @@ mod tests {
             .map(|p| p.file_name().unwrap().to_string_lossy().to_string())
             .collect();
         assert_eq!(names, ["u00000.safetensors", "u00001.safetensors"]);
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    /// A unit with a one-view cloud reads back as written (the view included, the same bytes
+    /// when written again); one without reads back without; an unknown tensor is refused.
+    #[test]
+    fn a_unit_with_a_view_round_trips_and_unknown_tensors_are_refused() {
+        let cloud = |k: f64, n: usize| Cloud {
+            points: (0..n).map(|i| V3::new(i as f64 * 0.25, k, 0.0)).collect(),
+            normals: (0..n).map(|_| V3::z()).collect(),
+            labels: (0..n).map(|i| i % 2).collect(),
+            channel: (0..n).map(|i| (i % 2) as f32).collect(),
+        };
+        let pose = HandPose {
+            translation: V3::new(0.1, 0.0, 0.0),
+            rotation: M3::identity(),
+            joints: vec![0.5, -0.25],
+        };
+        let staged = StagedGrasp {
+            grasp: pose.clone(),
+            pregrasp: pose.clone(),
+            squeeze: pose,
+        };
+        let mut unit = Unit {
+            cloud: cloud(0.0, 8),
+            view: Some(cloud(0.5, 6)),
+            grasps: vec![staged],
+            dofs: vec!["a".into(), "b".into()],
+            metadata: BTreeMap::from([("object".to_string(), "o".to_string())]),
+        };
+        let d = std::env::temp_dir().join(format!("dexgrasp_view_unit_{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let f = d.join("u.safetensors");
+        unit.write(&f).unwrap();
+        let back = Unit::read(&f).unwrap();
+        assert_eq!(back.view, unit.view);
+        assert_eq!(back.cloud, unit.cloud);
+        back.write(&d.join("v.safetensors")).unwrap();
+        assert_eq!(
+            std::fs::read(&f).unwrap(),
+            std::fs::read(d.join("v.safetensors")).unwrap()
+        );
+        unit.view = None;
+        unit.write(&f).unwrap();
+        assert_eq!(Unit::read(&f).unwrap().view, None);
+        let (mut t, m) = unit.to_tensors();
+        t.insert("view_colour".into(), Array::new(vec![1], Values::F32(vec![0.0])));
+        write_safetensors(&f, &t, &m).unwrap();
+        let e = Unit::read(&f).unwrap_err().to_string();
+        assert!(e.contains("unknown tensor 'view_colour'"), "{e}");
         let _ = std::fs::remove_dir_all(&d);
     }
 

@@ -4,9 +4,13 @@
 //! Each epoch visits every grasp (the `grasp` stage) once in a seeded random order, in
 //! batches of `batch`. Each sample is augmented with a fresh uniform random rotation of its
 //! cloud and grasp (on top of the unit's own), and its cloud is a random `points`-subset of
-//! the unit's points; the cloud and the grasp are coded in that subset's model frame
+//! the unit's points — of its one-view cloud ([`super::data::Unit::view`]) instead, with
+//! probability `view_share`, when the unit has one (the same grasps: they were found on the
+//! whole object, and the model learns to propose them from what one camera sees); the
+//! penetration and contact losses then measure against that view. The cloud and the grasp
+//! are coded in that subset's model frame
 //! ([`super::CloudFrame`]: its principal axes when `canonical`; [`super::GraspCoding`]).
-//! All randomness (order, rotations, subsets, latent and diffusion
+//! All randomness (order, view draws, rotations, subsets, latent and diffusion
 //! noise, timesteps) comes from one `StdRng` seeded with `seed`; weights are initialized
 //! after `tch::manual_seed(seed)`; libtorch runs on `torch_threads` intra-op threads. So a
 //! seed and a thread setting give the same checkpoint bytes on CPU — as long as nothing else in
@@ -86,6 +90,10 @@ pub struct TrainParams {
     /// Clouds (dataset units) of the sample-quality check, `eval_samples` samples each.
     pub eval_clouds: usize,
     pub eval_samples: usize,
+    /// Share of the samples of a unit with a one-view cloud ([`Unit::view`]) that see that
+    /// view instead of the complete cloud (drawn per sample; units without a view always give
+    /// the complete one, and no draw is made for them).
+    pub view_share: f64,
 }
 
 impl Default for TrainParams {
@@ -113,6 +121,7 @@ impl Default for TrainParams {
             eval_every: 10,
             eval_clouds: 16,
             eval_samples: 8,
+            view_share: 0.5,
         }
     }
 }
@@ -123,6 +132,12 @@ impl TrainParams {
             return Err(Error::Config(
                 "epochs, batch ≥ 1, points ≥ 16, torch_threads ≥ 1".into(),
             ));
+        }
+        if !(0.0..=1.0).contains(&self.view_share) {
+            return Err(Error::Config(format!(
+                "view_share {} must be in [0, 1]",
+                self.view_share
+            )));
         }
         if !(self.lr.is_finite() && self.lr > 0.0) {
             return Err(Error::Config(format!("learning rate {} must be positive", self.lr)));
@@ -140,6 +155,8 @@ impl TrainParams {
 #[derive(Debug, Clone)]
 pub struct TrainData {
     pub clouds: Vec<Cloud>,
+    /// Each cloud's unit's one-view cloud, if it has one.
+    pub views: Vec<Option<Cloud>>,
     /// (cloud index, grasp pose in that cloud's frame).
     pub grasps: Vec<(usize, HandPose)>,
     pub dofs: Vec<String>,
@@ -153,6 +170,7 @@ impl TrainData {
     pub fn load(dirs: &[PathBuf]) -> Result<TrainData> {
         let mut d = TrainData {
             clouds: vec![],
+            views: vec![],
             grasps: vec![],
             dofs: vec![],
             objects: vec![],
@@ -176,6 +194,7 @@ impl TrainData {
                 let ci = d.clouds.len();
                 d.grasps.extend(u.grasps.iter().map(|g| (ci, g.grasp.clone())));
                 d.clouds.push(u.cloud);
+                d.views.push(u.view);
                 let o = u.metadata.get("object").cloned().unwrap_or_default();
                 if !d.objects.contains(&o) {
                     d.objects.push(o);
@@ -535,7 +554,11 @@ pub fn train(
             let mut xs = Vec::with_capacity(b * g as usize);
             for &gi in chunk {
                 let (ci, pose) = &data.grasps[gi];
-                let (cl, r) = sample_cloud(&mut rng, &data.clouds[*ci], p.points, p.augment_rotation);
+                let seen = match data.views.get(*ci) {
+                    Some(Some(v)) if p.view_share > 0.0 && rng.random_bool(p.view_share) => v,
+                    _ => &data.clouds[*ci],
+                };
+                let (cl, r) = sample_cloud(&mut rng, seen, p.points, p.augment_rotation);
                 let frame = push_cloud(&cl, p.canonical, &mut feats, &mut pts, &mut nrm);
                 xs.extend(coding.encode(&rotate_pose(pose, &r), &frame));
             }

@@ -221,18 +221,7 @@ pub fn depth_cloud(input: &DepthInput) -> Result<(RawCloud, V3)> {
         None => (M3::identity(), V3::zeros()),
         Some(pp) => read_camera_pose(pp)?,
     };
-    let mut points = Vec::new();
-    for v in 0..h as usize {
-        for u in 0..w as usize {
-            let i = v * w as usize + u;
-            if !keep[i] || depth[i] == 0 {
-                continue;
-            }
-            let z = depth[i] as f64 * k.depth_scale;
-            let pc = V3::new((u as f64 - k.cx) * z / k.fx, (v as f64 - k.cy) * z / k.fy, z);
-            points.push(r * pc + t);
-        }
-    }
+    let points = backproject(&depth, &keep, &k, &r, &t);
     if points.is_empty() {
         let inside = if input.mask.is_some() { " inside the mask" } else { "" };
         return Err(Error::malformed(
@@ -251,6 +240,27 @@ pub fn depth_cloud(input: &DepthInput) -> Result<(RawCloud, V3)> {
         },
         t,
     ))
+}
+
+/// The points of a row-major depth image (`k.width × k.height`, depth units of
+/// `k.depth_scale` m, 0 = none) at its `keep` pixels, in the frame of the camera pose
+/// `p = R p_cam + t` (module docs: OpenCV pinhole, pixel centres at integer coordinates), in
+/// pixel order.
+pub fn backproject(depth: &[u16], keep: &[bool], k: &Intrinsics, r: &M3, t: &V3) -> Vec<V3> {
+    let (w, h) = (k.width as usize, k.height as usize);
+    let mut points = Vec::new();
+    for v in 0..h {
+        for u in 0..w {
+            let i = v * w + u;
+            if !keep[i] || depth[i] == 0 {
+                continue;
+            }
+            let z = depth[i] as f64 * k.depth_scale;
+            let pc = V3::new((u as f64 - k.cx) * z / k.fx, (v as f64 - k.cy) * z / k.fy, z);
+            points.push(r * pc + t);
+        }
+    }
+    points
 }
 
 /// PCA normals of [`NORMAL_NEIGHBOURS`] neighbours, turned toward `camera` (module docs).

@@ -219,7 +219,39 @@ impl Object {
             .file_stem()
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_else(|| "object".into());
-        Self::load_cloud(&input.depth, raw, scale, name, Some((camera * scale, unseen)))
+        Self::load_cloud(&input.depth, raw, scale, name, Some((camera * scale, unseen)), None)
+    }
+
+    /// A labelled one-view cloud from memory, as a cloud file with a camera sidecar loads
+    /// (the same checks, outlier removal and unseen-side model `unseen`): `points` (object
+    /// frame, m) seen from a camera at `camera`, `labels[i]` an index into `part_names` (the
+    /// parts are the names that label a point, in `part_names`' order), normals PCA-estimated
+    /// and turned toward the camera ([`depth::camera_facing_normals`], as a depth image's).
+    /// `source` is recorded as the object's file; nothing is read from it.
+    pub fn from_view(
+        source: &Path,
+        name: &str,
+        points: Vec<V3>,
+        labels: &[usize],
+        part_names: &[String],
+        camera: V3,
+        unseen: unseen::Unseen,
+    ) -> Result<Object> {
+        if labels.len() != points.len() || labels.iter().any(|&l| l >= part_names.len()) {
+            return Err(Error::Config(format!(
+                "{}: a view needs one label per point, each naming one of {} parts",
+                source.display(),
+                part_names.len()
+            )));
+        }
+        let normals = depth::camera_facing_normals(&points, &camera);
+        let raw = io::RawCloud {
+            points,
+            normals: Some(normals),
+            labels: Some(labels.iter().map(|&l| l as i64).collect()),
+            non_finite_dropped: 0,
+        };
+        Self::load_cloud(source, raw, 1.0, name.into(), Some((camera, unseen)), Some(part_names))
     }
 
     /// Load an object from a mesh file, a part folder or a point cloud, multiplying all
@@ -249,7 +281,7 @@ impl Object {
                     true => Some((depth::read_camera_pose(&side)?.1 * scale, unseen)),
                     false => None,
                 };
-                return Self::load_cloud(path, c, scale, name, view);
+                return Self::load_cloud(path, c, scale, name, view, None);
             }
             io::RawObject::Mesh(m) => m,
         };
@@ -492,6 +524,7 @@ impl Object {
         scale: f64,
         name: String,
         view: Option<(V3, unseen::Unseen)>,
+        names: Option<&[String]>,
     ) -> Result<Object> {
         if raw.points.is_empty() {
             return Err(Error::Geometry(format!("{}: point cloud is empty", path.display())));
@@ -544,7 +577,11 @@ impl Object {
             }
         }
         check_size(&pts)?;
-        let side = sidecar(path)?;
+        // part names: the caller's, else the cloud's sidecar
+        let side = match names {
+            Some(_) => None,
+            None => sidecar(path)?,
+        };
         let mut parts: Vec<String> = Vec::new();
         let labels: Vec<usize> = match &raw.labels {
             None => {
@@ -556,9 +593,9 @@ impl Object {
                 uniq.sort();
                 uniq.dedup();
                 for u in &uniq {
-                    let nm = side
-                        .as_ref()
-                        .and_then(|s| s.labels.get(&u.to_string()).cloned())
+                    let named = names.and_then(|n| usize::try_from(*u).ok().and_then(|u| n.get(u)).cloned());
+                    let nm = named
+                        .or_else(|| side.as_ref().and_then(|s| s.labels.get(&u.to_string()).cloned()))
                         .unwrap_or_else(|| format!("part{u}"));
                     parts.push(nm);
                 }

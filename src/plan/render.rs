@@ -346,15 +346,36 @@ pub struct CaptureParams {
     pub cloud: bool,
 }
 
-/// Render one view of `obj` ([`look_at_camera`], [`render_object`], [`degrade`]) and write it
-/// into `out` as a depth camera would: `depth.png` (16-bit, mm), `mask.png` (the object's
-/// pixels before dropout), `intrinsics.json` (OpenCV: the renderer's rays pass through pixel
-/// centres at u + 0.5, OpenCV puts pixel centres at integer coordinates, so its principal
-/// point is half a pixel less) and `camera_pose.json` (camera → object frame), each
-/// atomically; with `cloud`, also `view.ply` (+ `view.parts.json`) and the camera sidecar
-/// `view.camera.json` ([`crate::object::sidecar_path`]). Returns the pixels with a depth.
-pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usize> {
-    use crate::object::depth::{CameraPose, DepthInput, Intrinsics};
+/// A one-view capture of an object ([`capture`]): the depth image a camera would give, the
+/// object's pixels, and the camera's intrinsics and pose (camera → object frame).
+#[derive(Debug, Clone)]
+pub struct Capture {
+    /// Depth (mm, 0 = no return), row-major, after [`degrade`].
+    pub depth: Vec<u16>,
+    /// The object's pixels before dropout.
+    pub mask: Vec<bool>,
+    /// OpenCV intrinsics: the renderer's rays pass through pixel centres at u + 0.5, OpenCV
+    /// puts pixel centres at integer coordinates, so its principal point is half a pixel less.
+    pub intrinsics: crate::object::depth::Intrinsics,
+    pub pose: crate::object::depth::CameraPose,
+}
+
+impl Capture {
+    /// The view's points in the object frame, as a depth camera's cloud of the capture's
+    /// files gives them ([`crate::object::depth::depth_cloud`] with the mask and pose), and
+    /// the camera's position.
+    pub fn points(&self) -> (Vec<V3>, V3) {
+        let r = crate::math::from_rows(&self.pose.rotation);
+        let t = V3::from(self.pose.translation);
+        let pts = crate::object::depth::backproject(&self.depth, &self.mask, &self.intrinsics, &r, &t);
+        (pts, t)
+    }
+}
+
+/// Render one view of `obj` ([`look_at_camera`], [`render_object`], [`degrade`]); an error
+/// when the settings are out of range or the object is not in view.
+pub fn capture(obj: &Object, p: &CaptureParams) -> Result<Capture> {
+    use crate::object::depth::{CameraPose, Intrinsics};
     let ok = p.distance.is_finite()
         && p.distance > 0.0
         && (1..=4096).contains(&p.width)
@@ -396,25 +417,39 @@ pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usiz
     }
     let mut depth = clean.clone();
     degrade(&mut depth, p.noise_mm, p.outliers, p.dropout, p.seed);
+    Ok(Capture {
+        depth,
+        mask: clean.iter().map(|&d| d > 0).collect(),
+        intrinsics: Intrinsics {
+            width: p.width,
+            height: p.height,
+            fx: p.focal,
+            fy: p.focal,
+            cx: base.cx - 0.5,
+            cy: base.cy - 0.5,
+            depth_scale: 0.001,
+        },
+        pose: CameraPose {
+            translation: cam.position,
+            rotation: cam.rotation,
+        },
+    })
+}
+
+/// Render one view of `obj` ([`capture`]) and write it into `out` as a depth camera would:
+/// `depth.png` (16-bit, mm), `mask.png` (the object's pixels before dropout),
+/// `intrinsics.json` (OpenCV, [`Capture::intrinsics`]) and `camera_pose.json` (camera →
+/// object frame), each atomically; with `cloud`, also `view.ply` (+ `view.parts.json`) and
+/// the camera sidecar `view.camera.json` ([`crate::object::sidecar_path`]). Returns the
+/// pixels with a depth.
+pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usize> {
+    use crate::object::depth::DepthInput;
+    let c = capture(obj, p)?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let k = Intrinsics {
-        width: p.width,
-        height: p.height,
-        fx: p.focal,
-        fy: p.focal,
-        cx: base.cx - 0.5,
-        cy: base.cy - 0.5,
-        depth_scale: 0.001,
-    };
-    let pose = CameraPose {
-        translation: cam.position,
-        rotation: cam.rotation,
-    };
-    let mask: Vec<bool> = clean.iter().map(|&d| d > 0).collect();
-    write_png16(&out.join("depth.png"), p.width, p.height, &depth)?;
-    write_mask(&out.join("mask.png"), p.width, p.height, &mask)?;
-    let k_json = serde_json::to_string_pretty(&k).map_err(|e| Error::Config(e.to_string()))?;
-    let pose_json = serde_json::to_string_pretty(&pose).map_err(|e| Error::Config(e.to_string()))?;
+    write_png16(&out.join("depth.png"), p.width, p.height, &c.depth)?;
+    write_mask(&out.join("mask.png"), p.width, p.height, &c.mask)?;
+    let k_json = serde_json::to_string_pretty(&c.intrinsics).map_err(|e| Error::Config(e.to_string()))?;
+    let pose_json = serde_json::to_string_pretty(&c.pose).map_err(|e| Error::Config(e.to_string()))?;
     crate::output::write_atomic(&out.join("intrinsics.json"), k_json.as_bytes())?;
     crate::output::write_atomic(&out.join("camera_pose.json"), pose_json.as_bytes())?;
     if p.cloud {
@@ -433,7 +468,7 @@ pub fn write_capture(obj: &Object, p: &CaptureParams, out: &Path) -> Result<usiz
         let side = crate::object::sidecar_path(&view, crate::object::CAMERA_SIDECAR);
         crate::output::write_atomic(&side, pose_json.as_bytes())?;
     }
-    Ok(depth.iter().filter(|&&d| d > 0).count())
+    Ok(c.depth.iter().filter(|&&d| d > 0).count())
 }
 
 /// Call `f(i, j)` for every pair of 4-neighbour pixels of a row-major `w × h` image, each
@@ -493,6 +528,43 @@ mod tests {
     fn cube_object(half: f64) -> Object {
         let m = cuboid(V3::zeros(), V3::repeat(half));
         Object::from_part_meshes("box", Path::new("<box>"), [("body", &m)]).unwrap()
+    }
+
+    /// A capture kept in memory ([`capture`], [`Object::from_view`]) is the object that the
+    /// capture's files load as (`view.ply` with its camera sidecar), up to the files' decimals.
+    #[test]
+    fn a_view_in_memory_loads_as_its_files_do() {
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let p = CaptureParams {
+            distance: 0.45,
+            azimuth_deg: 40.0,
+            elevation_deg: 35.0,
+            width: 160,
+            height: 120,
+            focal: 150.0,
+            noise_mm: 1.0,
+            outliers: 0.02,
+            dropout: 0.01,
+            seed: 3,
+            cloud: true,
+        };
+        let dir = std::env::temp_dir().join(format!("dexgrasp-view-{}", std::process::id()));
+        write_capture(&obj, &p, &dir).unwrap();
+        let from_files = Object::load(&dir.join("view.ply"), 1.0).unwrap();
+        let c = capture(&obj, &p).unwrap();
+        let (pts, camera) = c.points();
+        let labels: Vec<usize> = pts.iter().map(|q| obj.closest(q).part).collect();
+        let unseen = crate::object::unseen::Unseen::Mirror;
+        let mem = Object::from_view(Path::new("<view>"), "view", pts, &labels, &obj.parts, camera, unseen).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        assert_eq!(mem.parts, from_files.parts);
+        assert_eq!(mem.samples.len(), from_files.samples.len());
+        let (a, b) = (mem.unseen.as_ref().unwrap(), from_files.unseen.as_ref().unwrap());
+        assert_eq!((a.observed, a.added), (b.observed, b.added));
+        for (x, y) in mem.samples.iter().zip(&from_files.samples) {
+            assert!((x.0 - y.0).norm() < 1e-4, "{:?} vs {:?}", x.0, y.0);
+            assert_eq!(x.2, y.2);
+        }
     }
 
     #[test]
