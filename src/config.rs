@@ -142,6 +142,12 @@ pub struct InitParams {
     pub axis_jitter: f64,
     /// A part is elongated when λ₁ / λ₂ of its samples' covariance is at least this.
     pub axis_min_ratio: f64,
+    /// A proposed start (a learned proposer's) is first moved out of the object until no
+    /// hand sphere reaches more than this far into it (m; [`crate::optim::driver::clear_start`]);
+    /// 0: proposals start where they are proposed. Off by default: at 0.002 (one-view clouds of
+    /// the development meshes, the view-trained diffusion model, 80 iterations) delivered rose
+    /// 81.6 → 88.7 % but held fell 42.6 → 25.6 % (`experiments/train/README.md`).
+    pub proposal_clearance: f64,
 }
 
 impl Default for InitParams {
@@ -155,6 +161,7 @@ impl Default for InitParams {
             axis_align: 0.0,
             axis_jitter: 20f64.to_radians(),
             axis_min_ratio: 2.0,
+            proposal_clearance: 0.0,
         }
     }
 }
@@ -506,6 +513,12 @@ impl Config {
         }
         if !(1..=4).contains(&self.init.finger_contacts) {
             return Err(Error::Config("init.finger_contacts must be 1 to 4".into()));
+        }
+        let pc = self.init.proposal_clearance;
+        if !(pc.is_finite() && (0.0..=0.05).contains(&pc)) {
+            return Err(Error::Config(format!(
+                "init.proposal_clearance must be 0 to 0.05 m, got {pc}"
+            )));
         }
         let st = &self.stages;
         if !(st.mu.is_finite() && st.mu >= 0.0 && st.normal_force.is_finite() && st.normal_force > 0.0) {

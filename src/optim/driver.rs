@@ -182,6 +182,9 @@ pub fn run_candidate_from(
         Start::Pose(p) => {
             let mut p = p.clone();
             m.hand.clamp(&mut p.joints);
+            if m.config.init.proposal_clearance > 0.0 {
+                p = clear_start(m, &p, m.config.init.proposal_clearance);
+            }
             let sel0 = slots.nearest(&m.hand, &m.hand.fk(&p), &m.sdf, m.config.init.finger_contacts);
             (p, sel0, None)
         }
@@ -248,6 +251,71 @@ pub fn run_candidate_from(
         stages: None,
         accepted: None,
         parent,
+    }
+}
+
+/// Steps [`clear_start`] takes at most.
+pub const CLEAR_MAX_STEPS: usize = 12;
+/// The farthest [`clear_start`] moves a hand in all (m).
+pub const CLEAR_MAX_SHIFT: f64 = 0.06;
+
+/// A proposed start moved out of the object, the hand rigidly translated. A hand sphere
+/// `s` (centre `c_s`, radius `r_s`) reaches `δ_s = r_s − S(c_s)` into the object (`S`: the
+/// object's signed-distance grid; `F = Σ_s max(0, δ_s)` is the `hpen` term). While the
+/// deepest `δ_s` exceeds `tol` (m), the hand moves along `−∇F = Σ_{δ_s > 0} ∇S(c_s)`
+/// (normalized) by the deepest depth, halved up to four times until `F` falls; it stops when
+/// no step lowers `F`, after [`CLEAR_MAX_STEPS`] steps or [`CLEAR_MAX_SHIFT`] in all. The
+/// joints and rotation stay, and `F` never rises (fingers wrapped around a part can keep it
+/// above `tol`). A learned proposal often lies a centimetre inside the object, farther than
+/// a short refinement's small steps reach; the touch stage closes the fingers onto the
+/// surface again afterwards.
+pub fn clear_start(m: &EnergyModel, pose: &HandPose, tol: f64) -> HandPose {
+    use crate::math::V3;
+    let fk = m.hand.fk(pose);
+    let centres: Vec<V3> = m.hand.spheres.iter().map(|s| fk.point(s.joint, &s.center)).collect();
+    // (F, deepest δ, −∇F) at a shift
+    let probe = |shift: &V3| -> (f64, f64, V3) {
+        let (mut f, mut deepest, mut push) = (0.0, 0.0f64, V3::zeros());
+        for (s, c) in m.hand.spheres.iter().zip(&centres) {
+            let (d, g) = m.sdf.eval(&(c + shift));
+            let depth = s.radius - d;
+            if depth > 0.0 {
+                f += depth;
+                deepest = deepest.max(depth);
+                push += g;
+            }
+        }
+        (f, deepest, push)
+    };
+    let mut shift = V3::zeros();
+    let (mut f, mut deepest, mut push) = probe(&shift);
+    for _ in 0..CLEAR_MAX_STEPS {
+        let n = push.norm();
+        if deepest <= tol || n < 1e-12 {
+            break;
+        }
+        let mut step = deepest;
+        let mut moved = false;
+        for _ in 0..5 {
+            let mut next = shift + push / n * step;
+            if next.norm() > CLEAR_MAX_SHIFT {
+                next *= CLEAR_MAX_SHIFT / next.norm();
+            }
+            let p = probe(&next);
+            if p.0 < f {
+                (shift, moved) = (next, true);
+                (f, deepest, push) = p;
+                break;
+            }
+            step *= 0.5;
+        }
+        if !moved {
+            break;
+        }
+    }
+    HandPose {
+        translation: pose.translation + shift,
+        ..pose.clone()
     }
 }
 
@@ -630,6 +698,67 @@ mod tests {
     fn thin_cup() -> Object {
         let m = crate::object::procedural::hollow_cup(0.04, 0.09, 0.0012, 0.002);
         Object::from_part_meshes("thin_cup", std::path::Path::new("<test>"), [("body", &m)]).unwrap()
+    }
+
+    /// Clear starts pushed 8 mm into the object are moved out again, by translation alone,
+    /// until their deepest hand sphere reaches no more than the tolerance in (most of them),
+    /// never deeper in all; a start already clear stays.
+    #[test]
+    fn clear_start_moves_a_sunken_hand_out_by_translation() {
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
+        let m = EnergyModel::new(HandModel::default_hand(), &obj, &req, Config::default()).unwrap();
+        let depth = |p: &HandPose| -> f64 {
+            let fk = m.hand.fk(p);
+            m.hand
+                .spheres
+                .iter()
+                .map(|s| s.radius - m.sdf.eval(&fk.point(s.joint, &s.center)).0)
+                .fold(0.0, f64::max)
+        };
+        // clear hull starts pushed toward the object's centre until they reach 8 mm into it
+        // (a learned proposal's typical depth)
+        let total = |p: &HandPose| -> f64 {
+            let fk = m.hand.fk(p);
+            m.hand
+                .spheres
+                .iter()
+                .map(|s| (s.radius - m.sdf.eval(&fk.point(s.joint, &s.center)).0).max(0.0))
+                .sum()
+        };
+        let hull = HullSampler::new(&obj, &req, m.config.init.hull_inflation).unwrap();
+        let mut rng = StdRng::seed_from_u64(4);
+        let mut cleared = 0;
+        let mut tried = 0;
+        while tried < 8 {
+            let start = initial_pose(&m.hand, &hull, &m.config.init, &mut rng);
+            // starts whose fingers already curl into the object are not this test's case
+            if depth(&start) > 0.0 {
+                continue;
+            }
+            tried += 1;
+            let toward = (obj.center - start.translation).normalize();
+            let mut sunk = start.clone();
+            while depth(&sunk) < 0.008 {
+                sunk.translation += toward * 0.001;
+            }
+            let out = clear_start(&m, &sunk, 0.002);
+            assert!(total(&out) <= total(&sunk));
+            cleared += (depth(&out) <= 0.002 + 1e-9) as usize;
+            assert_eq!((out.rotation, &out.joints), (sunk.rotation, &sunk.joints));
+            assert!((out.translation - sunk.translation).norm() <= CLEAR_MAX_SHIFT + 1e-12);
+        }
+        assert!(cleared >= 6, "only {cleared} of 8 sunken starts cleared");
+        let sunk = HandPose {
+            translation: obj.center,
+            rotation: crate::math::M3::identity(),
+            joints: m.hand.dofs.iter().map(|d| 0.5 * (d.lo + d.hi)).collect(),
+        };
+        let far = HandPose {
+            translation: obj.center + crate::math::V3::new(0.3, 0.0, 0.0),
+            ..sunk.clone()
+        };
+        assert_eq!(clear_start(&m, &far, 0.002), far);
     }
 
     /// A screen that also runs the hold test (`validity.hold_check`): `metrics.holds` needs
