@@ -180,10 +180,19 @@ impl GenerateParams {
                 && (-90.0..=90.0).contains(&lo)
                 && (-90.0..=90.0).contains(&hi)
                 && lo <= hi
-                && v.tries >= 1;
+                && v.tries >= 1
+                && (1..=4096).contains(&v.width)
+                && (1..=4096).contains(&v.height)
+                && v.focal.is_finite()
+                && v.focal > 0.0
+                && v.noise_mm.is_finite()
+                && v.noise_mm >= 0.0
+                && (0.0..=1.0).contains(&v.outliers)
+                && (0.0..=1.0).contains(&v.dropout)
+                && v.outliers + v.dropout <= 1.0;
             if !ok {
                 return Err(Error::Config(format!(
-                    "views: distance must be positive, the elevation range [{lo}, {hi}]° within [−90, 90] with lo ≤ hi, tries ≥ 1"
+                    "views: distance and focal must be positive, the elevation range [{lo}, {hi}]° within [−90, 90] with lo ≤ hi, tries ≥ 1, the image 1–4096 px, noise ≥ 0, outlier and dropout shares in [0, 1]"
                 )));
             }
         }
@@ -787,6 +796,15 @@ mod tests {
             ..GenerateParams::default()
         };
         assert!(bad.validate().is_err());
+        let noisy = GenerateParams {
+            views: Some(ViewParams {
+                noise_mm: -1.0,
+                ..ViewParams::default()
+            }),
+            ..GenerateParams::default()
+        };
+        assert!(noisy.validate().is_err());
+        assert!(GenerateParams::default().validate().is_ok());
     }
 
     #[test]
