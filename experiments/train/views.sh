@@ -5,12 +5,13 @@
 # trained) and the default 0.5; then each one's raw proposals (no refinement) on the held-out
 # one-view YCB clouds and on the held-out YCB meshes, and its refined proposals (the last
 # REFINE annealing iterations, default 80; 0 skips them) on the one-view clouds, one `bench`
-# run each, seed 1. MODEL=cvae (default) or diffusion; EXTRA: more training settings, JSON
-# members (e.g. '"beta_kl": 0.3'), which also name the run.
+# run each, seed 1; with MESHES=1 also the refined proposals on the held-out meshes.
+# MODEL=cvae (default) or diffusion; EXTRA: more training settings, JSON members (e.g.
+# '"beta_kl": 0.3'), which also name the run.
 #   experiments/train/views.sh BIN DATA OUT [EPOCHS=100] [NUM=32]
 set -euo pipefail
 bin="$1"; data="$2"; out="$3"; epochs="${4:-100}"; num="${5:-32}"
-model="${MODEL:-cvae}"; refine="${REFINE:-80}"; extra="${EXTRA:-}"
+model="${MODEL:-cvae}"; refine="${REFINE:-80}"; extra="${EXTRA:-}"; meshes="${MESHES:-0}"
 here="$(cd "$(dirname "$0")" && pwd)"
 tag=$model; [ -n "$extra" ] && tag=${model}_$(echo "$extra" | tr -cd 'a-z0-9.')
 mkdir -p "$out/$tag"
@@ -39,4 +40,9 @@ if [ "$refine" != 0 ]; then
   for share in 0 0.5; do bench ycb_partial_test "$share" "$refine" ycb_partial_test_refine; done
   echo "## $tag, ycb_partial_test, refined ($refine iterations)"
   python3 "$here/table.py" "$out/$tag/ycb_partial_test_refine"
+fi
+if [ "$refine" != 0 ] && [ "$meshes" = 1 ]; then
+  for share in 0.5 0; do bench ycb_test "$share" "$refine" ycb_test_refine; done
+  echo "## $tag, ycb_test, refined ($refine iterations)"
+  python3 "$here/table.py" "$out/$tag/ycb_test_refine"
 fi
