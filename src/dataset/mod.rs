@@ -128,6 +128,31 @@ impl Default for ViewParams {
     }
 }
 
+impl ViewParams {
+    /// The capture of one draw: these settings at azimuth `azimuth_deg`, elevation
+    /// `elevation_deg` and fault seed `seed`, no files.
+    pub fn capture_params(
+        &self,
+        azimuth_deg: f64,
+        elevation_deg: f64,
+        seed: u64,
+    ) -> crate::plan::render::CaptureParams {
+        crate::plan::render::CaptureParams {
+            distance: self.distance,
+            azimuth_deg,
+            elevation_deg,
+            width: self.width,
+            height: self.height,
+            focal: self.focal,
+            noise_mm: self.noise_mm,
+            outliers: self.outliers,
+            dropout: self.dropout,
+            seed,
+            cloud: false,
+        }
+    }
+}
+
 /// The camera of a unit's view (unit metadata `view`, JSON; object frame before the unit's
 /// rotation).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -173,28 +198,21 @@ impl GenerateParams {
         }
         if let Some(v) = &self.views {
             let [lo, hi] = v.elevation_deg;
-            let ok = v.distance.is_finite()
-                && v.distance > 0.0
-                && lo.is_finite()
+            let ok = lo.is_finite()
                 && hi.is_finite()
                 && (-90.0..=90.0).contains(&lo)
                 && (-90.0..=90.0).contains(&hi)
                 && lo <= hi
-                && v.tries >= 1
-                && (1..=4096).contains(&v.width)
-                && (1..=4096).contains(&v.height)
-                && v.focal.is_finite()
-                && v.focal > 0.0
-                && v.noise_mm.is_finite()
-                && v.noise_mm >= 0.0
-                && (0.0..=1.0).contains(&v.outliers)
-                && (0.0..=1.0).contains(&v.dropout)
-                && v.outliers + v.dropout <= 1.0;
+                && v.tries >= 1;
             if !ok {
                 return Err(Error::Config(format!(
-                    "views: distance and focal must be positive, the elevation range [{lo}, {hi}]° within [−90, 90] with lo ≤ hi, tries ≥ 1, the image 1–4096 px, noise ≥ 0, outlier and dropout shares in [0, 1]"
+                    "views: the elevation range [{lo}, {hi}]° must lie within [−90, 90] with lo ≤ hi, tries ≥ 1"
                 )));
             }
+            // the camera and its faults: the capture's own check
+            v.capture_params(0.0, lo, 0)
+                .validate()
+                .map_err(|e| Error::Config(format!("views: {e}")))?;
         }
         self.hold.validate()
     }
@@ -405,7 +423,7 @@ pub fn unit_view(
     seed: u64,
     points: usize,
 ) -> Result<Option<(Cloud, ViewRecord)>> {
-    use crate::plan::render::{CaptureParams, capture};
+    use crate::plan::render::capture;
     let mut rng = StdRng::seed_from_u64(candidate_seed(seed ^ 0x0716_3E5E, spec.index));
     let needed = spec
         .target
@@ -416,19 +434,7 @@ pub fn unit_view(
     for draw in 0..v.tries {
         let azimuth_deg = rng.random_range(0.0..360.0);
         let elevation_deg = rng.random_range(v.elevation_deg[0]..=v.elevation_deg[1]);
-        let cp = CaptureParams {
-            distance: v.distance,
-            azimuth_deg,
-            elevation_deg,
-            width: v.width,
-            height: v.height,
-            focal: v.focal,
-            noise_mm: v.noise_mm,
-            outliers: v.outliers,
-            dropout: v.dropout,
-            seed: rng.random(),
-            cloud: false,
-        };
+        let cp = v.capture_params(azimuth_deg, elevation_deg, rng.random());
         // out of view: the next draw
         let Ok(cap) = capture(obj, &cp) else { continue };
         let (pts, camera) = cap.points();

@@ -360,6 +360,34 @@ pub struct Capture {
     pub pose: crate::object::depth::CameraPose,
 }
 
+impl CaptureParams {
+    /// The settings' ranges: distance and focal positive, the image 1–4096 px, angles
+    /// finite, noise ≥ 0, outlier and dropout shares in [0, 1] and together at most 1.
+    pub fn validate(&self) -> Result<()> {
+        let p = self;
+        let ok = p.distance.is_finite()
+            && p.distance > 0.0
+            && (1..=4096).contains(&p.width)
+            && (1..=4096).contains(&p.height)
+            && p.focal.is_finite()
+            && p.focal > 0.0
+            && [p.azimuth_deg, p.elevation_deg, p.noise_mm]
+                .iter()
+                .all(|x| x.is_finite())
+            && p.noise_mm >= 0.0
+            && (0.0..=1.0).contains(&p.outliers)
+            && (0.0..=1.0).contains(&p.dropout)
+            && p.outliers + p.dropout <= 1.0;
+        match ok {
+            true => Ok(()),
+            false => Err(Error::Config(
+                "capture: distance and focal must be positive, the size 1–4096 px, noise ≥ 0, outlier and dropout shares in [0, 1]"
+                    .into(),
+            )),
+        }
+    }
+}
+
 impl Capture {
     /// The view's points in the object frame, as a depth camera's cloud of the capture's
     /// files gives them ([`crate::object::depth::depth_cloud`] with the mask and pose), and
@@ -376,25 +404,7 @@ impl Capture {
 /// when the settings are out of range or the object is not in view.
 pub fn capture(obj: &Object, p: &CaptureParams) -> Result<Capture> {
     use crate::object::depth::{CameraPose, Intrinsics};
-    let ok = p.distance.is_finite()
-        && p.distance > 0.0
-        && (1..=4096).contains(&p.width)
-        && (1..=4096).contains(&p.height)
-        && p.focal.is_finite()
-        && p.focal > 0.0
-        && [p.azimuth_deg, p.elevation_deg, p.noise_mm]
-            .iter()
-            .all(|x| x.is_finite())
-        && p.noise_mm >= 0.0
-        && (0.0..=1.0).contains(&p.outliers)
-        && (0.0..=1.0).contains(&p.dropout)
-        && p.outliers + p.dropout <= 1.0;
-    if !ok {
-        return Err(Error::Config(
-            "capture: distance and focal must be positive, the size 1–4096 px, noise ≥ 0, outlier and dropout shares in [0, 1]"
-                .into(),
-        ));
-    }
+    p.validate()?;
     let base = Camera {
         width: p.width,
         height: p.height,
