@@ -3,11 +3,12 @@
 //! walls so that all 20 stay in the bin; the first seed that keeps 20): the graph from the
 //! images without models (model-free) and with pose fitting of the models (model-based,
 //! the models' distance grids built before timing), a whole model-free plan without grasp
-//! synthesis (graph, paths, order), and the oracle's graph (a ray-cast render of the 3D
-//! scene).
+//! synthesis (graph, paths, order), the oracle's graph (a ray-cast render of the 3D
+//! scene), and the scene's render alone, ray-cast and rasterized.
 use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
 use dexgrasp::plan::models::ModelCache;
+use dexgrasp::plan::render::{Placed, render, render_raster};
 use dexgrasp::plan::scene::Scene;
 use dexgrasp::plan::world::{Mode, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
 use std::hint::black_box;
@@ -36,7 +37,10 @@ fn benches(c: &mut Criterion) {
     let (depth, inst) = read_observation(&scene, &sdir).unwrap();
     let models = ModelCache::default();
     let state = SceneState::load(scene, &sdir, &models).unwrap();
-    let cfg = PlannerConfig::default();
+    let mut cfg = PlannerConfig::default();
+    if let Ok(j) = std::env::var("FIT") {
+        cfg.fit = serde_json::from_str(&j).unwrap();
+    }
     eprintln!("scene: {} objects in the bin, target {target}", state.objects.len());
     let mut group = c.benchmark_group("plan_20_objects");
     group.sample_size(30);
@@ -68,6 +72,22 @@ fn benches(c: &mut Criterion) {
     });
     group.bench_function("oracle_graph_render", |b| {
         b.iter(|| black_box(infer_graph(&state, None, Mode::Oracle, &cfg).unwrap()))
+    });
+    // the scene's render alone, ray-cast (ground truth, oracle) and rasterized (the fitted
+    // scene of model-based perception)
+    let placed: Vec<Placed> = state
+        .objects
+        .iter()
+        .map(|o| Placed {
+            id: o.id,
+            object: &o.model.object,
+            pose: o.pose,
+        })
+        .collect();
+    let (cam, bin) = (&state.scene.camera, &state.scene.bin);
+    group.bench_function("render_ray_cast", |b| b.iter(|| black_box(render(cam, bin, &placed))));
+    group.bench_function("render_raster", |b| {
+        b.iter(|| black_box(render_raster(cam, bin, &placed)))
     });
     group.finish();
     let _ = std::fs::remove_dir_all(&dir);

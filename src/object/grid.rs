@@ -325,7 +325,8 @@ impl Grid {
             let maxc = (self.dims[a] - 1) as f64;
             let xc = x.clamp(0.0, maxc);
             out[a] = (x - xc) * h;
-            let b = (xc.floor() as usize).min(self.dims[a] - 2);
+            // xc ≥ 0, so truncation is the floor (and much cheaper than a libm call)
+            let b = (xc as usize).min(self.dims[a] - 2);
             base[a] = b;
             u[a] = xc - b as f64;
         }

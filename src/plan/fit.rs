@@ -31,7 +31,11 @@
 //! of its surface samples) and `sphere_directions` spread over a Fibonacci sphere — each
 //! turned about the optical axis in `yaw_starts` steps, and the model's principal axes laid
 //! onto the observed points' (four proper sign choices); each placed so that the mean of its
-//! camera-facing samples falls on the observed centroid. Three stages: every start runs
+//! camera-facing samples falls on the observed centroid. A partly hidden object's seen points
+//! are one end of it, not its middle, so each start is also slid along the model's long axis
+//! (projected on the image plane) until the seen points' end lies at the model's end, both
+//! ways; with `anchors` 1 the placement with the lowest screening cost is kept (the default),
+//! with 2 all three are starts. Three stages: every start runs
 //! `screen_iterations` on every `2 · coarse_stride`-th point, the `screen_keep` best run
 //! `coarse_iterations` on every `coarse_stride`-th point, the `keep` best `iterations` on all
 //! points; the lowest cost wins (ties by start order, so the fit is deterministic). Symmetric
@@ -79,6 +83,11 @@ pub struct FitParams {
     pub free_weight: f64,
     /// Huber threshold of the silhouette residual (m).
     pub free_huber: f64,
+    /// Placements tried per start rotation besides the centred one: the model slid along its
+    /// projected long axis so that one end of what the camera sees lies at the matching end of
+    /// the model (0: centred only; 1: both ends, the best of the three by the screening cost;
+    /// 2: both ends, each its own start).
+    pub anchors: usize,
 }
 
 /// Spacing of a model's distance grid (m).
@@ -93,7 +102,7 @@ impl Default for FitParams {
             max_points: 300,
             sphere_directions: 26,
             yaw_starts: 8,
-            screen_iterations: 3,
+            screen_iterations: 6,
             screen_keep: 24,
             coarse_iterations: 10,
             coarse_stride: 2,
@@ -103,6 +112,7 @@ impl Default for FitParams {
             margin: 0.004,
             free_weight: 1.0,
             free_huber: 0.01,
+            anchors: 1,
         }
     }
 }
@@ -202,7 +212,7 @@ impl Problem<'_> {
             let m = -(p - c).cross(&n);
             let j = Vector6::new(-n.x, -n.y, -n.z, m.x, m.y, m.z);
             if lin {
-                h += w * j * j.transpose();
+                add_outer(&mut h, w, &j);
                 g += w * d * j;
             }
             cost += rho;
@@ -210,11 +220,13 @@ impl Problem<'_> {
         let cam = self.view.camera;
         let (wd, ht) = (cam.width as i64, cam.height as i64);
         let fw = self.p.free_weight;
+        let bn = self.view.bin;
+        let (hx, hy, bw, bh) = (bn.inner[0] / 2.0, bn.inner[1] / 2.0, bn.wall, bn.height);
         // a residual d with IRLS weight w and cost ρ, all scaled by `fw`
         let mut add = |d: f64, w: f64, rho: f64, j: Vector6<f64>, cost: &mut f64| {
             *cost += fw * rho;
             if lin {
-                h += fw * w * j * j.transpose();
+                add_outer(&mut h, fw * w, &j);
                 g += fw * w * d * j;
             }
         };
@@ -227,7 +239,10 @@ impl Problem<'_> {
                     .map(|(c, h)| crate::plan::scene::box_sdf(&(x - c), h))
                     .fold(f64::INFINITY, f64::min)
             };
-            let b = bin(&x);
+            // inside the cavity or outside the bin's outer box nothing is inside a wall
+            let (ax, ay) = (x.x.abs(), x.y.abs());
+            let clear = (ax < hx && ay < hy && x.z > 0.0) || ax > hx + bw || ay > hy + bw || x.z > bh || x.z < -bw;
+            let b = if clear { f64::INFINITY } else { bin(&x) };
             if b < 0.0 {
                 let e = 1e-5;
                 let gb = V3::new(
@@ -297,6 +312,12 @@ impl Problem<'_> {
             let m = (x - c).cross(&gw);
             add(d, w, rho, Vector6::new(gw.x, gw.y, gw.z, m.x, m.y, m.z), &mut cost);
             viol += 1;
+        }
+        // the rank-one updates filled the upper triangle
+        for i in 0..6 {
+            for j in 0..i {
+                h[(i, j)] = h[(j, i)];
+            }
         }
         let k = stride as f64;
         (cost * k, h * k, g * k, viol)
@@ -520,6 +541,11 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
             (r, centroid - r * front)
         })
         .collect();
+    let starts = if p.anchors == 0 {
+        starts
+    } else {
+        anchored(prob, starts, &centroid, &up)
+    };
     // stages: (iterations, point stride, survivors)
     let stages = [
         (p.screen_iterations, 2 * p.coarse_stride.max(1), p.screen_keep),
@@ -549,6 +575,68 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
         free_violations: viol,
         points: prob.observed.len(),
     }
+}
+
+/// h += w · j jᵀ on the upper triangle (the caller mirrors it).
+#[inline]
+fn add_outer(h: &mut Matrix6<f64>, w: f64, j: &Vector6<f64>) {
+    for a in 0..6 {
+        let wa = w * j[a];
+        for b in a..6 {
+            h[(a, b)] += wa * j[b];
+        }
+    }
+}
+
+/// Each start (r, t) with the model slid along its long axis projected on the image plane, so
+/// that the end of the observed points lies at the model's end, both ways (`anchors`); with
+/// `anchors` 1 the lowest screening cost of the three placements is kept, with 2 all are starts.
+fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3) -> Vec<(M3, V3)> {
+    let m = prob.model;
+    let stride = 2 * prob.p.coarse_stride.max(1);
+    let mut out = Vec::with_capacity(starts.len() * 3);
+    for (r, t) in starts {
+        let a = r * m.axes.column(0);
+        let e = a - up * a.dot(up);
+        if e.norm() < 1e-6 {
+            out.push((r, t));
+            continue;
+        }
+        let e = e.normalize();
+        let (mut a0, mut a1) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (s, sn) in &m.points {
+            if (r * sn).dot(up) > 0.2 {
+                let k = e.dot(&(r * s + t - centroid));
+                a0 = a0.min(k);
+                a1 = a1.max(k);
+            }
+        }
+        let (mut o0, mut o1) = (f64::INFINITY, f64::NEG_INFINITY);
+        for x in &prob.observed {
+            let k = e.dot(&(x - centroid));
+            o0 = o0.min(k);
+            o1 = o1.max(k);
+        }
+        let mut cand = vec![(r, t)];
+        if a0.is_finite() && o0.is_finite() {
+            for d in [o0 - a0, o1 - a1] {
+                if d.abs() > 0.005 {
+                    cand.push((r, t + e * d));
+                }
+            }
+        }
+        if prob.p.anchors >= 2 {
+            out.extend(cand);
+        } else {
+            let best = cand
+                .into_iter()
+                .map(|(r, t)| (prob.eval(&r, &t, false, stride).0, r, t))
+                .min_by(|x, y| x.0.total_cmp(&y.0))
+                .expect("one placement");
+            out.push((best.1, best.2));
+        }
+    }
+    out
 }
 
 /// A distance transform over a window of the image: pixels `x0 .. x0 + w`, `y0 .. y0 + h`.
@@ -784,5 +872,48 @@ mod tests {
         let e = corner_error(&f[0].pose, &poses[0]);
         assert!(e < 0.002, "fitted corner error {e}");
         assert!(f[0].median_residual < 5e-4, "{}", f[0].median_residual);
+    }
+    /// A 20 cm bar on the floor, its first 12 cm hidden under a plate: the start centred on
+    /// what the camera sees is 6 cm off along the bar; the anchored start puts the seen end at
+    /// the model's end.
+    #[test]
+    fn an_occluded_bar_start_is_anchored_at_its_seen_end() {
+        let long = {
+            let m = cuboid(V3::zeros(), V3::new(0.10, 0.015, 0.01));
+            Object::from_part_meshes("long bar", Path::new("<long>"), [("body", &m)]).unwrap()
+        };
+        let plate = {
+            let m = cuboid(V3::zeros(), V3::new(0.08, 0.05, 0.005));
+            Object::from_part_meshes("plate", Path::new("<plate>"), [("body", &m)]).unwrap()
+        };
+        let truth = ScenePose::new(&M3::identity(), &V3::new(0.0, 0.0, 0.01));
+        let over = ScenePose::new(&M3::identity(), &V3::new(-0.06, 0.0, 0.06));
+        let (cam, bin, depth, inst) = view_of(&[(&long, truth), (&plate, over)]);
+        let view = view(&cam, &bin, &depth, &inst);
+        let fm = FitModel::new(&long);
+        let mut p = FitParams::default();
+        let prob = problem(&view, 1, &fm, &p).unwrap();
+        let centroid = prob.observed.iter().fold(V3::zeros(), |a, b| a + b) / prob.observed.len() as f64;
+        let up = -prob.axis;
+        // the centred start of the true rotation, as fit_one places it
+        let (sum, n) = fm.points.iter().fold((V3::zeros(), 0usize), |(a, n), (s, sn)| {
+            if sn.dot(&up) > 0.2 { (a + s, n + 1) } else { (a, n) }
+        });
+        let centred = (M3::identity(), centroid - sum / n as f64);
+        let off = |t: &V3| (t - truth.t()).norm();
+        assert!(off(&centred.1) > 0.04, "centred start {} m off", off(&centred.1));
+        let best = anchored(&prob, vec![centred], &centroid, &up);
+        assert_eq!(best.len(), 1);
+        assert!(off(&best[0].1) < 0.01, "anchored start {} m off", off(&best[0].1));
+        // with every placement kept: the centred one and both ends
+        p.anchors = 2;
+        let prob = problem(&view, 1, &fm, &p).unwrap();
+        let all = anchored(&prob, vec![centred], &centroid, &up);
+        assert_eq!(all.len(), 3);
+        assert!(all.iter().any(|(_, t)| off(t) < 0.01));
+        // and the whole fit finds the bar's pose
+        p.anchors = 1;
+        let f = fit_scene(&view, &[1], &|id| (id == 1).then_some(&fm), &p).unwrap();
+        assert!(off(&f[0].pose.t()) < 0.005, "fitted {} m off", off(&f[0].pose.t()));
     }
 }

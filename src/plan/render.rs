@@ -115,23 +115,176 @@ fn cast(obj: &Object, pose: &ScenePose, o: &V3, d: &V3) -> Option<f64> {
 pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
     let (w, h) = (camera.width, camera.height);
     let o = camera.origin();
-    let boxes = bin.boxes();
-    let n = objects.len();
-    // per row: depth, instance, and the sorted object hits of each pixel
-    type Row = (Vec<u16>, Vec<u16>, Vec<Vec<(usize, f64)>>);
-    let rows: Vec<Row> = (0..h)
+    // per pixel: the sorted object hits
+    let hits: Vec<Vec<(usize, f64)>> = (0..h)
         .into_par_iter()
-        .map(|v| {
-            let mut depth = vec![0u16; w as usize];
-            let mut inst = vec![0u16; w as usize];
-            let mut hits = vec![Vec::new(); w as usize];
-            for u in 0..w {
-                let (d, kz) = camera.ray(u, v);
-                let mut hs: Vec<(usize, f64)> = objects
+        .flat_map_iter(|v| {
+            (0..w).map(move |u| {
+                let (d, _) = camera.ray(u, v);
+                objects
                     .iter()
                     .enumerate()
                     .filter_map(|(i, p)| cast(p.object, &p.pose, &o, &d).map(|t| (i, t)))
-                    .collect();
+                    .collect()
+            })
+        })
+        .collect();
+    assemble(camera, bin, objects, hits)
+}
+
+/// [`render`] with the objects rasterized instead of ray-cast: every triangle is projected,
+/// and a pixel centre inside a projection hits its triangle where the pixel's ray meets the
+/// triangle's plane — the hit a ray cast finds, up to round-off where a pixel centre lies on
+/// an edge (a test checks the two renders agree). Used for the fitted scene of model-based
+/// perception, where it is several times faster; ground truth keeps the ray cast. An object
+/// reaching behind the camera's plane is ray-cast.
+pub fn render_raster(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
+    let n = (camera.width * camera.height) as usize;
+    let per_object: Vec<Vec<(usize, f64)>> = objects
+        .par_iter()
+        .map(|p| raster_object(camera, p.object, &p.pose))
+        .collect();
+    let mut hits: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+    for (i, hs) in per_object.iter().enumerate() {
+        for &(px, t) in hs {
+            hits[px].push((i, t));
+        }
+    }
+    assemble(camera, bin, objects, hits)
+}
+
+/// First hit (distance along the unit ray) of every pixel that `obj` at `pose` covers, by
+/// rasterizing its triangles (see [`render_raster`]); pixel indices ascending.
+fn raster_object(camera: &Camera, obj: &Object, pose: &ScenePose) -> Vec<(usize, f64)> {
+    let Geometry::Mesh { components, .. } = &obj.geometry else {
+        return Vec::new();
+    };
+    let (w, h) = (camera.width as usize, camera.height as usize);
+    let r_cw = camera.r_wc().transpose();
+    let o = camera.origin();
+    let rc = r_cw * pose.r();
+    let tc = r_cw * (pose.t() - o);
+    let verts: Vec<Vec<V3>> = components
+        .iter()
+        .map(|c| {
+            c.mesh
+                .vertices()
+                .iter()
+                .map(|v| rc * V3::new(v.x, v.y, v.z) + tc)
+                .collect()
+        })
+        .collect();
+    const NEAR: f64 = 1e-4;
+    if verts.iter().flatten().any(|v| v.z <= NEAR) {
+        // behind the camera's plane: the ray cast handles it
+        let mut out = Vec::new();
+        for v in 0..camera.height {
+            for u in 0..camera.width {
+                let (d, _) = camera.ray(u, v);
+                if let Some(t) = cast(obj, pose, &o, &d) {
+                    out.push(((v * camera.width + u) as usize, t));
+                }
+            }
+        }
+        return out;
+    }
+    // continuous pixel coordinates, pixel centres at integers
+    let proj = |x: &V3| {
+        (
+            camera.fx * x.x / x.z + camera.cx - 0.5,
+            camera.fy * x.y / x.z + camera.cy - 0.5,
+        )
+    };
+    let (mut lo, mut hi) = ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY));
+    for x in verts.iter().flatten() {
+        let (a, b) = proj(x);
+        lo = (lo.0.min(a), lo.1.min(b));
+        hi = (hi.0.max(a), hi.1.max(b));
+    }
+    let clampi = |x: f64, m: usize| x.clamp(-1.0, m as f64) as i64;
+    let (u0, v0) = (clampi(lo.0.ceil(), w).max(0), clampi(lo.1.ceil(), h).max(0));
+    let (u1, v1) = (
+        clampi(hi.0.floor(), w).min(w as i64 - 1),
+        clampi(hi.1.floor(), h).min(h as i64 - 1),
+    );
+    if u1 < u0 || v1 < v0 {
+        return Vec::new();
+    }
+    let bw = (u1 - u0 + 1) as usize;
+    let mut buf = vec![f64::INFINITY; bw * (v1 - v0 + 1) as usize];
+    let cross2 = |a: (f64, f64), b: (f64, f64), p: (f64, f64)| (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+    for (c, vs) in components.iter().zip(&verts) {
+        for tri in c.mesh.indices() {
+            let (a, b, cc) = (vs[tri[0] as usize], vs[tri[1] as usize], vs[tri[2] as usize]);
+            let (pa, pb, pc) = (proj(&a), proj(&b), proj(&cc));
+            let area = cross2(pa, pb, pc);
+            if area.abs() < 1e-12 {
+                continue;
+            }
+            let nrm = (b - a).cross(&(cc - a));
+            let na = nrm.dot(&a);
+            let tu0 = (pa.0.min(pb.0).min(pc.0).ceil() as i64).max(u0);
+            let tu1 = (pa.0.max(pb.0).max(pc.0).floor() as i64).min(u1);
+            let tv0 = (pa.1.min(pb.1).min(pc.1).ceil() as i64).max(v0);
+            let tv1 = (pa.1.max(pb.1).max(pc.1).floor() as i64).min(v1);
+            for v in tv0..=tv1 {
+                for u in tu0..=tu1 {
+                    let q = (u as f64, v as f64);
+                    let (e0, e1, e2) = (cross2(pa, pb, q), cross2(pb, pc, q), cross2(pc, pa, q));
+                    let inside = if area > 0.0 {
+                        e0 >= 0.0 && e1 >= 0.0 && e2 >= 0.0
+                    } else {
+                        e0 <= 0.0 && e1 <= 0.0 && e2 <= 0.0
+                    };
+                    if !inside {
+                        continue;
+                    }
+                    let d = V3::new(
+                        (u as f64 + 0.5 - camera.cx) / camera.fx,
+                        (v as f64 + 0.5 - camera.cy) / camera.fy,
+                        1.0,
+                    )
+                    .normalize();
+                    let den = nrm.dot(&d);
+                    if den.abs() < 1e-15 {
+                        continue;
+                    }
+                    let t = na / den;
+                    let k = (v - v0) as usize * bw + (u - u0) as usize;
+                    if t > 0.0 && t < buf[k] {
+                        buf[k] = t;
+                    }
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for (k, &t) in buf.iter().enumerate() {
+        if t.is_finite() {
+            let (u, v) = (u0 as usize + k % bw, v0 as usize + k / bw);
+            out.push((v * w + u, t));
+        }
+    }
+    out
+}
+
+/// The render from every pixel's object hits (object index, distance along the unit ray):
+/// the bin's walls and floor, depth and instances, amodal masks and the pair counts.
+fn assemble(camera: &Camera, bin: &Bin, objects: &[Placed], mut hits: Vec<Vec<(usize, f64)>>) -> Render {
+    let (w, h) = (camera.width, camera.height);
+    let o = camera.origin();
+    let boxes = bin.boxes();
+    let n = objects.len();
+    // per row: depth and instance, the hits sorted
+    let rows: Vec<(Vec<u16>, Vec<u16>)> = hits
+        .par_chunks_mut(w as usize)
+        .enumerate()
+        .map(|(v, row)| {
+            let v = v as u32;
+            let mut depth = vec![0u16; w as usize];
+            let mut inst = vec![0u16; w as usize];
+            for (u, hs) in row.iter_mut().enumerate() {
+                let (d, kz) = camera.ray(u as u32, v);
                 hs.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
                 let tb = boxes
                     .iter()
@@ -142,12 +295,11 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
                     _ => (tb, 0),
                 };
                 if t.is_finite() {
-                    depth[u as usize] = (t * kz * 1000.0).round().clamp(1.0, 65535.0) as u16;
-                    inst[u as usize] = id;
+                    depth[u] = (t * kz * 1000.0).round().clamp(1.0, 65535.0) as u16;
+                    inst[u] = id;
                 }
-                hits[u as usize] = hs;
             }
-            (depth, inst, hits)
+            (depth, inst)
         })
         .collect();
     let mut r = Render {
@@ -164,8 +316,8 @@ pub fn render(camera: &Camera, bin: &Bin, objects: &[Placed]) -> Render {
         direct: vec![vec![0; n]; n],
         direct_uv: vec![vec![[0; 2]; n]; n],
     };
-    for (depth, inst, hits) in rows {
-        for (k, hs) in hits.iter().enumerate() {
+    for ((depth, inst), row) in rows.into_iter().zip(hits.chunks(w as usize)) {
+        for (k, hs) in row.iter().enumerate() {
             let px = r.depth_mm.len() + k;
             for (j, &(b, _)) in hs.iter().enumerate() {
                 r.amodal[b][px] = true;
@@ -610,6 +762,48 @@ mod tests {
         assert!(dropped.iter().all(|&i| matches!(i % w, 19 | 21)), "{dropped:?}");
         let share = dropped.len() as f64 / (2 * h) as f64;
         assert!((share - 0.5).abs() < 0.1, "{share}");
+    }
+
+    /// The rasterized render is the ray-cast one: a mug (handle, thin walls) leaning on a
+    /// turned box, both over the bin floor, from the default camera.
+    #[test]
+    fn the_rasterized_render_is_the_ray_cast_one() {
+        let mug = crate::object::procedural::demo_object().unwrap();
+        let bx = cube_object(0.04);
+        let cam = Camera::default();
+        let tilt = crate::math::axis_angle(&V3::new(1.0, 0.3, 0.0).normalize(), 0.5);
+        let turn = crate::math::axis_angle(&V3::z(), 0.7);
+        let placed = [
+            Placed {
+                id: 3,
+                object: &bx,
+                pose: ScenePose::new(&turn, &V3::new(0.02, -0.01, 0.04)),
+            },
+            Placed {
+                id: 5,
+                object: &mug,
+                pose: ScenePose::new(&tilt, &V3::new(-0.03, 0.02, 0.09)),
+            },
+        ];
+        let (a, b) = (
+            render(&cam, &Bin::default(), &placed),
+            render_raster(&cam, &Bin::default(), &placed),
+        );
+        let n = a.depth_mm.len();
+        let depth_off = (0..n).filter(|&i| a.depth_mm[i].abs_diff(b.depth_mm[i]) > 1).count();
+        let inst_off = (0..n).filter(|&i| a.instances[i] != b.instances[i]).count();
+        assert!(depth_off <= 2 && inst_off <= 2, "{depth_off} {inst_off}");
+        assert!(a.visible_px.iter().all(|&x| x > 1000), "{:?}", a.visible_px);
+        for k in 0..2 {
+            let off = (0..n).filter(|&i| a.amodal[k][i] != b.amodal[k][i]).count();
+            assert!(off <= 2, "object {k}: {off} pixels differ");
+            for j in 0..2 {
+                assert!(a.cover[k][j].abs_diff(b.cover[k][j]) <= 2);
+                assert!(a.direct[k][j].abs_diff(b.direct[k][j]) <= 2);
+            }
+        }
+        // the mug covers part of the box, so the pair counts are not trivially zero
+        assert!(a.cover[1][0] > 100, "{}", a.cover[1][0]);
     }
 
     #[test]

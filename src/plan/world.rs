@@ -7,7 +7,7 @@ use crate::plan::models::{Model, ModelCache};
 use crate::plan::perceive::{Observation, PerceiveParams, check_images, perceive};
 use crate::plan::physics::{BinPhysics, body_pose, insert_bin, rapier_pose, settle};
 use crate::plan::planner::{GraspLibrary, LibGrasp, Plan, PlanParams, Status, WorldObject, best_grasp, order_removals};
-use crate::plan::render::{Placed, Render, read_png16, render};
+use crate::plan::render::{Placed, Render, read_png16, render, render_raster};
 use crate::plan::scene::{Scene, ScenePose};
 use crate::plan::truth::{GtParams, graph_from_render};
 use rapier3d_f64::prelude::*;
@@ -214,7 +214,7 @@ pub fn infer_graph(
 }
 
 /// Model-based perception: every instance the masks show is fitted with its model
-/// ([`fit_scene`]), the fitted objects are rendered with the bin ([`render`]) and the graph is
+/// ([`fit_scene`]), the fitted objects are rendered with the bin ([`render_raster`]) and the graph is
 /// the ground truth's rule ([`graph_from_render`]) on that render, with the observed masks for
 /// where two objects' visible masks meet. Ids in the masks that the scene does not list are an
 /// error. Returns the graph and the fitted poses.
@@ -252,7 +252,7 @@ pub fn fitted_graph(
             })
         })
         .collect();
-    let mut r = render(&scene.camera, &scene.bin, &placed);
+    let mut r = render_raster(&scene.camera, &scene.bin, &placed);
     r.instances = inst.to_vec();
     Ok((graph_from_render(&r, &cfg.gt), fitted))
 }
