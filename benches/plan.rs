@@ -4,7 +4,8 @@
 //! images without models (model-free) and with pose fitting of the models (model-based,
 //! the models' distance grids built before timing), a whole model-free plan without grasp
 //! synthesis (graph, paths, order), the oracle's graph (a ray-cast render of the 3D
-//! scene), and the scene's render alone, ray-cast and rasterized.
+//! scene), and the scene's render alone, ray-cast and rasterized. `FIT='{"anchors": 2}'`
+//! times the model-based graph with other pose-fit settings (`FitParams` as JSON).
 use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
 use dexgrasp::plan::models::ModelCache;
