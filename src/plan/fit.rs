@@ -873,6 +873,7 @@ mod tests {
         assert!(e < 0.002, "fitted corner error {e}");
         assert!(f[0].median_residual < 5e-4, "{}", f[0].median_residual);
     }
+
     /// A 20 cm bar on the floor, its first 12 cm hidden under a plate: the start centred on
     /// what the camera sees is 6 cm off along the bar; the anchored start puts the seen end at
     /// the model's end.

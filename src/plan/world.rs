@@ -214,9 +214,9 @@ pub fn infer_graph(
 }
 
 /// Model-based perception: every instance the masks show is fitted with its model
-/// ([`fit_scene`]), the fitted objects are rendered with the bin ([`render_raster`]) and the graph is
-/// the ground truth's rule ([`graph_from_render`]) on that render, with the observed masks for
-/// where two objects' visible masks meet. Ids in the masks that the scene does not list are an
+/// ([`fit_scene`]), the fitted objects are rendered with the bin ([`render_raster`]) and the
+/// graph is the ground truth's rule ([`graph_from_render`]) on that render, with the observed
+/// masks for where two objects' visible masks meet. Ids in the masks that the scene does not list are an
 /// error. Returns the graph and the fitted poses.
 pub fn fitted_graph(
     state: &SceneState,
