@@ -9,7 +9,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
 use dexgrasp::plan::models::ModelCache;
-use dexgrasp::plan::render::{Placed, render, render_raster};
+use dexgrasp::plan::render::{render, render_raster};
 use dexgrasp::plan::scene::Scene;
 use dexgrasp::plan::world::{Mode, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
 use std::hint::black_box;
@@ -76,15 +76,7 @@ fn benches(c: &mut Criterion) {
     });
     // the scene's render alone, ray-cast (ground truth, oracle) and rasterized (the fitted
     // scene of model-based perception)
-    let placed: Vec<Placed> = state
-        .objects
-        .iter()
-        .map(|o| Placed {
-            id: o.id,
-            object: &o.model.object,
-            pose: o.pose,
-        })
-        .collect();
+    let placed = state.placed();
     let (cam, bin) = (&state.scene.camera, &state.scene.bin);
     group.bench_function("render_ray_cast", |b| b.iter(|| black_box(render(cam, bin, &placed))));
     group.bench_function("render_raster", |b| {

@@ -528,18 +528,7 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
     }
     let starts: Vec<(M3, V3)> = rots
         .into_iter()
-        .map(|r| {
-            // the mean of the model's camera-facing samples onto the observed centroid
-            let (sum, n) = m.points.iter().fold((V3::zeros(), 0usize), |(a, n), (s, sn)| {
-                if (r * sn).dot(&up) > 0.2 {
-                    (a + s, n + 1)
-                } else {
-                    (a, n)
-                }
-            });
-            let front = if n > 0 { sum / n as f64 } else { m.center };
-            (r, centroid - r * front)
-        })
+        .map(|r| (r, centred_start(m, &r, &centroid, &up)))
         .collect();
     let starts = if p.anchors == 0 {
         starts
@@ -577,6 +566,23 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
     }
 }
 
+/// The model's samples (object frame) whose normals face the camera (`up`: toward it) at
+/// rotation `r`.
+fn facing<'a>(m: &'a FitModel, r: &'a M3, up: &'a V3) -> impl Iterator<Item = &'a V3> + 'a {
+    m.points
+        .iter()
+        .filter(move |(_, sn)| (r * sn).dot(up) > 0.2)
+        .map(|(s, _)| s)
+}
+
+/// The translation that puts the mean of the model's camera-facing samples at rotation `r` on
+/// the observed centroid (the bounding-box centre when none faces the camera).
+fn centred_start(m: &FitModel, r: &M3, centroid: &V3, up: &V3) -> V3 {
+    let (sum, n) = facing(m, r, up).fold((V3::zeros(), 0usize), |(a, n), s| (a + s, n + 1));
+    let front = if n > 0 { sum / n as f64 } else { m.center };
+    centroid - r * front
+}
+
 /// h += w · j jᵀ on the upper triangle (the caller mirrors it).
 #[inline]
 fn add_outer(h: &mut Matrix6<f64>, w: f64, j: &Vector6<f64>) {
@@ -604,12 +610,10 @@ fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3) -> Ve
         }
         let e = e.normalize();
         let (mut a0, mut a1) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (s, sn) in &m.points {
-            if (r * sn).dot(up) > 0.2 {
-                let k = e.dot(&(r * s + t - centroid));
-                a0 = a0.min(k);
-                a1 = a1.max(k);
-            }
+        for s in facing(m, &r, up) {
+            let k = e.dot(&(r * s + t - centroid));
+            a0 = a0.min(k);
+            a1 = a1.max(k);
         }
         let (mut o0, mut o1) = (f64::INFINITY, f64::NEG_INFINITY);
         for x in &prob.observed {
@@ -897,10 +901,7 @@ mod tests {
         let centroid = prob.observed.iter().fold(V3::zeros(), |a, b| a + b) / prob.observed.len() as f64;
         let up = -prob.axis;
         // the centred start of the true rotation, as fit_one places it
-        let (sum, n) = fm.points.iter().fold((V3::zeros(), 0usize), |(a, n), (s, sn)| {
-            if sn.dot(&up) > 0.2 { (a + s, n + 1) } else { (a, n) }
-        });
-        let centred = (M3::identity(), centroid - sum / n as f64);
+        let centred = (M3::identity(), centred_start(&fm, &M3::identity(), &centroid, &up));
         let off = |t: &V3| (t - truth.t()).norm();
         assert!(off(&centred.1) > 0.04, "centred start {} m off", off(&centred.1));
         let best = anchored(&prob, vec![centred], &centroid, &up);

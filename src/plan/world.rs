@@ -102,18 +102,21 @@ impl SceneState {
         self.objects.iter().find(|o| o.id == id)
     }
 
-    /// Render what the camera sees now.
-    pub fn render(&self) -> Render {
-        let placed: Vec<Placed> = self
-            .objects
+    /// Every object at its current pose, as the renderers take them.
+    pub fn placed(&self) -> Vec<Placed<'_>> {
+        self.objects
             .iter()
             .map(|o| Placed {
                 id: o.id,
                 object: &o.model.object,
                 pose: o.pose,
             })
-            .collect();
-        render(&self.scene.camera, &self.scene.bin, &placed)
+            .collect()
+    }
+
+    /// Render what the camera sees now.
+    pub fn render(&self) -> Render {
+        render(&self.scene.camera, &self.scene.bin, &self.placed())
     }
 
     fn world_objects(&self) -> Vec<WorldObject<'_>> {
