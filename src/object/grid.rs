@@ -314,7 +314,9 @@ impl Grid {
         self.eval_impl(p, true)
     }
 
+    // inlined so that `eval`'s constant `hess = false` removes the Hessian's work
     #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
     fn eval_impl(&self, p: &V3, hess: bool) -> (f64, V3, M3) {
         let h = self.spacing;
         let mut u = [0.0; 3];
@@ -330,11 +332,15 @@ impl Grid {
             base[a] = b;
             u[a] = xc - b as f64;
         }
+        // the cell's eight corners: one base index and the strides of the three axes
+        let (sy, sz) = (self.dims[0], self.dims[0] * self.dims[1]);
+        let i0 = base[0] + sy * base[1] + sz * base[2];
+        let corners = &self.data[i0..=i0 + 1 + sy + sz];
         let mut c = [[[0.0; 2]; 2]; 2];
         for (di, ci) in c.iter_mut().enumerate() {
             for (dj, cj) in ci.iter_mut().enumerate() {
                 for (dk, ck) in cj.iter_mut().enumerate() {
-                    *ck = self.at(base[0] + di, base[1] + dj, base[2] + dk);
+                    *ck = corners[di + sy * dj + sz * dk] as f64;
                 }
             }
         }

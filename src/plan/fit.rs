@@ -88,6 +88,10 @@ pub struct FitParams {
     /// the model (0: centred only; 1: both ends, the best of the three by the screening cost;
     /// 2: both ends, each its own start).
     pub anchors: usize,
+    /// With `anchors` 1: the screening iterations all three placements of a start rotation
+    /// run before the one with the lowest cost is kept (0: chosen at the start, by the
+    /// screening cost; `screen_iterations` or more: as `anchors` 2).
+    pub placement_iterations: usize,
 }
 
 /// Spacing of a model's distance grid (m).
@@ -104,6 +108,7 @@ impl Default for FitParams {
             yaw_starts: 8,
             screen_iterations: 6,
             screen_keep: 24,
+            placement_iterations: 0,
             coarse_iterations: 10,
             coarse_stride: 2,
             keep: 4,
@@ -193,8 +198,12 @@ struct Problem<'a> {
 
 impl Problem<'_> {
     /// Cost, and the normal equations (JᵀWJ, JᵀWr) when `lin`; `stride` > 1 uses every
-    /// stride-th observed and model point (the coarse stage; costs are scaled back).
-    fn eval(&self, r: &M3, t: &V3, lin: bool, stride: usize) -> (f64, Matrix6<f64>, Vector6<f64>, usize) {
+    /// stride-th observed and model point (the coarse stage; costs are scaled back). Every
+    /// term is ≥ 0, so once the partial cost exceeds `bound` the evaluation stops and returns
+    /// an infinite cost (a trial step that cannot be accepted).
+    fn eval(&self, r: &M3, t: &V3, lin: bool, stride: usize, bound: f64) -> (f64, Matrix6<f64>, Vector6<f64>, usize) {
+        let kf = stride as f64;
+        let over = (f64::INFINITY, Matrix6::zeros(), Vector6::zeros(), 0);
         let c = r * self.model.center + t;
         let mut h = Matrix6::zeros();
         let mut g = Vector6::zeros();
@@ -216,6 +225,9 @@ impl Problem<'_> {
                 g += w * d * j;
             }
             cost += rho;
+            if cost * kf > bound {
+                return over;
+            }
         }
         let cam = self.view.camera;
         let (wd, ht) = (cam.width as i64, cam.height as i64);
@@ -231,6 +243,9 @@ impl Problem<'_> {
             }
         };
         for (s, sn) in self.model.points.iter().step_by(stride) {
+            if cost * kf > bound {
+                return over;
+            }
             let x = r * s + t;
             // bin walls and floor
             let bin = |x: &V3| {
@@ -264,8 +279,12 @@ impl Problem<'_> {
             // continuous pixel coordinates (pixel centres at integers)
             let uf = cam.fx * xc.x / xc.z + cam.cx - 0.5;
             let vf = cam.fy * xc.y / xc.z + cam.cy - 0.5;
-            let (u, v) = (uf.round() as i64, vf.round() as i64);
-            if u < 0 || v < 0 || u >= wd || v >= ht {
+            // the nearest pixel (f64::round, without its libm call); off the image: nothing
+            if uf <= -0.5 || vf <= -0.5 {
+                continue;
+            }
+            let (u, v) = (round_nonneg(uf), round_nonneg(vf));
+            if u >= wd || v >= ht {
                 continue;
             }
             let pix = (v * wd + u) as usize;
@@ -319,8 +338,7 @@ impl Problem<'_> {
                 h[(i, j)] = h[(j, i)];
             }
         }
-        let k = stride as f64;
-        (cost * k, h * k, g * k, viol)
+        (cost * kf, h * kf, g * kf, viol)
     }
 
     /// The distance (px) from continuous pixel coordinates (u, v) to the instance's mask,
@@ -334,9 +352,10 @@ impl Problem<'_> {
             v.clamp(y0, y0 + (win.h - 1) as f64),
         );
         let (lu, lv) = (uc - x0, vc - y0);
+        // lu, lv ≥ 0: truncation is the floor (without a libm call)
         let (u0, v0) = (
-            (lu.floor() as usize).min(win.w.saturating_sub(2)),
-            (lv.floor() as usize).min(win.h.saturating_sub(2)),
+            (lu as usize).min(win.w.saturating_sub(2)),
+            (lv as usize).min(win.h.saturating_sub(2)),
         );
         let (a, b) = (lu - u0 as f64, lv - v0 as f64);
         let at = |x: usize, y: usize| win.data[(y * win.w + x).min(win.data.len() - 1)] as f64;
@@ -345,6 +364,9 @@ impl Problem<'_> {
         let mut du = (d10 - d00) * (1.0 - b) + (d11 - d01) * b;
         let mut dv = (d01 - d00) * (1.0 - a) + (d11 - d10) * a;
         let (ou, ov) = (u - uc, v - vc);
+        if ou == 0.0 && ov == 0.0 {
+            return (d, du, dv);
+        }
         let out = ou.hypot(ov);
         if out > 0.0 {
             // outside the window: the field grows with the distance to it
@@ -368,7 +390,7 @@ impl Problem<'_> {
     /// Levenberg–Marquardt from (r, t) for `iters` iterations; returns the pose and cost.
     fn refine(&self, mut r: M3, mut t: V3, iters: usize, stride: usize) -> (M3, V3, f64) {
         let mut lambda = 1e-3;
-        let (mut cost, mut h, mut g, _) = self.eval(&r, &t, true, stride);
+        let (mut cost, mut h, mut g, _) = self.eval(&r, &t, true, stride, f64::INFINITY);
         for _ in 0..iters {
             // Marquardt's scaling: each parameter damped by its own curvature (metres and
             // radians differ by the lever arm squared)
@@ -392,7 +414,8 @@ impl Problem<'_> {
             let r2 = crate::math::orthonormalize(&(rot * r));
             let c2 = c + V3::new(s[0], s[1], s[2]);
             let t2 = c2 - r2 * self.model.center;
-            let (c2cost, h2, g2, _) = self.eval(&r2, &t2, true, stride);
+            // a trial costing more than the current pose is rejected: its evaluation may stop early
+            let (c2cost, h2, g2, _) = self.eval(&r2, &t2, true, stride, cost);
             if c2cost < cost {
                 (r, t, cost, h, g) = (r2, t2, c2cost, h2, g2);
                 lambda = (lambda / 3.0).max(1e-7);
@@ -475,7 +498,7 @@ pub fn score_pose(
 ) -> Option<(f64, usize, f64)> {
     let prob = problem(view, id, model, p)?;
     let (r, t) = (pose.r(), pose.t());
-    let (cost, _, _, viol) = prob.eval(&r, &t, false, 1);
+    let (cost, _, _, viol) = prob.eval(&r, &t, false, 1, f64::INFINITY);
     Some((cost, viol, prob.median_residual(&r, &t)))
 }
 
@@ -530,19 +553,34 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
         .into_iter()
         .map(|r| (r, centred_start(m, &r, &centroid, &up)))
         .collect();
-    let starts = if p.anchors == 0 {
-        starts
+    // each start's rotation (its group): with `placement_iterations` the placements of one
+    // rotation are screened together and the best goes on
+    let grouped = p.anchors == 1 && p.placement_iterations > 0;
+    let (starts, groups): (Vec<(M3, V3)>, Vec<usize>) = if p.anchors == 0 {
+        let g = (0..starts.len()).collect();
+        (starts, g)
     } else {
-        anchored(prob, starts, &centroid, &up)
+        anchored(prob, starts, &centroid, &up, grouped)
     };
-    // stages: (iterations, point stride, survivors)
-    let stages = [
-        (p.screen_iterations, 2 * p.coarse_stride.max(1), p.screen_keep),
-        (p.coarse_iterations, p.coarse_stride.max(1), p.keep),
-        (p.iterations, 1, 1),
-    ];
+    // stages: (iterations, point stride, survivors, best per group only); the screening split
+    // where placements are chosen
+    let screen = 2 * p.coarse_stride.max(1);
+    let mut stages = Vec::with_capacity(4);
+    if grouped && p.placement_iterations < p.screen_iterations {
+        stages.push((p.placement_iterations, screen, usize::MAX, true));
+        stages.push((
+            p.screen_iterations - p.placement_iterations,
+            screen,
+            p.screen_keep,
+            false,
+        ));
+    } else {
+        stages.push((p.screen_iterations, screen, p.screen_keep, false));
+    }
+    stages.push((p.coarse_iterations, p.coarse_stride.max(1), p.keep, false));
+    stages.push((p.iterations, 1, 1, false));
     let mut runs: Vec<(f64, usize, M3, V3)> = starts.iter().enumerate().map(|(i, (r, t))| (0.0, i, *r, *t)).collect();
-    for (iters, stride, keep) in stages {
+    for (iters, stride, keep, per_group) in stages {
         runs = runs
             .into_iter()
             .map(|(_, i, r, t)| {
@@ -552,11 +590,16 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
             .collect();
         // lowest cost first, ties by start order
         runs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if per_group {
+            // the first (best) run of each group
+            let mut seen = vec![false; starts.len()];
+            runs.retain(|x| !std::mem::replace(&mut seen[groups[x.1]], true));
+        }
         runs.truncate(keep.max(1));
     }
     let best = runs.into_iter().next();
     let (_, _, r, t) = best.expect("at least one start");
-    let (_, _, _, viol) = prob.eval(&r, &t, false, 1);
+    let (_, _, _, viol) = prob.eval(&r, &t, false, 1, f64::INFINITY);
     FittedPose {
         id,
         pose: ScenePose::new(&r, &t),
@@ -583,6 +626,17 @@ fn centred_start(m: &FitModel, r: &M3, centroid: &V3, up: &V3) -> V3 {
     centroid - r * front
 }
 
+/// `x.round()` (halves away from zero) for x > −0.5, by truncation: the same value, without
+/// the libm call.
+#[inline]
+fn round_nonneg(x: f64) -> i64 {
+    if x < 0.0 {
+        return 0;
+    }
+    let t = x as i64;
+    t + i64::from(x - t as f64 >= 0.5)
+}
+
 /// h += w · j jᵀ on the upper triangle (the caller mirrors it).
 #[inline]
 fn add_outer(h: &mut Matrix6<f64>, w: f64, j: &Vector6<f64>) {
@@ -596,16 +650,19 @@ fn add_outer(h: &mut Matrix6<f64>, w: f64, j: &Vector6<f64>) {
 
 /// Each start (r, t) with the model slid along its long axis projected on the image plane, so
 /// that the end of the observed points lies at the model's end, both ways (`anchors`); with
-/// `anchors` 1 the lowest screening cost of the three placements is kept, with 2 all are starts.
-fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3) -> Vec<(M3, V3)> {
+/// `anchors` 1 the lowest screening cost of the three placements is kept, with 2 (or `all`)
+/// all are starts. Returns the starts and each one's index in `starts` (its rotation).
+fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3, all: bool) -> (Vec<(M3, V3)>, Vec<usize>) {
     let m = prob.model;
     let stride = 2 * prob.p.coarse_stride.max(1);
     let mut out = Vec::with_capacity(starts.len() * 3);
-    for (r, t) in starts {
+    let mut groups = Vec::with_capacity(starts.len() * 3);
+    for (k, (r, t)) in starts.into_iter().enumerate() {
         let a = r * m.axes.column(0);
         let e = a - up * a.dot(up);
         if e.norm() < 1e-6 {
             out.push((r, t));
+            groups.push(k);
             continue;
         }
         let e = e.normalize();
@@ -629,18 +686,23 @@ fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3) -> Ve
                 }
             }
         }
-        if prob.p.anchors >= 2 {
+        if prob.p.anchors >= 2 || all {
+            groups.extend(std::iter::repeat_n(k, cand.len()));
             out.extend(cand);
         } else {
-            let best = cand
-                .into_iter()
-                .map(|(r, t)| (prob.eval(&r, &t, false, stride).0, r, t))
-                .min_by(|x, y| x.0.total_cmp(&y.0))
-                .expect("one placement");
+            // the first of the lowest cost; a placement's evaluation stops once it costs more
+            let mut best = (f64::INFINITY, r, t);
+            for (r, t) in cand {
+                let c = prob.eval(&r, &t, false, stride, best.0).0;
+                if c < best.0 {
+                    best = (c, r, t);
+                }
+            }
             out.push((best.1, best.2));
+            groups.push(k);
         }
     }
-    out
+    (out, groups)
 }
 
 /// A distance transform over a window of the image: pixels `x0 .. x0 + w`, `y0 .. y0 + h`.
@@ -735,6 +797,20 @@ mod tests {
     use crate::object::procedural::cuboid;
     use crate::plan::render::{Placed, render};
     use std::path::Path;
+
+    /// `round_nonneg` is `f64::round` on (−0.5, ∞): halves, their neighbours one ulp off, and
+    /// a spread of pixel coordinates.
+    #[test]
+    fn round_nonneg_is_round() {
+        let mut xs = vec![-0.49999999999999994, -0.25, -0.0, 0.0, 0.5, 1.5, 2.5, 319.5, 1e9 + 0.5];
+        for k in 0..2000 {
+            let h = k as f64 * 0.5;
+            xs.extend([h, h.next_up(), h.next_down(), k as f64 * 0.1234567]);
+        }
+        for x in xs.into_iter().filter(|&x| x > -0.5) {
+            assert_eq!(round_nonneg(x), x.round() as i64, "{x:e}");
+        }
+    }
 
     fn bar() -> Object {
         let m = cuboid(V3::zeros(), V3::new(0.05, 0.02, 0.01));
@@ -833,7 +909,7 @@ mod tests {
         // away from the optimum, so that every residual kind is active and smooth
         let r = crate::math::axis_angle(&V3::x(), 0.1) * poses[0].r();
         let t = poses[0].t() + V3::new(0.004, -0.003, 0.002);
-        let (c0, _, g, _) = prob.eval(&r, &t, true, 1);
+        let (c0, _, g, _) = prob.eval(&r, &t, true, 1, f64::INFINITY);
         assert!(c0 > 0.0);
         let c = r * fm.center + t;
         for k in 0..6 {
@@ -844,7 +920,7 @@ mod tests {
                 let rot = crate::math::exp_so3(&V3::new(v[3], v[4], v[5]));
                 let r2 = rot * r;
                 let t2 = c + V3::new(v[0], v[1], v[2]) - r2 * fm.center;
-                prob.eval(&r2, &t2, false, 1).0
+                prob.eval(&r2, &t2, false, 1, f64::INFINITY).0
             };
             // the cost is Σ w ρ, its gradient 2 Jᵀ W r (Huber's ρ is scaled to match)
             let fd = (cost_at(e) - cost_at(-e)) / (2.0 * e);
@@ -904,14 +980,14 @@ mod tests {
         let centred = (M3::identity(), centred_start(&fm, &M3::identity(), &centroid, &up));
         let off = |t: &V3| (t - truth.t()).norm();
         assert!(off(&centred.1) > 0.04, "centred start {} m off", off(&centred.1));
-        let best = anchored(&prob, vec![centred], &centroid, &up);
-        assert_eq!(best.len(), 1);
+        let (best, groups) = anchored(&prob, vec![centred], &centroid, &up, false);
+        assert_eq!((best.len(), groups), (1, vec![0]));
         assert!(off(&best[0].1) < 0.01, "anchored start {} m off", off(&best[0].1));
         // with every placement kept: the centred one and both ends
         p.anchors = 2;
         let prob = problem(&view, 1, &fm, &p).unwrap();
-        let all = anchored(&prob, vec![centred], &centroid, &up);
-        assert_eq!(all.len(), 3);
+        let (all, groups) = anchored(&prob, vec![centred], &centroid, &up, false);
+        assert_eq!((all.len(), groups), (3, vec![0; 3]));
         assert!(all.iter().any(|(_, t)| off(t) < 0.01));
         // and the whole fit finds the bar's pose
         p.anchors = 1;
