@@ -2,11 +2,12 @@
 //! setup from `experiments/sets/scenes_dev.txt` with the recipe's settings, but 25 cm bin
 //! walls so that all 20 stay in the bin; the first seed that keeps 20): the graph from the
 //! images without models (model-free) and with pose fitting of the models (model-based,
-//! the models' distance grids built before timing), a whole model-free plan without grasp
+//! the models' distance grids built before timing) and the pose fit alone, a whole model-free plan without grasp
 //! synthesis (graph, paths, order), the oracle's graph (a ray-cast render of the 3D
 //! scene), and the scene's render alone, ray-cast and rasterized. `FIT='{"anchors": 2}'`
 //! times the model-based graph with other pose-fit settings (`FitParams` as JSON).
 use criterion::{Criterion, criterion_group, criterion_main};
+use dexgrasp::plan::fit::{View, fit_scene};
 use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, write_scene};
 use dexgrasp::plan::models::ModelCache;
 use dexgrasp::plan::render::{render, render_raster};
@@ -70,6 +71,20 @@ fn benches(c: &mut Criterion) {
     }
     group.bench_function("model_based_graph", |b| {
         b.iter(|| black_box(infer_graph(&state, Some((&depth, &inst)), Mode::Perception, &cfg).unwrap()))
+    });
+    // the pose fit alone (what the model-based graph adds before its render and graph)
+    let view = View {
+        camera: &state.scene.camera,
+        bin: &state.scene.bin,
+        depth_mm: &depth,
+        instances: &inst,
+    };
+    let mut seen: Vec<u16> = inst.iter().copied().filter(|&i| i != 0).collect();
+    seen.sort_unstable();
+    seen.dedup();
+    let fit_model = |id: u16| state.get(id).map(|o| o.model.fit_model());
+    group.bench_function("pose_fit", |b| {
+        b.iter(|| black_box(fit_scene(&view, &seen, &fit_model, &cfg.fit).unwrap()))
     });
     group.bench_function("oracle_graph_render", |b| {
         b.iter(|| black_box(infer_graph(&state, None, Mode::Oracle, &cfg).unwrap()))

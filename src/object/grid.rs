@@ -308,6 +308,57 @@ impl Grid {
         (v, g)
     }
 
+    /// Value and gradient of the same interpolant as [`Self::eval`] (outside the box too),
+    /// by nested linear interpolation along x, y, z: about a third of `eval`'s arithmetic,
+    /// equal to it up to round-off but not bit for bit (the grasp optimizer keeps `eval`, so
+    /// that its recorded results do not move). Used by the pose fit.
+    #[inline]
+    pub fn eval_lerp(&self, p: &V3) -> (f64, V3) {
+        let inv = 1.0 / self.spacing;
+        let mut u = [0.0; 3];
+        let mut base = [0usize; 3];
+        let mut out = V3::zeros();
+        for a in 0..3 {
+            let x = (p[a] - self.origin[a]) * inv;
+            let xc = x.clamp(0.0, (self.dims[a] - 1) as f64);
+            out[a] = (x - xc) * self.spacing;
+            // xc ≥ 0: truncation is the floor
+            let b = (xc as usize).min(self.dims[a] - 2);
+            base[a] = b;
+            u[a] = xc - b as f64;
+        }
+        let (sy, sz) = (self.dims[0], self.dims[0] * self.dims[1]);
+        let i0 = base[0] + sy * base[1] + sz * base[2];
+        let c = &self.data[i0..=i0 + 1 + sy + sz];
+        let at = |j: usize, k: usize| (c[sy * j + sz * k] as f64, c[1 + sy * j + sz * k] as f64);
+        // along x: value and x-slope on the four x-edges (j, k)
+        let ex = |j: usize, k: usize| {
+            let (c0, c1) = at(j, k);
+            (c0 + u[0] * (c1 - c0), c1 - c0)
+        };
+        let (a00, a10, a01, a11) = (ex(0, 0), ex(1, 0), ex(0, 1), ex(1, 1));
+        // along y, at k = 0 and 1: value, x-slope, y-slope
+        let ey =
+            |a0: (f64, f64), a1: (f64, f64)| (a0.0 + u[1] * (a1.0 - a0.0), a0.1 + u[1] * (a1.1 - a0.1), a1.0 - a0.0);
+        let (b0, b1) = (ey(a00, a10), ey(a01, a11));
+        // along z
+        let lz = |x0: f64, x1: f64| x0 + u[2] * (x1 - x0);
+        let mut v = lz(b0.0, b1.0);
+        let mut g = V3::new(lz(b0.1, b1.1), lz(b0.2, b1.2), b1.0 - b0.0) * inv;
+        let on = out.norm();
+        if on > 0.0 {
+            // clamped axes: as in `eval`
+            for a in 0..3 {
+                if out[a] != 0.0 {
+                    g[a] = 0.0;
+                }
+            }
+            v += on;
+            g += out / on;
+        }
+        (v, g)
+    }
+
     /// Value, gradient and Hessian of the interpolant at `p`.
     #[inline]
     pub fn eval_hessian(&self, p: &V3) -> (f64, V3, M3) {
@@ -405,6 +456,26 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `eval_lerp` is `eval` up to round-off, inside the box, on its faces and outside it.
+    #[test]
+    fn eval_lerp_is_eval() {
+        let g = Grid::build(V3::new(-0.03, -0.02, -0.025), V3::new(0.03, 0.02, 0.025), 0.004, |p| {
+            (p - V3::new(0.004, -0.003, 0.002)).norm() - 0.015 + 0.2 * p.x * p.y
+        });
+        let mut rng = 12345u64;
+        let mut next = || {
+            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..5000 {
+            let p = V3::new(next() - 0.5, next() - 0.5, next() - 0.5) * 0.09;
+            let (v0, g0) = g.eval(&p);
+            let (v1, g1) = g.eval_lerp(&p);
+            assert!((v0 - v1).abs() < 1e-12, "{p:?}: {v0} {v1}");
+            assert!((g0 - g1).norm() < 1e-9, "{p:?}: {g0:?} {g1:?}");
+        }
+    }
 
     /// Surface nets of a sphere's distance: every vertex within one cell of the sphere, every
     /// edge shared by exactly two triangles in opposite directions (closed, consistently

@@ -212,7 +212,7 @@ impl Problem<'_> {
         let rt = r.transpose();
         let k = self.p.huber;
         for p in self.observed.iter().step_by(stride) {
-            let (d, gr) = self.model.sdf.eval(&(rt * (p - t)));
+            let (d, gr) = self.model.sdf.eval_lerp(&(rt * (p - t)));
             let n = r * gr;
             let a = d.abs();
             // Huber as iteratively reweighted least squares; the cost is Huber's ρ (×2)
@@ -381,7 +381,7 @@ impl Problem<'_> {
         let mut res: Vec<f64> = self
             .observed
             .iter()
-            .map(|x| self.model.sdf.eval(&(r.transpose() * (x - t))).0.abs())
+            .map(|x| self.model.sdf.eval_lerp(&(r.transpose() * (x - t))).0.abs())
             .collect();
         res.sort_by(f64::total_cmp);
         res[res.len() / 2]
