@@ -148,6 +148,12 @@ pub struct InitParams {
     /// the development meshes, the view-trained diffusion model, 80 iterations) delivered rose
     /// 81.6 → 88.7 % but held fell 42.6 → 25.6 % (`experiments/train/README.md`).
     pub proposal_clearance: f64,
+    /// With a table plane (`energy.table`) or scene obstacles
+    /// ([`crate::energy::EnergyModel::set_obstacles`]), a hull start is drawn up to this many
+    /// times until no hand sphere lies below the table or inside an obstacle; when none is
+    /// clear, the draw reaching least into them is kept (1: the first draw, as without a
+    /// scene). A start from under the table cannot get out: the object is in the way.
+    pub scene_tries: usize,
 }
 
 impl Default for InitParams {
@@ -162,6 +168,7 @@ impl Default for InitParams {
             axis_jitter: 20f64.to_radians(),
             axis_min_ratio: 2.0,
             proposal_clearance: 0.0,
+            scene_tries: 16,
         }
     }
 }
@@ -247,6 +254,10 @@ impl Default for PolishParams {
 pub struct ValidityParams {
     /// Largest allowed penetration, either direction (mm).
     pub max_penetration_mm: f64,
+    /// With a scene (table plane, obstacles): largest allowed reach of a hand sphere below the
+    /// table or into an obstacle (mm; the planner's clearance tolerance,
+    /// [`crate::plan::planner::PlanParams::collision_tol`]).
+    pub max_scene_penetration_mm: f64,
     /// Fewest digits (thumb counts, palm does not) within `contact_mm` of the object. (On the
     /// YCB development objects, grasps touching with 4 digits held 31 % of the time in MuJoCo,
     /// with all 5 74 %; 5 held no more grasps in all, and almost no mug-handle grasp has 5.)
@@ -332,6 +343,7 @@ impl Default for ValidityParams {
     fn default() -> Self {
         ValidityParams {
             max_penetration_mm: 5.0,
+            max_scene_penetration_mm: 3.0,
             min_fingers: 3,
             contact_mm: 5.0,
             min_target_share: 0.6,
@@ -511,6 +523,9 @@ impl Config {
         if !(0.0..=1.0).contains(&self.anneal.switch_probability) {
             return Err(Error::Config("anneal.switch_probability must be in [0, 1]".into()));
         }
+        if !(1..=1024).contains(&self.init.scene_tries) {
+            return Err(Error::Config("init.scene_tries must be 1 to 1024".into()));
+        }
         if !(1..=4).contains(&self.init.finger_contacts) {
             return Err(Error::Config("init.finger_contacts must be 1 to 4".into()));
         }
@@ -624,6 +639,12 @@ impl Config {
                 "validity.max_settle_mm and validity.max_settle_deg must be finite and ≥ 0".into(),
             ));
         }
+        let sp = self.validity.max_scene_penetration_mm;
+        if !(sp.is_finite() && sp >= 0.0) {
+            return Err(Error::Config(format!(
+                "validity.max_scene_penetration_mm must be finite and ≥ 0, got {sp}"
+            )));
+        }
         Ok(())
     }
 }
@@ -640,7 +661,7 @@ mod tests {
         // a schedule shorter than the children's: they run the whole of it
         c.anneal.iterations = 10;
         c.validate().unwrap();
-        let bad: [fn(&mut Config); 20] = [
+        let bad: [fn(&mut Config); 22] = [
             |c| c.reseed.share = 1.5,
             |c| c.reseed.rotation_deg = f64::NAN,
             |c| c.reseed.min_parent_share = -0.1,
@@ -655,6 +676,8 @@ mod tests {
             |c| c.stages.retreat_m = vec![f64::INFINITY],
             |c| c.stages.path_samples = 0,
             |c| c.validity.max_settle_deg = f64::NAN,
+            |c| c.validity.max_scene_penetration_mm = -1.0,
+            |c| c.init.scene_tries = 0,
             |c| c.validity.preferred_target_share = 1.5,
             |c| c.energy.rank_eps = 0.0,
             |c| c.energy.part_margin = f64::NAN,

@@ -71,6 +71,11 @@ pub struct QuickMetrics {
     /// ([`crate::sim::hold::HoldResult::directions_held`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hold_directions: Option<u8>,
+    /// With a scene (a table plane or obstacles, [`crate::energy::EnergyModel::set_obstacles`]):
+    /// the deepest hand sphere below the table or inside an obstacle (mm, ≥ 0, by the
+    /// obstacle grid); valid grasps have at most `validity.max_scene_penetration_mm`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene_penetration_mm: Option<f64>,
 }
 
 /// Precomputed hand surface samples per link (joint frame) for metrics.
@@ -220,6 +225,7 @@ pub fn quick_metrics(
             settle_deg: None,
             hold_test: None,
             hold_directions: None,
+            scene_penetration_mm: None,
         },
         contacts,
     )

@@ -139,6 +139,38 @@ fn gradient_part() {
 fn gradient_table() {
     assert!(check_term(|w| w.table = 1.0, |t| t.table, 9) > 2);
 }
+/// The hand-into-object term with scene obstacles (`EnergyModel::set_obstacles`): a solid
+/// ball beside the object and a slab under it; the obstacles' part is active at several of
+/// the test poses.
+#[test]
+fn gradient_hand_into_obstacles() {
+    let base = fixture();
+    let obj = demo_object().unwrap();
+    let (lo, hi) = obj.bbox;
+    let ball = V3::new(hi.x + 0.01, 0.5 * (lo.y + hi.y), 0.5 * (lo.z + hi.z));
+    let mut m = base.base.clone();
+    m.set_obstacles(0.12, 0.005, |p| ((p - ball).norm() - 0.03).min(p.z - (lo.z - 0.005)));
+    let f = Fixture {
+        base: m,
+        hull: HullSampler::new(&obj, &parts::resolve(&obj, &["handle".into()], &[], None).unwrap(), 0.0).unwrap(),
+    };
+    assert!(check_term_on(&f, |w| w.hpen = 1.0, |t| t.hpen, 15) > 3);
+    // poses where the obstacles add to the term
+    let mut rng = StdRng::seed_from_u64(15);
+    let mut ip = f.base.config.init.clone();
+    ip.standoff = [-0.035, 0.0];
+    let slots = ContactSlots::new(&f.base.hand);
+    let mut adds = 0;
+    for _ in 0..12 {
+        let pose = initial_pose(&f.base.hand, &f.hull, &ip, &mut rng);
+        let contacts = slots.initial(&mut rng, 3);
+        let q = pose.to_params();
+        let hpen = |m: &EnergyModel| m.evaluate(&q, &pose.rotation, &contacts, None).hpen;
+        adds += usize::from(hpen(&f.base) > hpen(&base.base) + 1e-9);
+    }
+    assert!(adds >= 3, "the obstacles add to the term at {adds} of 12 poses");
+}
+
 /// Every term with the test URDF robot hand and hands made from a (synthetic) MANO file, right
 /// and left, shaped.
 #[test]

@@ -31,6 +31,14 @@ CONFIGS=(
   'anchors2_screen6:{"anchors":2,"screen_iterations":6}'
   'anchors2_screen8:{"anchors":2,"screen_iterations":8}'
 )
+# ONLY="name …" runs (and tabulates) those settings alone
+if [ -n "${ONLY:-}" ]; then
+  SEL=()
+  for c in "${CONFIGS[@]}"; do
+    for o in $ONLY; do [ "${c%%:*}" = "$o" ] && SEL+=("$c"); done
+  done
+  CONFIGS=("${SEL[@]}")
+fi
 for c in "${CONFIGS[@]}"; do
   name=${c%%:*}
   fit=${c#*:}

@@ -158,6 +158,9 @@ pub struct EnergyModel {
     pub center: V3,
     /// Torque scale `L` of the friction-cone term (m): half the object's bounding-box diagonal.
     pub torque_length: f64,
+    /// Signed distance to the solids around the object (object frame, m): its neighbours and
+    /// the bin, for scene-aware grasps ([`Self::set_obstacles`]); `None` without a scene.
+    pub obstacles: Option<Grid>,
 }
 
 /// Grid spacing for an object: `clamp(∛(V_box / nodes), min, max)`.
@@ -179,6 +182,19 @@ impl EnergyModel {
         }
         self.points.extend_from_slice(pts);
         self.buckets = Buckets::new(&self.points, 0.01);
+    }
+
+    /// Scene collision by distance: `f` is the signed distance (object frame, m) of the
+    /// solids around the object (neighbours, bin walls), sampled on a grid of `spacing` over
+    /// the object's grid box grown by `reach`; hand spheres inside those solids then add to
+    /// the hand-into-object term ([`hand_penetration`]: `relu(r_s − S_obs(c_s))`), as hand
+    /// spheres inside the object do. Unlike obstacle points, this also sees a link that lies
+    /// wholly inside a neighbour.
+    pub fn set_obstacles(&mut self, reach: f64, spacing: f64, f: impl Fn(&V3) -> f64 + Sync) {
+        let g = &self.sdf;
+        let lo = g.origin;
+        let hi = lo + V3::new(g.dims[0] as f64, g.dims[1] as f64, g.dims[2] as f64).add_scalar(-1.0) * g.spacing;
+        self.obstacles = Some(Grid::build(lo.add_scalar(-reach), hi.add_scalar(reach), spacing, f));
     }
 
     /// Precompute grids and point sets for `obj` under `req`.
@@ -223,6 +239,7 @@ impl EnergyModel {
             buckets,
             center: obj.mass_center,
             torque_length: 0.5 * (obj.bbox.1 - obj.bbox.0).norm().max(1e-3),
+            obstacles: None,
         })
     }
 

@@ -158,6 +158,67 @@ pub enum Start<'a> {
     Child(&'a GraspResult),
 }
 
+/// How far the hand at `pose` reaches below the table plane and into the scene obstacles:
+/// `Σ_s relu(r_s − (n·c_s − h)) + relu(r_s − S_obs(c_s))` (m; 0 without a scene).
+pub fn scene_reach(m: &EnergyModel, pose: &HandPose) -> f64 {
+    let table = m.config.energy.table;
+    if table.is_none() && m.obstacles.is_none() {
+        return 0.0;
+    }
+    let fk = m.hand.fk(pose);
+    let mut e = 0.0;
+    for s in &m.hand.spheres {
+        let c = fk.point(s.joint, &s.center);
+        if let Some([nx, ny, nz, h]) = table {
+            e += (s.radius - (crate::math::V3::new(nx, ny, nz).normalize().dot(&c) - h)).max(0.0);
+        }
+        if let Some(g) = &m.obstacles {
+            e += (s.radius - g.eval(&c).0).max(0.0);
+        }
+    }
+    e
+}
+
+/// The deepest hand sphere below the table or inside a scene obstacle (m, ≥ 0):
+/// `max_s max(r_s − (n·c_s − h), r_s − S_obs(c_s), 0)`; `None` without a scene.
+pub fn scene_depth(m: &EnergyModel, pose: &HandPose) -> Option<f64> {
+    let table = m.config.energy.table;
+    if table.is_none() && m.obstacles.is_none() {
+        return None;
+    }
+    let fk = m.hand.fk(pose);
+    let mut worst = 0.0f64;
+    for s in &m.hand.spheres {
+        let c = fk.point(s.joint, &s.center);
+        if let Some([nx, ny, nz, h]) = table {
+            worst = worst.max(s.radius - (crate::math::V3::new(nx, ny, nz).normalize().dot(&c) - h));
+        }
+        if let Some(g) = &m.obstacles {
+            worst = worst.max(s.radius - g.eval(&c).0);
+        }
+    }
+    Some(worst)
+}
+
+/// A hull start ([`initial_pose`]); with a table or scene obstacles redrawn up to
+/// `init.scene_tries` times until [`scene_reach`] is 0, else the draw reaching least.
+/// Without a scene it is the first draw (the same random stream as before scenes existed).
+fn scene_start(m: &EnergyModel, hull: &HullSampler, rng: &mut StdRng) -> HandPose {
+    let first = initial_pose(&m.hand, hull, &m.config.init, rng);
+    let mut best = (scene_reach(m, &first), first);
+    for _ in 1..m.config.init.scene_tries.max(1) {
+        if best.0 <= 0.0 {
+            break;
+        }
+        let p = initial_pose(&m.hand, hull, &m.config.init, rng);
+        let e = scene_reach(m, &p);
+        if e < best.0 {
+            best = (e, p);
+        }
+    }
+    best.1
+}
+
 /// Optimize one candidate from `start` with annealing schedule `schedule`.
 #[allow(clippy::too_many_arguments)]
 pub fn run_candidate_from(
@@ -175,7 +236,7 @@ pub fn run_candidate_from(
     let mut rng = StdRng::seed_from_u64(candidate_seed(seed, i));
     let (pose0, sel0, parent) = match start {
         Start::Hull(hull) => {
-            let pose0 = initial_pose(&m.hand, hull, &m.config.init, &mut rng);
+            let pose0 = scene_start(m, hull, &mut rng);
             let sel0 = slots.initial(&mut rng, m.config.init.finger_contacts);
             (pose0, sel0, None)
         }
@@ -201,7 +262,14 @@ pub fn run_candidate_from(
     };
     let st = &m.config.stages;
     let v = &m.config.validity;
-    let measure = |p: &HandPose| quick_metrics(&m.hand, &m.hand.fk(p), &p.joints, obj, &m.sdf, req, mctx, v);
+    let measure = |p: &HandPose| {
+        let mut r = quick_metrics(&m.hand, &m.hand.fk(p), &p.joints, obj, &m.sdf, req, mctx, v);
+        if let Some(d) = scene_depth(m, p) {
+            r.0.scene_penetration_mm = Some(d * 1e3);
+            r.0.valid &= d * 1e3 <= v.max_scene_penetration_mm;
+        }
+        r
+    };
     let mut pose = HandPose::from_params(&q, &a.r_ref);
     let mut measured = None;
     if st.touch_iterations > 0 && !raw {
@@ -759,6 +827,55 @@ mod tests {
             ..sunk.clone()
         };
         assert_eq!(clear_start(&m, &far, 0.002), far);
+    }
+
+    /// Scene starts: without a scene a start is the first hull draw, random stream included;
+    /// with the object on a table many first draws reach below it, and redrawn
+    /// starts (`init.scene_tries`) are clear; an obstacle slab beside the object likewise.
+    /// `scene_depth` is the deepest sphere's reach.
+    #[test]
+    fn scene_starts_keep_the_hand_above_the_table_and_out_of_obstacles() {
+        use rand::RngExt;
+        let obj = crate::object::procedural::demo_object().unwrap();
+        let req = crate::object::parts::resolve(&obj, &[], &[], None).unwrap();
+        let free = EnergyModel::new(HandModel::default_hand(), &obj, &req, Config::default()).unwrap();
+        let hull = HullSampler::new(&obj, &req, free.config.init.hull_inflation).unwrap();
+        let (mut a, mut b) = (StdRng::seed_from_u64(7), StdRng::seed_from_u64(7));
+        assert_eq!(
+            scene_start(&free, &hull, &mut a),
+            initial_pose(&free.hand, &hull, &free.config.init, &mut b)
+        );
+        assert_eq!(a.random::<u64>(), b.random::<u64>());
+        let open = HandPose {
+            translation: obj.center,
+            rotation: crate::math::M3::identity(),
+            joints: free.hand.open_pose(),
+        };
+        assert!(scene_depth(&free, &open).is_none());
+        let floor = obj.bbox.0.z;
+        let mut c = Config::default();
+        c.energy.table = Some([0.0, 0.0, 1.0, floor]);
+        let table = EnergyModel::new(HandModel::default_hand(), &obj, &req, c).unwrap();
+        let mut slab = free.clone();
+        let x0 = obj.bbox.1.x + 0.01;
+        slab.set_obstacles(0.12, 0.005, |p| x0 - p.x);
+        for m in [&table, &slab] {
+            let (mut first_in, mut redrawn_in) = (0, 0);
+            for seed in 0..20 {
+                let mut rng = StdRng::seed_from_u64(seed);
+                let p = initial_pose(&m.hand, &hull, &m.config.init, &mut rng);
+                first_in += usize::from(scene_reach(m, &p) > 0.0);
+                let mut rng = StdRng::seed_from_u64(seed);
+                let q = scene_start(m, &hull, &mut rng);
+                redrawn_in += usize::from(scene_reach(m, &q) > 0.0);
+                let d = scene_depth(m, &q).unwrap();
+                assert!(d >= 0.0 && (d > 0.0) == (scene_reach(m, &q) > 0.0), "{d}");
+            }
+            assert!(
+                first_in >= 5 && redrawn_in <= 1,
+                "{first_in} → {redrawn_in} of 20 reach in"
+            );
+        }
     }
 
     /// A screen that also runs the hold test (`validity.hold_check`): `metrics.holds` needs

@@ -34,8 +34,8 @@
 //! camera-facing samples falls on the observed centroid. A partly hidden object's seen points
 //! are one end of it, not its middle, so each start is also slid along the model's long axis
 //! (projected on the image plane) until the seen points' end lies at the model's end, both
-//! ways; with `anchors` 1 the placement with the lowest screening cost is kept (the default),
-//! with 2 all three are starts. Three stages: every start runs
+//! ways; with `anchors` 1 the placement with the lowest screening cost is kept, with 2 (the
+//! default) all three are starts. Three stages: every start runs
 //! `screen_iterations` on every `2 · coarse_stride`-th point, the `screen_keep` best run
 //! `coarse_iterations` on every `coarse_stride`-th point, the `keep` best `iterations` on all
 //! points; the lowest cost wins (ties by start order, so the fit is deterministic). Symmetric
@@ -86,12 +86,8 @@ pub struct FitParams {
     /// Placements tried per start rotation besides the centred one: the model slid along its
     /// projected long axis so that one end of what the camera sees lies at the matching end of
     /// the model (0: centred only; 1: both ends, the best of the three by the screening cost;
-    /// 2: both ends, each its own start).
+    /// 2: both ends, each its own start — the default).
     pub anchors: usize,
-    /// With `anchors` 1: the screening iterations all three placements of a start rotation
-    /// run before the one with the lowest cost is kept (0: chosen at the start, by the
-    /// screening cost; `screen_iterations` or more: as `anchors` 2).
-    pub placement_iterations: usize,
 }
 
 /// Spacing of a model's distance grid (m).
@@ -108,7 +104,6 @@ impl Default for FitParams {
             yaw_starts: 8,
             screen_iterations: 6,
             screen_keep: 24,
-            placement_iterations: 0,
             coarse_iterations: 10,
             coarse_stride: 2,
             keep: 4,
@@ -117,7 +112,7 @@ impl Default for FitParams {
             margin: 0.004,
             free_weight: 1.0,
             free_huber: 0.01,
-            anchors: 1,
+            anchors: 2,
         }
     }
 }
@@ -553,34 +548,19 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
         .into_iter()
         .map(|r| (r, centred_start(m, &r, &centroid, &up)))
         .collect();
-    // each start's rotation (its group): with `placement_iterations` the placements of one
-    // rotation are screened together and the best goes on
-    let grouped = p.anchors == 1 && p.placement_iterations > 0;
-    let (starts, groups): (Vec<(M3, V3)>, Vec<usize>) = if p.anchors == 0 {
-        let g = (0..starts.len()).collect();
-        (starts, g)
+    let starts = if p.anchors == 0 {
+        starts
     } else {
-        anchored(prob, starts, &centroid, &up, grouped)
+        anchored(prob, starts, &centroid, &up)
     };
-    // stages: (iterations, point stride, survivors, best per group only); the screening split
-    // where placements are chosen
-    let screen = 2 * p.coarse_stride.max(1);
-    let mut stages = Vec::with_capacity(4);
-    if grouped && p.placement_iterations < p.screen_iterations {
-        stages.push((p.placement_iterations, screen, usize::MAX, true));
-        stages.push((
-            p.screen_iterations - p.placement_iterations,
-            screen,
-            p.screen_keep,
-            false,
-        ));
-    } else {
-        stages.push((p.screen_iterations, screen, p.screen_keep, false));
-    }
-    stages.push((p.coarse_iterations, p.coarse_stride.max(1), p.keep, false));
-    stages.push((p.iterations, 1, 1, false));
+    // stages: (iterations, point stride, survivors)
+    let stages = [
+        (p.screen_iterations, 2 * p.coarse_stride.max(1), p.screen_keep),
+        (p.coarse_iterations, p.coarse_stride.max(1), p.keep),
+        (p.iterations, 1, 1),
+    ];
     let mut runs: Vec<(f64, usize, M3, V3)> = starts.iter().enumerate().map(|(i, (r, t))| (0.0, i, *r, *t)).collect();
-    for (iters, stride, keep, per_group) in stages {
+    for (iters, stride, keep) in stages {
         runs = runs
             .into_iter()
             .map(|(_, i, r, t)| {
@@ -590,11 +570,6 @@ fn fit_one(prob: &Problem, id: u16) -> FittedPose {
             .collect();
         // lowest cost first, ties by start order
         runs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        if per_group {
-            // the first (best) run of each group
-            let mut seen = vec![false; starts.len()];
-            runs.retain(|x| !std::mem::replace(&mut seen[groups[x.1]], true));
-        }
         runs.truncate(keep.max(1));
     }
     let best = runs.into_iter().next();
@@ -650,19 +625,16 @@ fn add_outer(h: &mut Matrix6<f64>, w: f64, j: &Vector6<f64>) {
 
 /// Each start (r, t) with the model slid along its long axis projected on the image plane, so
 /// that the end of the observed points lies at the model's end, both ways (`anchors`); with
-/// `anchors` 1 the lowest screening cost of the three placements is kept, with 2 (or `all`)
-/// all are starts. Returns the starts and each one's index in `starts` (its rotation).
-fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3, all: bool) -> (Vec<(M3, V3)>, Vec<usize>) {
+/// `anchors` 1 the lowest screening cost of the three placements is kept, with 2 all are starts.
+fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3) -> Vec<(M3, V3)> {
     let m = prob.model;
     let stride = 2 * prob.p.coarse_stride.max(1);
     let mut out = Vec::with_capacity(starts.len() * 3);
-    let mut groups = Vec::with_capacity(starts.len() * 3);
-    for (k, (r, t)) in starts.into_iter().enumerate() {
+    for (r, t) in starts {
         let a = r * m.axes.column(0);
         let e = a - up * a.dot(up);
         if e.norm() < 1e-6 {
             out.push((r, t));
-            groups.push(k);
             continue;
         }
         let e = e.normalize();
@@ -686,8 +658,7 @@ fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3, all: 
                 }
             }
         }
-        if prob.p.anchors >= 2 || all {
-            groups.extend(std::iter::repeat_n(k, cand.len()));
+        if prob.p.anchors >= 2 {
             out.extend(cand);
         } else {
             // the first of the lowest cost; a placement's evaluation stops once it costs more
@@ -699,10 +670,9 @@ fn anchored(prob: &Problem, starts: Vec<(M3, V3)>, centroid: &V3, up: &V3, all: 
                 }
             }
             out.push((best.1, best.2));
-            groups.push(k);
         }
     }
-    (out, groups)
+    out
 }
 
 /// A distance transform over a window of the image: pixels `x0 .. x0 + w`, `y0 .. y0 + h`.
@@ -980,14 +950,14 @@ mod tests {
         let centred = (M3::identity(), centred_start(&fm, &M3::identity(), &centroid, &up));
         let off = |t: &V3| (t - truth.t()).norm();
         assert!(off(&centred.1) > 0.04, "centred start {} m off", off(&centred.1));
-        let (best, groups) = anchored(&prob, vec![centred], &centroid, &up, false);
-        assert_eq!((best.len(), groups), (1, vec![0]));
+        let best = anchored(&prob, vec![centred], &centroid, &up);
+        assert_eq!(best.len(), 1);
         assert!(off(&best[0].1) < 0.01, "anchored start {} m off", off(&best[0].1));
         // with every placement kept: the centred one and both ends
         p.anchors = 2;
         let prob = problem(&view, 1, &fm, &p).unwrap();
-        let (all, groups) = anchored(&prob, vec![centred], &centroid, &up, false);
-        assert_eq!((all.len(), groups), (3, vec![0; 3]));
+        let all = anchored(&prob, vec![centred], &centroid, &up);
+        assert_eq!(all.len(), 3);
         assert!(all.iter().any(|(_, t)| off(t) < 0.01));
         // and the whole fit finds the bar's pose
         p.anchors = 1;

@@ -3,8 +3,9 @@
 //!
 //! **Scene-aware grasps** ([`GraspLibrary::scene_grasps`]): for an object the planner may
 //! pick, `library_grasps` (the target: `target_grasps`) grasps are synthesized in its
-//! frame (whole object) with the bin floor as the table plane and the surfaces of the bin
-//! walls and of the neighbours within reach as obstacles of the penetration term, by the same
+//! frame (whole object) with the bin floor as the table plane and the bin walls and the
+//! neighbours within reach as obstacles of the penetration terms (their surface points and
+//! their solids, by distance grids), by the same
 //! synthesis as `dexgrasp grasp` (the settle check, [`crate::eval::validate::synthesize_settled`]);
 //! each is run through the articulated hold test of the field's protocol
 //! ([`crate::sim::hold::hold_test`], the object alone, μ 0.6, 1 N along ±x ±y ±z); a grasp's
@@ -25,6 +26,7 @@ use crate::error::Result;
 use crate::hand::{HandModel, HandPose};
 use crate::math::V3;
 use crate::object::Object;
+use crate::object::grid::Grid;
 use crate::object::parts;
 use crate::plan::graph::{Difficulty, Edge, Graph, Severity};
 use crate::plan::scene::{Bin, ScenePose};
@@ -89,9 +91,11 @@ impl GraspLibrary {
 
 impl GraspLibrary {
     /// Scene-aware grasps of `me`: synthesized in its frame with the bin floor as the table
-    /// plane and the surface points of the bin walls and of `others` within reach added to
-    /// the object-into-hand penetration term ([`EnergyModel::add_obstacle_points`]); each is
-    /// hold-tested; best quality first. Not cached (the scene changes).
+    /// plane, the surface points of the bin walls and of `others` within reach added to
+    /// the object-into-hand penetration term ([`EnergyModel::add_obstacle_points`]) and their
+    /// solids (the neighbours' distance grids, the bin's boxes) to the hand-into-object term
+    /// ([`EnergyModel::set_obstacles`]); each is hold-tested; best quality first. Not cached
+    /// (the scene changes).
     pub fn scene_grasps(
         &self,
         me: &WorldObject,
@@ -144,6 +148,25 @@ impl GraspLibrary {
         let req = parts::resolve(obj, &[], &[], None)?;
         let mut model = EnergyModel::new(self.hand.clone(), obj, &req, config)?;
         model.add_obstacle_points(&pts);
+        // and the solids themselves: the neighbours' distance grids and the bin's boxes
+        let solids: Vec<(&WorldObject, V3, f64)> = others
+            .iter()
+            .map(|o| {
+                let (lo, hi) = o.object.bbox;
+                (*o, o.pose.apply(&((lo + hi) / 2.0)), (hi - lo).norm() / 2.0)
+            })
+            .collect();
+        model.set_obstacles(reach, OBSTACLE_SPACING, |x| {
+            let w = me.pose.apply(x);
+            let mut d = bin.sdf(&w);
+            for (o, c, r) in &solids {
+                // the bounding sphere's distance bounds the object's from below
+                if (w - c).norm() - r < d {
+                    d = d.min(o.sdf.eval(&o.pose.inverse_apply(&w)).0);
+                }
+            }
+            d
+        });
         let opts = crate::optim::Options::new(num, self.params.seed);
         let syn = crate::eval::validate::synthesize_settled_on(&model, obj, &req, Some(me.hold), &opts, &|_, _| {})?;
         Ok(self.hold_test(&syn, obj, me.hold))
@@ -176,12 +199,18 @@ impl GraspLibrary {
     }
 }
 
+/// Spacing (m) of the scene-aware synthesis's obstacle grid ([`EnergyModel::set_obstacles`]).
+pub const OBSTACLE_SPACING: f64 = 0.005;
+
 /// An object in the planner's world: id, model, pose.
 pub struct WorldObject<'a> {
     pub id: u16,
     pub object: &'a Object,
     /// Its body in the articulated hold test.
     pub hold: &'a HoldObject,
+    /// Its signed-distance grid (object frame; the pose fit's, [`crate::plan::fit::FitModel`]),
+    /// the obstacle it is for other objects' scene-aware grasps.
+    pub sdf: &'a Grid,
     pub pose: ScenePose,
 }
 

@@ -126,6 +126,7 @@ impl SceneState {
                 id: o.id,
                 object: &o.model.object,
                 hold: &o.model.hold,
+                sdf: &o.model.fit_model().sdf,
                 pose: o.pose,
             })
             .collect()
