@@ -158,60 +158,44 @@ pub enum Start<'a> {
     Child(&'a GraspResult),
 }
 
-/// How far the hand at `pose` reaches below the table plane and into the scene obstacles:
-/// `Σ_s relu(r_s − (n·c_s − h)) + relu(r_s − S_obs(c_s))` (m; 0 without a scene).
-pub fn scene_reach(m: &EnergyModel, pose: &HandPose) -> f64 {
-    let table = m.config.energy.table;
-    if table.is_none() && m.obstacles.is_none() {
-        return 0.0;
-    }
-    let fk = m.hand.fk(pose);
-    let mut e = 0.0;
-    for s in &m.hand.spheres {
-        let c = fk.point(s.joint, &s.center);
-        if let Some([nx, ny, nz, h]) = table {
-            e += (s.radius - (crate::math::V3::new(nx, ny, nz).normalize().dot(&c) - h)).max(0.0);
-        }
-        if let Some(g) = &m.obstacles {
-            e += (s.radius - g.eval(&c).0).max(0.0);
-        }
-    }
-    e
-}
-
-/// The deepest hand sphere below the table or inside a scene obstacle (m, ≥ 0):
-/// `max_s max(r_s − (n·c_s − h), r_s − S_obs(c_s), 0)`; `None` without a scene.
-pub fn scene_depth(m: &EnergyModel, pose: &HandPose) -> Option<f64> {
+/// How far the hand at `pose` reaches below the table plane and into the scene obstacles, in
+/// all and at the deepest sphere: `(Σ_s (a_s + b_s), max_s max(a_s, b_s))` with
+/// `a_s = relu(r_s − (n·c_s − h))` (below the table) and `b_s = relu(r_s − S_obs(c_s))` (inside
+/// an obstacle) (m; the bin floor is both, so the depth takes the larger, not the sum); `None`
+/// without a scene.
+pub fn scene_reach(m: &EnergyModel, pose: &HandPose) -> Option<(f64, f64)> {
     let table = m.config.energy.table;
     if table.is_none() && m.obstacles.is_none() {
         return None;
     }
     let fk = m.hand.fk(pose);
-    let mut worst = 0.0f64;
+    let (mut sum, mut worst) = (0.0, 0.0f64);
     for s in &m.hand.spheres {
         let c = fk.point(s.joint, &s.center);
-        if let Some([nx, ny, nz, h]) = table {
-            worst = worst.max(s.radius - (crate::math::V3::new(nx, ny, nz).normalize().dot(&c) - h));
-        }
-        if let Some(g) = &m.obstacles {
-            worst = worst.max(s.radius - g.eval(&c).0);
-        }
+        let a = table.map_or(0.0, |[nx, ny, nz, h]| {
+            (s.radius - (crate::math::V3::new(nx, ny, nz).normalize().dot(&c) - h)).max(0.0)
+        });
+        let b = m.obstacles.as_ref().map_or(0.0, |g| (s.radius - g.eval(&c).0).max(0.0));
+        sum += a;
+        sum += b;
+        worst = worst.max(a).max(b);
     }
-    Some(worst)
+    Some((sum, worst))
 }
 
 /// A hull start ([`initial_pose`]); with a table or scene obstacles redrawn up to
-/// `init.scene_tries` times until [`scene_reach`] is 0, else the draw reaching least.
+/// `init.scene_tries` times until [`scene_reach`] is 0, else the draw reaching least in all.
 /// Without a scene it is the first draw (the same random stream as before scenes existed).
 fn scene_start(m: &EnergyModel, hull: &HullSampler, rng: &mut StdRng) -> HandPose {
+    let reach = |p: &HandPose| scene_reach(m, p).map_or(0.0, |r| r.0);
     let first = initial_pose(&m.hand, hull, &m.config.init, rng);
-    let mut best = (scene_reach(m, &first), first);
+    let mut best = (reach(&first), first);
     for _ in 1..m.config.init.scene_tries.max(1) {
         if best.0 <= 0.0 {
             break;
         }
         let p = initial_pose(&m.hand, hull, &m.config.init, rng);
-        let e = scene_reach(m, &p);
+        let e = reach(&p);
         if e < best.0 {
             best = (e, p);
         }
@@ -264,7 +248,7 @@ pub fn run_candidate_from(
     let v = &m.config.validity;
     let measure = |p: &HandPose| {
         let mut r = quick_metrics(&m.hand, &m.hand.fk(p), &p.joints, obj, &m.sdf, req, mctx, v);
-        if let Some(d) = scene_depth(m, p) {
+        if let Some((_, d)) = scene_reach(m, p) {
             r.0.scene_penetration_mm = Some(d * 1e3);
             r.0.valid &= d * 1e3 <= v.max_scene_penetration_mm;
         }
@@ -832,7 +816,7 @@ mod tests {
     /// Scene starts: without a scene a start is the first hull draw, random stream included;
     /// with the object on a table many first draws reach below it, and redrawn
     /// starts (`init.scene_tries`) are clear; an obstacle slab beside the object likewise.
-    /// `scene_depth` is the deepest sphere's reach.
+    /// `scene_reach`'s deepest sphere is part of its sum.
     #[test]
     fn scene_starts_keep_the_hand_above_the_table_and_out_of_obstacles() {
         use rand::RngExt;
@@ -851,7 +835,7 @@ mod tests {
             rotation: crate::math::M3::identity(),
             joints: free.hand.open_pose(),
         };
-        assert!(scene_depth(&free, &open).is_none());
+        assert!(scene_reach(&free, &open).is_none());
         let floor = obj.bbox.0.z;
         let mut c = Config::default();
         c.energy.table = Some([0.0, 0.0, 1.0, floor]);
@@ -864,12 +848,15 @@ mod tests {
             for seed in 0..20 {
                 let mut rng = StdRng::seed_from_u64(seed);
                 let p = initial_pose(&m.hand, &hull, &m.config.init, &mut rng);
-                first_in += usize::from(scene_reach(m, &p) > 0.0);
+                first_in += usize::from(scene_reach(m, &p).unwrap().0 > 0.0);
                 let mut rng = StdRng::seed_from_u64(seed);
                 let q = scene_start(m, &hull, &mut rng);
-                redrawn_in += usize::from(scene_reach(m, &q) > 0.0);
-                let d = scene_depth(m, &q).unwrap();
-                assert!(d >= 0.0 && (d > 0.0) == (scene_reach(m, &q) > 0.0), "{d}");
+                let (sum, worst) = scene_reach(m, &q).unwrap();
+                redrawn_in += usize::from(sum > 0.0);
+                assert!(
+                    worst >= 0.0 && worst <= sum && (worst > 0.0) == (sum > 0.0),
+                    "{worst} {sum}"
+                );
             }
             assert!(
                 first_in >= 5 && redrawn_in <= 1,
