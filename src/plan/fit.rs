@@ -942,7 +942,11 @@ mod tests {
         let (cam, bin, depth, inst) = view_of(&[(&long, truth), (&plate, over)]);
         let view = view(&cam, &bin, &depth, &inst);
         let fm = FitModel::new(&long);
-        let mut p = FitParams::default();
+        // the best placement alone
+        let mut p = FitParams {
+            anchors: 1,
+            ..FitParams::default()
+        };
         let prob = problem(&view, 1, &fm, &p).unwrap();
         let centroid = prob.observed.iter().fold(V3::zeros(), |a, b| a + b) / prob.observed.len() as f64;
         let up = -prob.axis;
@@ -959,9 +963,11 @@ mod tests {
         let all = anchored(&prob, vec![centred], &centroid, &up);
         assert_eq!(all.len(), 3);
         assert!(all.iter().any(|(_, t)| off(t) < 0.01));
-        // and the whole fit finds the bar's pose
-        p.anchors = 1;
-        let f = fit_scene(&view, &[1], &|id| (id == 1).then_some(&fm), &p).unwrap();
-        assert!(off(&f[0].pose.t()) < 0.005, "fitted {} m off", off(&f[0].pose.t()));
+        // and the whole fit finds the bar's pose, either way
+        for a in [1, 2] {
+            p.anchors = a;
+            let f = fit_scene(&view, &[1], &|id| (id == 1).then_some(&fm), &p).unwrap();
+            assert!(off(&f[0].pose.t()) < 0.005, "anchors {a}: fitted {} m off", off(&f[0].pose.t()));
+        }
     }
 }
