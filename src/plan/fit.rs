@@ -967,7 +967,11 @@ mod tests {
         for a in [1, 2] {
             p.anchors = a;
             let f = fit_scene(&view, &[1], &|id| (id == 1).then_some(&fm), &p).unwrap();
-            assert!(off(&f[0].pose.t()) < 0.005, "anchors {a}: fitted {} m off", off(&f[0].pose.t()));
+            assert!(
+                off(&f[0].pose.t()) < 0.005,
+                "anchors {a}: fitted {} m off",
+                off(&f[0].pose.t())
+            );
         }
     }
 }
