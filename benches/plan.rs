@@ -12,7 +12,7 @@ use dexgrasp::plan::generate::{GenParams, assemble, drop_objects, load_sources, 
 use dexgrasp::plan::models::ModelCache;
 use dexgrasp::plan::render::{render, render_raster};
 use dexgrasp::plan::scene::Scene;
-use dexgrasp::plan::world::{Mode, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
+use dexgrasp::plan::world::{Mode, PlannerConfig, SceneState, infer_graph, instance_ids, plan_scene, read_observation};
 use std::hint::black_box;
 use std::path::Path;
 
@@ -79,9 +79,7 @@ fn benches(c: &mut Criterion) {
         depth_mm: &depth,
         instances: &inst,
     };
-    let mut seen: Vec<u16> = inst.iter().copied().filter(|&i| i != 0).collect();
-    seen.sort_unstable();
-    seen.dedup();
+    let seen = instance_ids(&inst);
     let fit_model = |id: u16| state.get(id).map(|o| o.model.fit_model());
     group.bench_function("pose_fit", |b| {
         b.iter(|| black_box(fit_scene(&view, &seen, &fit_model, &cfg.fit).unwrap()))

@@ -29,17 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("target {target}: ancestors {anc:?}, accessible {top:?}");
     let hand = HandModel::default_hand();
     let lib = GraspLibrary::new(hand.clone(), dexgrasp::config::Config::default(), cfg.plan.clone());
-    let wobjs: Vec<WorldObject> = state
-        .objects
-        .iter()
-        .map(|o| WorldObject {
-            id: o.id,
-            object: &o.model.object,
-            hold: &o.model.hold,
-            sdf: &o.model.fit_model().sdf,
-            pose: o.pose,
-        })
-        .collect();
+    let wobjs = state.world_objects();
     for c in top.iter().copied().chain([target]) {
         let me = wobjs.iter().find(|o| o.id == c).unwrap();
         let others: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != c).collect();

@@ -164,7 +164,12 @@ pub enum Start<'a> {
 /// an obstacle) (m; the bin floor is both, so the depth takes the larger, not the sum); `None`
 /// without a scene.
 pub fn scene_reach(m: &EnergyModel, pose: &HandPose) -> Option<(f64, f64)> {
-    let table = m.config.energy.table;
+    // the table as (unit normal, offset)
+    let table = m
+        .config
+        .energy
+        .table
+        .map(|[nx, ny, nz, h]| (crate::math::V3::new(nx, ny, nz).normalize(), h));
     if table.is_none() && m.obstacles.is_none() {
         return None;
     }
@@ -172,9 +177,7 @@ pub fn scene_reach(m: &EnergyModel, pose: &HandPose) -> Option<(f64, f64)> {
     let (mut sum, mut worst) = (0.0, 0.0f64);
     for s in &m.hand.spheres {
         let c = fk.point(s.joint, &s.center);
-        let a = table.map_or(0.0, |[nx, ny, nz, h]| {
-            (s.radius - (crate::math::V3::new(nx, ny, nz).normalize().dot(&c) - h)).max(0.0)
-        });
+        let a = table.map_or(0.0, |(n, h)| (s.radius - (n.dot(&c) - h)).max(0.0));
         let b = m.obstacles.as_ref().map_or(0.0, |g| (s.radius - g.eval(&c).0).max(0.0));
         sum += a;
         sum += b;

@@ -149,17 +149,11 @@ impl GraspLibrary {
         let mut model = EnergyModel::new(self.hand.clone(), obj, &req, config)?;
         model.add_obstacle_points(&pts);
         // and the solids themselves: the neighbours' distance grids and the bin's boxes
-        let solids: Vec<(&WorldObject, V3, f64)> = others
-            .iter()
-            .map(|o| {
-                let (lo, hi) = o.object.bbox;
-                (*o, o.pose.apply(&((lo + hi) / 2.0)), (hi - lo).norm() / 2.0)
-            })
-            .collect();
+        let solids: Vec<(&WorldObject, (V3, f64))> = others.iter().map(|o| (*o, o.bounding_sphere())).collect();
         model.set_obstacles(reach, OBSTACLE_SPACING, |x| {
             let w = me.pose.apply(x);
             let mut d = bin.sdf(&w);
-            for (o, c, r) in &solids {
+            for (o, (c, r)) in &solids {
                 // the bounding sphere's distance bounds the object's from below
                 if (w - c).norm() - r < d {
                     d = d.min(o.sdf.eval(&o.pose.inverse_apply(&w)).0);
@@ -214,6 +208,14 @@ pub struct WorldObject<'a> {
     pub pose: ScenePose,
 }
 
+impl WorldObject<'_> {
+    /// A sphere holding the object (world frame): its bounding box's centre and half diagonal.
+    pub fn bounding_sphere(&self) -> (V3, f64) {
+        let (lo, hi) = self.object.bbox;
+        (self.pose.apply(&((lo + hi) / 2.0)), (hi - lo).norm() / 2.0)
+    }
+}
+
 /// A grasp in the world frame.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct WorldGrasp {
@@ -243,13 +245,7 @@ pub fn to_world(g: &HandPose, pose: &ScenePose) -> HandPose {
 /// `others` (world frame).
 pub fn scene_penetration(hand: &HandModel, pose_w: &HandPose, bin: &Bin, others: &[&WorldObject]) -> f64 {
     let fk = hand.fk(pose_w);
-    let bounds: Vec<(V3, f64)> = others
-        .iter()
-        .map(|o| {
-            let (lo, hi) = o.object.bbox;
-            (o.pose.apply(&((lo + hi) / 2.0)), (hi - lo).norm() / 2.0)
-        })
-        .collect();
+    let bounds: Vec<(V3, f64)> = others.iter().map(|o| o.bounding_sphere()).collect();
     let mut worst = 0.0f64;
     for s in &hand.spheres {
         let c = fk.point(s.joint, &s.center);

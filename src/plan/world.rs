@@ -119,7 +119,8 @@ impl SceneState {
         render(&self.scene.camera, &self.scene.bin, &self.placed())
     }
 
-    fn world_objects(&self) -> Vec<WorldObject<'_>> {
+    /// Every object as the planner's grasp synthesis and clearance checks take them.
+    pub fn world_objects(&self) -> Vec<WorldObject<'_>> {
         self.objects
             .iter()
             .map(|o| WorldObject {
@@ -217,6 +218,14 @@ pub fn infer_graph(
     }
 }
 
+/// The instance ids an instance image shows (0, the background, left out), ascending.
+pub fn instance_ids(inst: &[u16]) -> Vec<u16> {
+    let mut ids: Vec<u16> = inst.iter().copied().filter(|&i| i != 0).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    ids
+}
+
 /// Model-based perception: every instance the masks show is fitted with its model
 /// ([`fit_scene`]), the fitted objects are rendered with the bin ([`render_raster`]) and the
 /// graph is the ground truth's rule ([`graph_from_render`]) on that render, with the observed
@@ -230,9 +239,7 @@ pub fn fitted_graph(
 ) -> Result<(Graph, Vec<FittedPose>)> {
     let scene = &state.scene;
     check_images(&scene.camera, depth, inst)?;
-    let mut seen: Vec<u16> = inst.iter().copied().filter(|&i| i != 0).collect();
-    seen.sort_unstable();
-    seen.dedup();
+    let seen = instance_ids(inst);
     let unknown: Vec<u16> = seen.iter().copied().filter(|&i| state.get(i).is_none()).collect();
     if !unknown.is_empty() {
         return Err(Error::Scene(format!(
