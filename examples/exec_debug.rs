@@ -39,7 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         } else {
             cfg.plan.library_grasps
         };
-        let grasps = lib.scene_grasps(me, &others, &state.scene.bin, num)?;
+        let grasps = lib.scene_grasps(me, &others, &state.scene.bin, num, 0)?;
         let name = &state.get(c).unwrap().name;
         let mut pens: Vec<String> = Vec::new();
         for gr in &grasps {

@@ -418,6 +418,32 @@ fn bad_scene_input_fails_cleanly() {
     );
     std::fs::remove_file(&out).unwrap();
     dexgrasp::plan::render::write_png16(&s0.join("instances.png"), w, h, &keep).unwrap();
+    // plan-bench's list of queries to execute: a malformed one, and one naming a query these
+    // scenes lack, fail with exit 2 before anything is written
+    let list = d.join("queries.jsonl");
+    let bench = d.join("bench_listed");
+    let sc = scenes.to_str().unwrap();
+    for (text, needle) in [
+        ("{\"image_id\":0,\"query_object\":1,\"why\":1}\n", "unknown key 'why'"),
+        ("{\"image_id\":0,\"query_object\":99}\n", "not a query of these scenes"),
+    ] {
+        std::fs::write(&list, text).unwrap();
+        let args = [
+            "plan-bench",
+            "--scenes",
+            sc,
+            "--out",
+            bench.to_str().unwrap(),
+            "--execute-queries",
+            list.to_str().unwrap(),
+        ];
+        run_err(&args, needle);
+        assert_eq!(bin().args(args).output().unwrap().status.code(), Some(2), "{text}");
+        assert!(
+            !bench.join("unobench_gt.json").exists(),
+            "{text}: nothing may be written"
+        );
+    }
     std::fs::remove_file(s0.join("depth.png")).unwrap();
     run_err(&["plan", "--scene", s, "--target", "1", "--out", o], "depth.png");
     assert!(!out.exists(), "no plan may be written on bad input");

@@ -1,7 +1,7 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use dexgrasp::output::write_atomic;
-use dexgrasp::plan::bench::run_bench;
+use dexgrasp::plan::bench::{ExecSelect, run_bench};
 use dexgrasp::plan::execute::execute;
 use dexgrasp::plan::models::ModelCache;
 use dexgrasp::plan::planner::GraspLibrary;
@@ -50,6 +50,10 @@ pub struct PlanBenchArgs {
     /// Closed-loop executions per difficulty level (0: metrics only).
     #[arg(long, default_value_t = 0)]
     pub execute: usize,
+    /// Execute exactly these queries instead: a JSON Lines file of `{"image_id", "query_object"}`
+    /// (an earlier run's `executions.jsonl` or some of its lines, e.g. its failures).
+    #[arg(long, value_name = "FILE.jsonl", conflicts_with = "execute")]
+    pub execute_queries: Option<PathBuf>,
     /// JSON overriding planner settings (`plan::world::PlannerConfig`: perceive, fit, gt, plan, physics).
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -155,7 +159,11 @@ pub fn run_bench_cmd(a: PlanBenchArgs) -> Result<()> {
     let cfg = planner_config(a.config.as_deref())?;
     let lib = library(&a.hand, &cfg)?;
     let bar = super::Bar::new("plan-bench", "");
-    let s = run_bench(&a.scenes, &a.out, &cfg, Some(&lib), a.execute, &|stage, d, t| {
+    let exec = match &a.execute_queries {
+        Some(f) => ExecSelect::read_list(f)?,
+        None => ExecSelect::PerLevel(a.execute),
+    };
+    let s = run_bench(&a.scenes, &a.out, &cfg, Some(&lib), &exec, &|stage, d, t| {
         bar.set(d, t);
         bar.message(stage.to_string());
     })?;

@@ -15,7 +15,7 @@ use crate::plan::unobench::{GtRecord, PredRecord, Report, evaluate, model_output
 use crate::plan::world::{Mode, PlannerConfig, SceneState, infer_graph, plan_scene, read_observation};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -40,6 +40,82 @@ pub struct ExecRecord {
     pub query_object: u16,
     pub difficulty: String,
     pub execution: Execution,
+}
+
+/// Which queries `plan-bench` executes in closed loop.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExecSelect {
+    /// The first `n` queries of each level in scene order (0: none).
+    PerLevel(usize),
+    /// These (image id, query object) pairs, e.g. the failures of an earlier run, and the
+    /// file they came from ([`ExecSelect::read_list`]); every one must be a query of the scenes.
+    Listed(BTreeSet<(u64, u16)>, PathBuf),
+}
+
+impl ExecSelect {
+    /// A list of queries from a JSON Lines file: one object per line with `image_id` and
+    /// `query_object` — the layout of `executions.jsonl` (its `difficulty` and `execution`
+    /// are allowed and ignored, any other key is an error), so an earlier run's lines can be
+    /// passed back, e.g. `grep '"success":false' executions.jsonl`. Blank lines are skipped.
+    pub fn read_list(path: &Path) -> Result<ExecSelect> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let bad = |line: usize, msg: String| Error::Malformed {
+            what: "query list",
+            path: path.to_path_buf(),
+            msg: format!("line {line}: {msg}"),
+        };
+        let mut set = BTreeSet::new();
+        for (i, l) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+            let v: serde_json::Map<String, serde_json::Value> =
+                serde_json::from_str(l).map_err(|e| bad(i + 1, e.to_string()))?;
+            if let Some(k) = v
+                .keys()
+                .find(|k| !["image_id", "query_object", "difficulty", "execution"].contains(&k.as_str()))
+            {
+                return Err(bad(i + 1, format!("unknown key '{k}'")));
+            }
+            let num = |k: &str| {
+                v.get(k)
+                    .and_then(serde_json::Value::as_u64)
+                    .ok_or_else(|| bad(i + 1, format!("'{k}' must be a non-negative integer")))
+            };
+            let q =
+                u16::try_from(num("query_object")?).map_err(|_| bad(i + 1, "'query_object' is too large".into()))?;
+            set.insert((num("image_id")?, q));
+        }
+        Ok(ExecSelect::Listed(set, path.to_path_buf()))
+    }
+
+    /// The picked queries (scene index, query) of the scenes' queries (`scenes[i]`: scene
+    /// `i`'s), levels in report order for `PerLevel`, scene order for `Listed`.
+    pub fn pick<'a>(&self, scenes: &[&'a [GtRecord]]) -> Result<Vec<(usize, &'a GtRecord)>> {
+        let mut picked = Vec::new();
+        let all = || {
+            scenes
+                .iter()
+                .enumerate()
+                .flat_map(|(si, r)| r.iter().map(move |g| (si, g)))
+        };
+        match self {
+            ExecSelect::PerLevel(n) => {
+                for lvl in LEVELS {
+                    picked.extend(all().filter(|(_, g)| g.new_difficulty == lvl).take(*n));
+                }
+            }
+            ExecSelect::Listed(set, from) => {
+                picked.extend(all().filter(|(_, g)| set.contains(&(g.image_id, g.query_object))));
+                if picked.len() < set.len() {
+                    let have: BTreeSet<(u64, u16)> = picked.iter().map(|(_, g)| (g.image_id, g.query_object)).collect();
+                    let (i, q) = set.difference(&have).next().copied().unwrap_or_default();
+                    return Err(Error::Scene(format!(
+                        "{}: listed query (image {i}, object {q}) is not a query of these scenes",
+                        from.display()
+                    )));
+                }
+            }
+        }
+        Ok(picked)
+    }
 }
 
 /// `summary.json`.
@@ -188,15 +264,15 @@ fn jsonl<T: Serialize>(v: &[T]) -> Result<String> {
 
 /// Run the benchmark; writes `unobench_gt.json`, `unobench_pred.jsonl` (model-based
 /// perception), `unobench_pred_model_free.jsonl`, `unobench_pred_oracle.jsonl`, `timing.csv`,
-/// `executions.jsonl`, `summary.json` and `report.md` into `out`. `execute_per_level` queries of each level (the first ones in
-/// scene order) are executed in closed loop when `lib` is given. `progress(stage, done,
-/// total)` after each scene (stage `metrics`) and each execution (`execution`).
+/// `executions.jsonl`, `summary.json` and `report.md` into `out`. The queries `exec` picks
+/// are executed in closed loop when `lib` is given. `progress(stage, done, total)` after each
+/// scene (stage `metrics`) and each execution (`execution`).
 pub fn run_bench(
     scenes: &Path,
     out: &Path,
     cfg: &PlannerConfig,
     lib: Option<&GraspLibrary>,
-    execute_per_level: usize,
+    exec: &ExecSelect,
     progress: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<BenchSummary> {
     let dirs = scene_dirs(scenes)?;
@@ -213,6 +289,9 @@ pub fn run_bench(
             r
         })
         .collect::<Result<Vec<_>>>()?;
+    // the queries to execute, checked before anything is written
+    let per_scene: Vec<&[GtRecord]> = results.iter().map(|r| r.gts.as_slice()).collect();
+    let picked = exec.pick(&per_scene)?;
     let gts: Vec<GtRecord> = results.iter().flat_map(|r| r.gts.clone()).collect();
     let pp: Vec<PredRecord> = results.iter().flat_map(|r| r.perception.clone()).collect();
     let pf: Vec<PredRecord> = results.iter().flat_map(|r| r.model_free.clone()).collect();
@@ -240,19 +319,7 @@ pub fn run_bench(
     // executions
     let mut execution = BTreeMap::new();
     let mut records = Vec::new();
-    if let (Some(lib), true) = (lib, execute_per_level > 0) {
-        let mut picked: Vec<(usize, &GtRecord)> = Vec::new();
-        for lvl in LEVELS {
-            let mut k = 0;
-            for (si, r) in results.iter().enumerate() {
-                for g in r.gts.iter().filter(|g| g.new_difficulty == lvl) {
-                    if k < execute_per_level {
-                        picked.push((si, g));
-                        k += 1;
-                    }
-                }
-            }
-        }
+    if let (Some(lib), false) = (lib, picked.is_empty()) {
         let done = std::sync::atomic::AtomicUsize::new(0);
         records = picked
             .par_iter()
@@ -353,4 +420,69 @@ pub fn report(s: &BenchSummary) -> String {
         s.plan_ms_large.0, s.plan_ms_large.1, s.plan_ms_all.0, s.graph_ms_large.0, s.graph_ms_large.1
     );
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gt(image_id: u64, query_object: u16, lvl: &str) -> GtRecord {
+        GtRecord {
+            image_id,
+            query_object,
+            occlusion_paths: vec![vec![query_object]],
+            top_objects: vec![query_object],
+            new_difficulty: lvl.into(),
+        }
+    }
+
+    #[test]
+    fn executions_are_picked_per_level_or_from_a_list() {
+        let a = [gt(1, 3, "Easy"), gt(1, 4, "Hard"), gt(1, 5, "Easy")];
+        let b = [gt(2, 1, "Easy"), gt(2, 2, "No-Occ")];
+        let scenes: Vec<&[GtRecord]> = vec![&a, &b];
+        let ids = |p: Vec<(usize, &GtRecord)>| {
+            p.iter()
+                .map(|(s, g)| (*s, g.image_id, g.query_object))
+                .collect::<Vec<_>>()
+        };
+        // the first two of each level, levels in report order
+        let p = ExecSelect::PerLevel(2).pick(&scenes).unwrap();
+        assert_eq!(ids(p), vec![(1, 2, 2), (0, 1, 3), (0, 1, 5), (0, 1, 4)]);
+        assert!(ExecSelect::PerLevel(0).pick(&scenes).unwrap().is_empty());
+        // a list, in scene order; a listed query the scenes lack is an error
+        let dir = std::env::temp_dir().join(format!("dexgrasp-exec-list-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("q.jsonl");
+        let write = |t: &str| std::fs::write(&f, t).unwrap();
+        write(
+            "{\"image_id\":2,\"query_object\":1,\"difficulty\":\"Easy\",\"execution\":{\"success\":false}}\n\n{\"query_object\":4,\"image_id\":1}\n",
+        );
+        let l = ExecSelect::read_list(&f).unwrap();
+        assert_eq!(l, ExecSelect::Listed(BTreeSet::from([(1, 4), (2, 1)]), f.clone()));
+        assert_eq!(ids(l.pick(&scenes).unwrap()), vec![(0, 1, 4), (1, 2, 1)]);
+        write("{\"image_id\":2,\"query_object\":9}\n");
+        let e = ExecSelect::read_list(&f)
+            .unwrap()
+            .pick(&scenes)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("image 2, object 9") && e.contains("q.jsonl"), "{e}");
+        // malformed lists name the file and the line
+        for (text, why) in [
+            (
+                "{\"image_id\":2,\"query_object\":1,\"scene\":3}\n",
+                "unknown key 'scene'",
+            ),
+            ("\n{\"image_id\":2}\n", "line 2: 'query_object'"),
+            ("{\"image_id\":-1,\"query_object\":1}\n", "'image_id' must be"),
+            ("{\"image_id\":1,\"query_object\":70000}\n", "too large"),
+            ("[1, 2]\n", "line 1"),
+        ] {
+            write(text);
+            let e = ExecSelect::read_list(&f).unwrap_err().to_string();
+            assert!(e.contains(why) && e.contains("q.jsonl"), "{text}: {e}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -11,7 +11,9 @@
 //! ([`crate::sim::hold::hold_test`], the object alone, μ 0.6, 1 N along ±x ±y ±z); a grasp's
 //! quality is `hold (0/1) + 1/(1 + energy)`. A grasp is usable when, moved to the world by
 //! the object's pose, none of the hand's collision spheres penetrates the bin or an object
-//! still in the bin by more than `collision_tol` (exact signed distance).
+//! still in the bin by more than `collision_tol` (exact signed distance). When no usable
+//! grasp of the target holds, another batch of `target_grasps` with its own seed
+//! ([`round_seed`]) is synthesized, up to `target_rounds` batches in all.
 //!
 //! **Order**: let S be the target's ancestors (everything that must go before it). While S
 //! is not empty, the candidates are the members of S that nothing left in S obstructs; each
@@ -47,6 +49,9 @@ pub struct PlanParams {
     pub library_grasps: usize,
     /// Grasps synthesized for the target (it must also pass the hold test, so more are tried).
     pub target_grasps: usize,
+    /// Batches of `target_grasps` at most: a further batch (its own seed, [`round_seed`]) is
+    /// synthesized while no usable grasp of the earlier ones held. 1: a single batch.
+    pub target_rounds: usize,
     pub seed: u64,
 }
 
@@ -58,6 +63,7 @@ impl Default for PlanParams {
             collision_tol: 0.003,
             library_grasps: 16,
             target_grasps: 32,
+            target_rounds: 3,
             seed: 1,
         }
     }
@@ -95,13 +101,14 @@ impl GraspLibrary {
     /// the object-into-hand penetration term ([`EnergyModel::add_obstacle_points`]) and their
     /// solids (the neighbours' distance grids, the bin's boxes) to the hand-into-object term
     /// ([`EnergyModel::set_obstacles`]); each is hold-tested; best quality first. Not cached
-    /// (the scene changes).
+    /// (the scene changes). `round` picks the batch's seed ([`round_seed`] of the planner's).
     pub fn scene_grasps(
         &self,
         me: &WorldObject,
         others: &[&WorldObject],
         bin: &Bin,
         num: usize,
+        round: usize,
     ) -> Result<Vec<LibGrasp>> {
         let obj = me.object;
         let (lo, hi) = obj.bbox;
@@ -161,7 +168,7 @@ impl GraspLibrary {
             }
             d
         });
-        let opts = crate::optim::Options::new(num, self.params.seed);
+        let opts = crate::optim::Options::new(num, round_seed(self.params.seed, round));
         let syn = crate::eval::validate::synthesize_settled_on(&model, obj, &req, Some(me.hold), &opts, &|_, _| {})?;
         Ok(self.hold_test(&syn, obj, me.hold))
     }
@@ -190,6 +197,16 @@ impl GraspLibrary {
             .collect();
         out.sort_by(|a, b| b.quality.total_cmp(&a.quality));
         out
+    }
+}
+
+/// Seed of batch `round` of an object's scene-aware grasps: `seed` itself for the first
+/// (round 0), else [`crate::math::candidate_seed`]`(seed, round)`.
+pub fn round_seed(seed: u64, round: usize) -> u64 {
+    if round == 0 {
+        seed
+    } else {
+        crate::math::candidate_seed(seed, round)
     }
 }
 
@@ -282,6 +299,29 @@ pub fn best_grasp(
             clearance_violation_mm: pen * 1000.0,
         })
     })
+}
+
+/// The best usable grasp over at most `rounds` (≥ 1 drawn) batches of an object's library
+/// grasps: batch `k` is drawn (`batch(k)`) only while no usable grasp of the earlier ones
+/// holds, and `usable` (e.g. [`best_grasp`]) sees the batches so far merged, best quality
+/// first (a stable sort, so a single batch is seen as it came). `None` when `batch` fails
+/// (the caller keeps the error) or nothing is usable.
+pub fn best_over_rounds(
+    rounds: usize,
+    batch: &mut dyn FnMut(usize) -> Option<Vec<LibGrasp>>,
+    usable: &dyn Fn(&[LibGrasp]) -> Option<WorldGrasp>,
+) -> Option<WorldGrasp> {
+    let mut all: Vec<LibGrasp> = Vec::new();
+    let mut best = None;
+    for round in 0..rounds.max(1) {
+        all.extend(batch(round)?);
+        all.sort_by(|a, b| b.quality.total_cmp(&a.quality));
+        best = usable(&all);
+        if best.as_ref().is_some_and(|g| g.hold) {
+            break;
+        }
+    }
+    best
 }
 
 named_enum! {
@@ -464,6 +504,68 @@ mod tests {
             hold: true,
             clearance_violation_mm: 0.0,
         }
+    }
+
+    #[test]
+    fn target_batches_are_drawn_only_while_no_usable_grasp_holds() {
+        // a grasp is usable when its energy is below 5 (a stand-in for the clearance check);
+        // quality = hold + 1/(1 + energy), as the library computes it
+        let lg = |hold: bool, energy: f64| LibGrasp {
+            pose: HandPose {
+                translation: V3::zeros(),
+                rotation: crate::math::M3::identity(),
+                joints: vec![],
+            },
+            energy,
+            hold,
+            quality: f64::from(u8::from(hold)) + 1.0 / (1.0 + energy),
+        };
+        let usable = |g: &[LibGrasp]| {
+            g.iter()
+                .enumerate()
+                .find(|(_, x)| x.energy < 5.0)
+                .map(|(k, x)| WorldGrasp {
+                    library_index: k,
+                    hold: x.hold,
+                    ..wg(x.quality)
+                })
+        };
+        let batches = [
+            vec![lg(true, 9.0), lg(false, 1.0), lg(false, 2.0)], // holds only where unusable
+            vec![lg(false, 0.5), lg(true, 3.0)],
+            vec![lg(true, 0.1)],
+        ];
+        let run = |rounds: usize| {
+            let mut drawn = Vec::new();
+            let mut batch = |k: usize| {
+                drawn.push(k);
+                Some(batches[k].clone())
+            };
+            let best = best_over_rounds(rounds, &mut batch, &usable);
+            (best, drawn)
+        };
+        // one batch: the best usable one, which does not hold
+        let (b, drawn) = run(1);
+        let b = b.unwrap();
+        assert_eq!(drawn, vec![0]);
+        assert!(!b.hold);
+        assert_eq!(b.library_index, 1);
+        // 0 rounds draws one batch all the same
+        assert_eq!(run(0).1, vec![0]);
+        // the second batch has a usable holding grasp: the third is never drawn, and in the
+        // merged list it comes first (quality 1.25, then the unusable holding one, 1.1)
+        let (b, drawn) = run(3);
+        let b = b.unwrap();
+        assert_eq!(drawn, vec![0, 1]);
+        assert!(b.hold);
+        assert_eq!(b.library_index, 0);
+        assert!((b.quality - (1.0 + 1.0 / 4.0)).abs() < 1e-12);
+        // a batch that fails ends the search
+        let mut failing = |k: usize| (k == 0).then(|| batches[0].clone());
+        assert!(best_over_rounds(3, &mut failing, &usable).is_none());
+        // nothing usable at all
+        let mut bad = |_: usize| Some(vec![lg(true, 9.0)]);
+        assert!(best_over_rounds(2, &mut bad, &usable).is_none());
     }
 
     #[test]

@@ -6,7 +6,9 @@ use crate::plan::graph::Graph;
 use crate::plan::models::{Model, ModelCache};
 use crate::plan::perceive::{Observation, PerceiveParams, check_images, perceive};
 use crate::plan::physics::{BinPhysics, body_pose, insert_bin, rapier_pose, settle};
-use crate::plan::planner::{GraspLibrary, LibGrasp, Plan, PlanParams, Status, WorldObject, best_grasp, order_removals};
+use crate::plan::planner::{
+    GraspLibrary, LibGrasp, Plan, PlanParams, Status, WorldObject, best_grasp, best_over_rounds, order_removals,
+};
 use crate::plan::render::{Placed, Render, read_png16, render, render_raster};
 use crate::plan::scene::{Scene, ScenePose};
 use crate::plan::truth::{GtParams, graph_from_render};
@@ -34,13 +36,13 @@ pub struct StateObject {
 pub struct SceneState {
     pub scene: Scene,
     pub objects: Vec<StateObject>,
-    /// Library grasps from earlier plans on this state, by (object, grasps asked), with the
+    /// Library grasps from earlier plans on this state, by (object, grasps asked, batch), with the
     /// object's pose then ([`plan_scene`] reuses them while the object has not moved).
     library: Arc<Mutex<LibraryCache>>,
 }
 
-/// (object id, grasps asked) → (the object's pose when synthesized, its library grasps).
-type LibraryCache = HashMap<(u16, usize), (ScenePose, Vec<LibGrasp>)>;
+/// (object id, grasps asked, batch) → (the object's pose when synthesized, its library grasps).
+type LibraryCache = HashMap<(u16, usize, usize), (ScenePose, Vec<LibGrasp>)>;
 
 /// Largest motion of an object (m, and rad) under which its library grasps are reused: they
 /// were synthesized among at least the neighbours now there (removals only take obstacles
@@ -343,37 +345,34 @@ pub fn plan_scene(
             cfg.plan.library_grasps
         };
         let library = || state.library.lock().unwrap_or_else(|e| e.into_inner());
-        let known = library()
-            .get(&(id, num))
-            .filter(|(pose, _)| same_pose(pose, &me.pose))
-            .map(|(_, g)| g.clone());
-        let lib_grasps = match known {
-            Some(g) => g,
-            None => {
-                let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
-                let g = match lib.scene_grasps(me, &all, &state.scene.bin, num) {
-                    Ok(g) => g,
-                    Err(e) => {
-                        failure.get_or_insert(e);
-                        return None;
-                    }
-                };
-                library().insert((id, num), (me.pose, g.clone()));
-                g
-            }
-        };
         let others: Vec<&WorldObject> = wobjs
             .iter()
             .filter(|o| o.id != id && !removed.contains(&o.id))
             .collect();
-        let r = best_grasp(
-            lib.hand(),
-            &lib_grasps,
-            me,
-            &others,
-            &state.scene.bin,
-            cfg.plan.collision_tol,
-        );
+        // the target: further batches while no usable grasp of the earlier ones holds
+        let rounds = if id == target { cfg.plan.target_rounds } else { 1 };
+        let mut batch = |round: usize| {
+            let known = library()
+                .get(&(id, num, round))
+                .filter(|(pose, _)| same_pose(pose, &me.pose))
+                .map(|(_, g)| g.clone());
+            if known.is_some() {
+                return known;
+            }
+            let all: Vec<&WorldObject> = wobjs.iter().filter(|o| o.id != id).collect();
+            match lib.scene_grasps(me, &all, &state.scene.bin, num, round) {
+                Ok(g) => {
+                    library().insert((id, num, round), (me.pose, g.clone()));
+                    Some(g)
+                }
+                Err(e) => {
+                    failure.get_or_insert(e);
+                    None
+                }
+            }
+        };
+        let usable = |g: &[LibGrasp]| best_grasp(lib.hand(), g, me, &others, &state.scene.bin, cfg.plan.collision_tol);
+        let r = best_over_rounds(rounds, &mut batch, &usable);
         grasp_ms += t.elapsed().as_secs_f64() * 1e3;
         r
     };
