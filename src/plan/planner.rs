@@ -236,7 +236,8 @@ impl WorldObject<'_> {
 /// A grasp in the world frame.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct WorldGrasp {
-    /// Index in the object's library.
+    /// Index in the object's library (the target's: in its batches merged best quality
+    /// first, [`best_over_rounds`]).
     pub library_index: usize,
     /// Wrist translation (m) and rotation (row-major), world frame.
     pub wrist: ScenePose,
