@@ -24,34 +24,4 @@ fi
 start=$(date +%s)
 "$bin" plan-bench --scenes "$out/test" --out "$out/$tag" "${exec_arg[@]}"
 echo "plan-bench with ${exec_arg[*]}: $(( $(date +%s) - start )) s"
-python3 - "$out/$tag/executions.jsonl" <<'PY'
-import json, sys
-from collections import Counter, defaultdict
-runs = [json.loads(l) for l in open(sys.argv[1])]
-per = defaultdict(lambda: [0, 0])
-why = Counter()
-for r in runs:
-    ex = r["execution"]
-    per[r["difficulty"]][0] += ex["success"]
-    per[r["difficulty"]][1] += 1
-    if not ex["success"]:
-        o = ex["outcome"]
-        for prefix in ["blocked: no usable grasp for", "target still covered by"]:
-            if o.startswith(prefix):
-                o = prefix + " ..."
-        why[o] += 1
-def wilson(s, n, z=1.96):
-    # Wilson score interval of a binomial proportion (95 %)
-    p = s / n
-    d = 1 + z * z / n
-    c = (p + z * z / (2 * n)) / d
-    h = z * ((p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5) / d
-    return 100 * (c - h), 100 * (c + h)
-for lvl in ["No-Occ", "Easy", "Medium", "Hard"]:
-    if lvl in per:
-        s, n = per[lvl]
-        lo, hi = wilson(s, n)
-        print(f"{lvl}: {s}/{n} = {100 * s / n:.1f} % (95 % Wilson interval {lo:.1f}–{hi:.1f} %)")
-for o, n in why.most_common():
-    print(f"  {n} x {o}")
-PY
+python3 experiments/scenes/exec_summary.py "$out/$tag/executions.jsonl"

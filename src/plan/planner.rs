@@ -191,13 +191,19 @@ impl GraspLibrary {
                     pose: g.pose.clone(),
                     energy: g.energy,
                     hold,
-                    quality: f64::from(u8::from(hold)) + 1.0 / (1.0 + g.energy.max(0.0)),
+                    quality: grasp_quality(hold, g.energy),
                 }
             })
             .collect();
         out.sort_by(|a, b| b.quality.total_cmp(&a.quality));
         out
     }
+}
+
+/// A library grasp's quality: `hold (0/1) + 1/(1 + max(energy, 0))`, so every holding grasp
+/// ranks above every other.
+pub fn grasp_quality(hold: bool, energy: f64) -> f64 {
+    f64::from(u8::from(hold)) + 1.0 / (1.0 + energy.max(0.0))
 }
 
 /// Seed of batch `round` of an object's scene-aware grasps: `seed` itself for the first
@@ -519,7 +525,7 @@ mod tests {
             },
             energy,
             hold,
-            quality: f64::from(u8::from(hold)) + 1.0 / (1.0 + energy),
+            quality: grasp_quality(hold, energy),
         };
         let usable = |g: &[LibGrasp]| {
             g.iter()
